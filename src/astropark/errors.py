@@ -1,0 +1,51 @@
+"""The package's small exception hierarchy.
+
+Every error the package raises on purpose derives from :class:`AstroparkError`, so a caller
+(and the CLI) can tell "bad input or impossible request" from a bug. The concrete classes also
+derive from the matching built-in (``ValueError``) where that is what they are.
+"""
+
+from __future__ import annotations
+
+
+class AstroparkError(Exception):
+    """Base class for all errors raised deliberately by astropark."""
+
+
+class ParameterError(AstroparkError, ValueError):
+    """A parameter is impossible (negative mass, non-positive step, unknown option, ...).
+
+    The message names the parameter and the offending value.
+    """
+
+
+class TrialFormatError(AstroparkError, ValueError):
+    """A trial file is malformed: missing column, non-numeric value, non-increasing time, ..."""
+
+
+class FeatureError(AstroparkError, ValueError):
+    """A feature cannot be extracted from a signal (no contact found, no force peak, ...)."""
+
+
+class FitError(AstroparkError, RuntimeError):
+    """Identification of the expected model failed."""
+
+
+class PhysicsError(AstroparkError, RuntimeError):
+    """A simulation diverged: non-finite state, solver warning, or time not advancing."""
+
+
+def require_positive(name: str, value: float) -> None:
+    """Raise :class:`ParameterError` unless ``value`` is a finite number > 0."""
+    import math
+
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
+        raise ParameterError(f"{name} must be a finite number > 0, got {value!r}")
+
+
+def require_non_negative(name: str, value: float) -> None:
+    """Raise :class:`ParameterError` unless ``value`` is a finite number >= 0."""
+    import math
+
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value < 0:
+        raise ParameterError(f"{name} must be a finite number >= 0, got {value!r}")
