@@ -1,0 +1,244 @@
+"""The ``astropark`` command line (typer + rich).
+
+Every error the user can cause (bad file, bad option, impossible value) ends with one line on
+stderr naming the problem and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from . import __version__
+from .constants import PAPER_S_MAX_M, TABLE_IV
+from .errors import AstroparkError
+from .features import Features
+from .identification import METHODS, fit_expected_model
+from .preprocess import PreparedTrial, prepare_trial
+from .reference import DEFAULT_SEED, reference_trial, write_reference
+from .score import score
+from .trial import Trial, read_trial
+
+app = typer.Typer(
+    name="astropark",
+    help="Humanoid parking of a robot astronaut: human trials, expected model, simulator, score.",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+)
+out = Console()
+
+MassOpt = Annotated[Optional[float], typer.Option("--mass-kg", help="Total moving mass, kg (overrides the file).")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of tables.")]
+ForceChannelOpt = Annotated[Optional[str], typer.Option(help="C3D: analog channel of the normal force.")]
+MarkerOpt = Annotated[Optional[str], typer.Option(help="C3D: torso marker label.")]
+AxisOpt = Annotated[str, typer.Option(help="C3D: wall-normal lab axis, optionally signed (x, -y, ...).")]
+ForceScaleOpt = Annotated[float, typer.Option("--force-scale-n", help="C3D: newtons per analog unit.")]
+UnitsOpt = Annotated[Optional[str], typer.Option(help="C3D: marker units (mm, cm, m); default from the file.")]
+
+
+def _load(
+    path: Optional[Path],
+    mass_kg: Optional[float],
+    force_channel: Optional[str] = None,
+    marker: Optional[str] = None,
+    axis: str = "x",
+    force_scale_n: float = 1.0,
+    position_units: Optional[str] = None,
+) -> Trial:
+    if path is None:
+        trial = reference_trial()
+        if mass_kg is not None:
+            from dataclasses import replace
+
+            from .errors import require_positive
+
+            require_positive("mass_kg", mass_kg)
+            trial = replace(trial, mass_kg=float(mass_kg))
+        return trial
+    return read_trial(
+        path, mass_kg=mass_kg, force_channel=force_channel, marker=marker, axis=axis,
+        force_scale_n=force_scale_n, position_units=position_units,
+    )
+
+
+def _fmt(x: float, digits: int = 4) -> str:
+    return f"{x:.{digits}g}" if math.isfinite(x) else "inf" if x > 0 else "n/a"
+
+
+FEATURE_ROWS = (
+    ("v0_m_s", "contact speed v0 (m/s)", None),
+    ("peak_force_n", "peak contact force (N)", "peak_force_n"),
+    ("peak_time_s", "peak time t_h (s)", None),
+    ("stabilization_time_s", "stabilization time t_d (s)", "stabilization_time_s"),
+    ("velocity_fluctuation_m_s2", "velocity fluctuation a_min (m/s^2)", "velocity_fluctuation_m_s2"),
+    ("parking_distance_m", "parking distance s (m)", "parking_distance_m"),
+)
+
+
+def _features_table(title: str, columns: dict[str, Features], paper_col: int | None = None) -> Table:
+    table = Table(title=title)
+    table.add_column("feature")
+    for name in columns:
+        table.add_column(name, justify="right")
+    if paper_col is not None:
+        table.add_column("paper's " + ("human" if paper_col == 0 else "expected model"), justify="right")
+    for key, label, paper_key in FEATURE_ROWS:
+        row = [label] + [_fmt(getattr(f, key)) for f in columns.values()]
+        if paper_col is not None:
+            row.append(_fmt(TABLE_IV[paper_key][paper_col]) if paper_key else "")
+        table.add_row(*row)
+    return table
+
+
+def _thresholds_line(p: PreparedTrial) -> str:
+    return (
+        f"stop thresholds applied: f_stop = {p.thresholds.f_stop_n:.3g} N, v_stop = {p.thresholds.v_stop_m_s:.3g} m/s "
+        f"(noise: force {p.force_noise_n:.3g} N, position {p.position_noise_m * 1e3:.3g} mm, filtered velocity "
+        f"{p.velocity_noise_m_s * 1e3:.3g} mm/s); contact at t = {p.onset_time_s:.4f} s on the trial clock"
+    )
+
+
+@app.command()
+def fit(
+    trial: Annotated[Optional[Path], typer.Argument(help="Trial file (.csv or .c3d); default: the reference trial.")] = None,
+    mass_kg: MassOpt = None,
+    method: Annotated[str, typer.Option(help="Identification method: paper | refined.")] = "refined",
+    json_out: JsonOpt = False,
+    force_channel: ForceChannelOpt = None,
+    marker: MarkerOpt = None,
+    axis: AxisOpt = "x",
+    force_scale_n: ForceScaleOpt = 1.0,
+    position_units: UnitsOpt = None,
+) -> None:
+    """Fit the expected model to a trial and compare the model with it."""
+    if method not in METHODS:
+        raise typer.BadParameter(f"must be one of {', '.join(METHODS)}, got {method!r}", param_hint="--method")
+    tr = _load(trial, mass_kg, force_channel, marker, axis, force_scale_n, position_units)
+    prepared = prepare_trial(tr)
+    paper = fit_expected_model(prepared, method="paper")
+    result = paper if method == "paper" else fit_expected_model(prepared, method="refined")
+    synthetic = tr.metadata.get("synthetic", "").lower() == "true"
+    if json_out:
+        p = result.params
+        doc: dict[str, Any] = {
+            "method": result.method,
+            "source": tr.source,
+            "synthetic": synthetic,
+            "parameters": {
+                "k_n_per_m": p.k_n_per_m,
+                "t_s_s": p.t_s_s,
+                "c_ts_n_s_per_m": p.c_ts_n_s_per_m,
+                "s_c_n_s_per_m2": p.s_c_n_s_per_m2,
+                "mass_kg": p.mass_kg,
+                "v0_m_s": p.v0_m_s,
+            },
+            "trial": prepared.features.to_json_dict(),
+            "model": result.features.to_json_dict(),
+            "gamma": result.score.to_json_dict()["gamma"],
+            "thresholds": {"f_stop_n": prepared.thresholds.f_stop_n, "v_stop_m_s": prepared.thresholds.v_stop_m_s},
+        }
+        typer.echo(json.dumps(doc, indent=2))
+        return
+    label = f"{tr.source}" + (" [SYNTHETIC]" if synthetic else "")
+    out.print(f"[bold]astropark fit[/bold] {label}: mass {tr.mass_kg:g} kg, {tr.rate_hz:.0f} Hz, {tr.time_s.size} samples")
+    out.print(_thresholds_line(prepared))
+    ptab = Table(title="expected-model parameters")
+    ptab.add_column("parameter")
+    ptab.add_column("paper (eqs. 9-11)", justify="right")
+    if result.method == "refined":
+        ptab.add_column("refined", justify="right")
+    for key, label_ in (
+        ("k_n_per_m", "k_e (N/m)"), ("t_s_s", "t_s (s)"), ("c_ts_n_s_per_m", "c_ts (N s/m)"),
+        ("s_c_n_s_per_m2", "s_c (N s/m^2)"),
+    ):
+        row = [label_, _fmt(getattr(paper.params, key), 5)]
+        if result.method == "refined":
+            row.append(_fmt(getattr(result.params, key), 5))
+        ptab.add_row(*row)
+    out.print(ptab)
+    out.print(f"c_ts from the trial's own x(t_s), v(t_s): {_fmt(result.c_ts_data_n_s_per_m, 5)} N s/m")
+    cols = {"trial": prepared.features, "model (paper)": paper.features}
+    if result.method == "refined":
+        cols["model (refined)"] = result.features
+    out.print(_features_table("features", cols, paper_col=0))
+    gt = Table(title="Gamma of the model vs the trial (1 = identical)")
+    for c in ("method", "Gamma", "Gamma_f", "Gamma_t", "Gamma_s", "Gamma_v"):
+        gt.add_column(c, justify="right")
+    for r in ([paper] if result.method == "paper" else [paper, result]):
+        s = r.score
+        gt.add_row(r.method, *(_fmt(x) for x in (s.gamma, s.gamma_f, s.gamma_t, s.gamma_s, s.gamma_v)))
+    out.print(gt)
+
+
+@app.command()
+def evaluate(
+    run: Annotated[Path, typer.Argument(help="The run to score, in trial format (.csv or .c3d).")],
+    human: Annotated[Path, typer.Option("--human", help="The human trial to score against.")],
+    mass_kg: MassOpt = None,
+    s_max_m: Annotated[float, typer.Option(help="Travel limit s_max, m.")] = PAPER_S_MAX_M,
+    json_out: JsonOpt = False,
+) -> None:
+    """Score one trial-format file against a human trial with Gamma (eqs. 24-28)."""
+    h = prepare_trial(_load(human, mass_kg))
+    r = prepare_trial(_load(run, mass_kg))
+    sc = score(r.record, h.record, human_features=h.features, s_max_m=s_max_m)
+    if json_out:
+        typer.echo(json.dumps(sc.to_json_dict(), indent=2))
+        return
+    out.print(_features_table("features", {"run": r.features, "human": h.features}))
+    out.print(
+        f"Gamma = {_fmt(sc.gamma)} (f {_fmt(sc.gamma_f)}, t {_fmt(sc.gamma_t)}, s {_fmt(sc.gamma_s)}, "
+        f"v {_fmt(sc.gamma_v)})" + (f"  FAILED: {sc.reason}" if sc.failed else "")
+    )
+
+
+@app.command("make-reference")
+def make_reference(
+    out_path: Annotated[Path, typer.Option("--out", help="Where to write the CSV.")],
+    seed: Annotated[int, typer.Option(help="Noise seed.")] = DEFAULT_SEED,
+) -> None:
+    """Regenerate the synthetic reference human trial (the embedded one uses the default seed)."""
+    write_reference(str(out_path), seed=seed)
+    out.print(f"wrote SYNTHETIC reference trial to {out_path} (seed {seed})")
+
+
+@app.command()
+def version() -> None:
+    """Print the versions of astropark and MuJoCo."""
+    import mujoco
+
+    typer.echo(f"astropark {__version__}, mujoco {mujoco.__version__}")
+
+
+def _one_line(msg: str) -> str:
+    return " ".join(str(msg).split())
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the CLI, turning every user error into one line and exit status 2."""
+    try:
+        rv = app(args=argv, prog_name="astropark", standalone_mode=False)
+    except typer.Abort:
+        print("astropark: aborted", file=sys.stderr)
+        sys.exit(130)
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except (AstroparkError, OSError) as exc:
+        print(f"astropark: error: {_one_line(str(exc))}", file=sys.stderr)
+        sys.exit(2)
+    except Exception as exc:
+        # Usage errors of the click family (bad option, missing argument): typer re-exports
+        # only some of their classes, so recognise them by their interface.
+        if hasattr(exc, "format_message") and hasattr(exc, "exit_code"):
+            print(f"astropark: error: {_one_line(exc.format_message())}", file=sys.stderr)
+            sys.exit(2)
+        raise
+    sys.exit(rv if isinstance(rv, int) else 0)

@@ -1,0 +1,95 @@
+"""Scaling the expected model to a new mass and contact speed (spec section 3, Tables V-VII).
+
+``paper`` scaling, as reverse-engineered from the paper's tables:
+
+- k_e = kappa m v0 with kappa = 22.5 1/s: reproduces every k of Tables V-VII exactly.
+- t_s: the paper gives no rule, and its t_s values (0.14, 0.13, 0.05, 0.03 s at 0.8,
+  1.0716, 2.0, 3.5 m/s; independent of mass) fit no single physical criterion (the elastic
+  compression x(t_s) ranges over 0.098-0.130 m). We interpolate them piecewise-linearly in
+  log t_s over log v0 (constant extrapolation beyond the ends), which returns the printed
+  values at the printed speeds. Note w = sqrt(k_e/m) = sqrt(kappa v0) depends on v0 only.
+- c_ts: force continuity at t_s (eq. 10) with the closed-form elastic phase:
+  c_ts = sqrt(k_e m) tan(w t_s). The paper's values are 1-3.5 % lower (they match
+  continuity one millisecond before t_s).
+- s_c: the paper's S_c values are not consistent with eq. 11 in any unit (spec), so we
+  compute ours: the dimensionless damping growth sigma = s_c / (m w^2) of a reference fit
+  (by default the refined fit of the embedded reference trial) is kept, i.e.
+  s_c = sigma m w^2 = sigma kappa m v0, which scales in proportion to the mass exactly as the
+  paper's Table VI does.
+
+A travel-limited scaling (issue 4) registers itself in :data:`SCALINGS` with the same
+signature.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from functools import lru_cache
+
+import numpy as np
+
+from .constants import KAPPA_PER_S, PAPER_SCALING_TABLE
+from .errors import ParameterError, require_positive
+from .expected_model import ExpectedModelParams
+
+#: The paper's printed (v0, t_s) pairs, Tables V-VII (t_s does not depend on mass there).
+PAPER_TS_BY_V0: tuple[tuple[float, float], ...] = tuple(
+    sorted({(row[1], row[3]) for row in PAPER_SCALING_TABLE})
+)
+
+
+def paper_t_s(v0_m_s: float) -> float:
+    """The paper's t_s for contact speed ``v0_m_s``, interpolated in log-log, s."""
+    require_positive("v0_m_s", v0_m_s)
+    v = np.log([p[0] for p in PAPER_TS_BY_V0])
+    t = np.log([p[1] for p in PAPER_TS_BY_V0])
+    return float(np.exp(np.interp(math.log(v0_m_s), v, t)))
+
+
+def damping_growth_ratio(params: ExpectedModelParams) -> float:
+    """sigma = s_c / (m w^2): the dimensionless damping growth of a model."""
+    return params.s_c_n_s_per_m2 / (params.mass_kg * params.omega_rad_s**2)
+
+
+@lru_cache(maxsize=1)
+def reference_growth_ratio() -> float:
+    """sigma of the refined fit of the embedded reference trial."""
+    from .identification import fit_expected_model
+    from .preprocess import prepare_trial
+    from .reference import reference_trial
+
+    return damping_growth_ratio(fit_expected_model(prepare_trial(reference_trial()), method="refined").params)
+
+
+def scale_paper(mass_kg: float, v0_m_s: float, *, growth_ratio: float | None = None) -> ExpectedModelParams:
+    """The paper's scaling of the expected model to (``mass_kg``, ``v0_m_s``).
+
+    Args:
+        mass_kg: new total mass, kg.
+        v0_m_s: new contact speed, m/s.
+        growth_ratio: sigma = s_c / (m w^2); default: :func:`reference_growth_ratio`.
+    """
+    require_positive("mass_kg", mass_kg)
+    require_positive("v0_m_s", v0_m_s)
+    sigma = reference_growth_ratio() if growth_ratio is None else growth_ratio
+    if not math.isfinite(sigma) or sigma < 0:
+        raise ParameterError(f"growth_ratio must be a finite number >= 0, got {sigma!r}")
+    k = KAPPA_PER_S * mass_kg * v0_m_s
+    w = math.sqrt(k / mass_kg)
+    t_s = paper_t_s(v0_m_s)
+    c_ts = math.sqrt(k * mass_kg) * math.tan(w * t_s)
+    return ExpectedModelParams(mass_kg, v0_m_s, k, t_s, c_ts, sigma * mass_kg * w * w)
+
+
+ScalingLaw = Callable[..., ExpectedModelParams]
+
+#: Scaling laws by name: ``f(mass_kg, v0_m_s, *, growth_ratio=None) -> ExpectedModelParams``.
+SCALINGS: dict[str, ScalingLaw] = {"paper": scale_paper}
+
+
+def scale(name: str, mass_kg: float, v0_m_s: float, *, growth_ratio: float | None = None) -> ExpectedModelParams:
+    """Apply the scaling law ``name`` (see :data:`SCALINGS`)."""
+    if name not in SCALINGS:
+        raise ParameterError(f"scaling must be one of {', '.join(SCALINGS)}, got {name!r}")
+    return SCALINGS[name](mass_kg, v0_m_s, growth_ratio=growth_ratio)

@@ -1,0 +1,17 @@
+from __future__ import annotations
+
+import pytest
+
+from astropark.identification import fit_expected_model
+from astropark.preprocess import prepare_trial
+from astropark.reference import reference_trial
+
+
+@pytest.fixture(scope="session")
+def prepared_reference():
+    return prepare_trial(reference_trial())
+
+
+@pytest.fixture(scope="session")
+def refined_reference(prepared_reference):
+    return fit_expected_model(prepared_reference, method="refined")

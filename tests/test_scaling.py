@@ -1,0 +1,38 @@
+"""Scaling laws: the paper's Tables V-VII."""
+
+from __future__ import annotations
+
+import pytest
+
+from astropark.constants import PAPER_SCALING_TABLE
+from astropark.errors import ParameterError
+from astropark.scaling import paper_t_s, scale, scale_paper
+
+
+@pytest.mark.parametrize("row", PAPER_SCALING_TABLE, ids=lambda r: f"{r[0]:g}kg-{r[1]:g}")
+def test_paper_tables_k_and_c_ts(row):
+    m, v0, k, t_s, c_ts, _ = row
+    p = scale_paper(m, v0, growth_ratio=0.8)
+    assert round(p.k_n_per_m) == pytest.approx(k, abs=0.5)  # the paper prints k rounded
+    assert p.t_s_s == pytest.approx(t_s, rel=1e-9)
+    assert p.c_ts_n_s_per_m == pytest.approx(c_ts, rel=0.04)
+
+
+def test_growth_ratio_scales_with_mass():
+    a, b = scale_paper(60.0, 2.0, growth_ratio=0.5), scale_paper(120.0, 2.0, growth_ratio=0.5)
+    assert b.s_c_n_s_per_m2 == pytest.approx(2 * a.s_c_n_s_per_m2)
+
+
+def test_t_s_interpolation_is_monotone_between_table_points():
+    assert paper_t_s(0.8) > paper_t_s(1.5) > paper_t_s(2.0) > paper_t_s(3.0) > paper_t_s(3.5)
+
+
+@pytest.mark.parametrize("args,match", [((-1.0, 1.0), "mass_kg"), ((80.0, 0.0), "v0_m_s")])
+def test_bad_scaling_inputs(args, match):
+    with pytest.raises(ParameterError, match=match):
+        scale_paper(*args, growth_ratio=0.5)
+
+
+def test_unknown_scaling():
+    with pytest.raises(ParameterError, match="scaling must be one of"):
+        scale("nonsense", 80.0, 1.0)
