@@ -33,7 +33,7 @@ app = typer.Typer(
     no_args_is_help=True,
     pretty_exceptions_enable=False,
 )
-out = Console()
+out = Console(width=None if sys.stdout.isatty() else 120)
 
 MassOpt = Annotated[Optional[float], typer.Option("--mass-kg", help="Total moving mass, kg (overrides the file).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of tables.")]
@@ -198,6 +198,60 @@ def evaluate(
         f"Gamma = {_fmt(sc.gamma)} (f {_fmt(sc.gamma_f)}, t {_fmt(sc.gamma_t)}, s {_fmt(sc.gamma_s)}, "
         f"v {_fmt(sc.gamma_v)})" + (f"  FAILED: {sc.reason}" if sc.failed else "")
     )
+
+
+@app.command("run")
+def run_cmd(
+    mass_kg: Annotated[float, typer.Option("--mass-kg", help="Robot total mass, kg.")] = 80.0,
+    v0: Annotated[float, typer.Option("--v0", help="Normal torso speed at contact, m/s.")] = 1.0716,
+    vy: Annotated[float, typer.Option("--vy", help="Tangential torso speed at contact, m/s.")] = 0.0,
+    duration_s: Annotated[float, typer.Option("--duration-s", help="Simulated time after contact, s.")] = 1.2,
+    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Output folder (default runs/<timestamp>).")] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Simulate the robot parking (study B.1 by default) and compare it with Table IV."""
+    import datetime
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .parking import Scenario, run_parking
+    from .plotting import write_figures
+
+    scenario = Scenario(mass_kg=mass_kg, v0_m_s=v0, v_y_m_s=vy, duration_s=duration_s)
+    folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
+    err = Console(stderr=True)
+    with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
+                  TimeElapsedColumn(), console=err, disable=json_out, transient=True) as prog:
+        task = prog.add_task("sim", total=duration_s)
+        result = run_parking(scenario, progress=lambda t: prog.update(task, completed=t))
+    folder.mkdir(parents=True, exist_ok=True)
+    result.trajectory.to_parquet(folder / "trajectory.parquet")
+    summary = result.summary()
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2))
+    write_figures(result, folder)
+    if json_out:
+        typer.echo(json.dumps(summary, indent=2))
+        return
+    table = Table(title=f"Table IV comparison (m = {mass_kg:g} kg, v0 = {v0:g} m/s); human is the SYNTHETIC reference")
+    for c in ("feature", "human", "expected model", "robot", "paper human", "paper expected", "paper robot"):
+        table.add_column(c, justify="right")
+    cols = (result.human.features, result.expected_features, result.robot_features)
+    for key, label, paper_key in FEATURE_ROWS:
+        if paper_key is None:
+            continue
+        table.add_row(label, *(_fmt(getattr(f, key)) for f in cols), *(_fmt(v) for v in TABLE_IV[paper_key]))
+    table.add_row("Gamma", "1", _fmt(result.expected_score.gamma), _fmt(result.robot_score.gamma),
+                  *(_fmt(v) for v in TABLE_IV["gamma"]))
+    out.print(table)
+    r = summary["robot"]
+    assert isinstance(r, dict)
+    out.print(
+        f"touchdown peak (first 50 ms, physics-step resolution): {r['touchdown_peak_force_n']:.1f} N; "
+        f"hand slip {r['hand_slip_m'] * 1e3:.2f} mm; final yaw {r['final_yaw_deg']:.3f} deg; s_max {result.s_max_m:.3f} m"
+    )
+    if result.robot_score.failed:
+        out.print(f"[red]robot parking FAILED: {result.robot_score.reason}[/red]")
+    out.print(f"wrote {folder}/trajectory.parquet, summary.json and fig15-18 PNGs")
 
 
 @app.command("make-reference")

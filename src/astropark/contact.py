@@ -1,0 +1,110 @@
+"""The hand-wall contact law (spec section 5, eq. 30, Table II): ADAMS IMPACT plus friction.
+
+Normal force on the hand, from the penetration delta = x_tip - x_wall (> 0 inside the wall)
+and its rate:
+
+    f_n = max(0, k delta^e + STEP(delta, 0, 0, d, c_max) * d(delta)/dt),  0 if delta <= 0
+
+with ADAMS's cubic STEP(x, x0, h0, x1, h1) = h0 + (h1 - h0) u^2 (3 - 2u),
+u = clip((x - x0)/(x1 - x0), 0, 1).
+
+Tangential force (eqs. 14-15) with ADAMS's regularised stiction on the slip speed |v_t|:
+below the stiction transition speed v_s the coefficient ramps from 0 to mu_s with STEP
+(a stiff viscous-like region that holds a stuck hand), between v_s and the friction
+transition speed v_d it steps from mu_s to mu_k, above v_d it is mu_k; the force opposes the
+slip. Transition speeds (engineering choice): v_s = 0.02 m/s, v_d = 0.05 m/s. The stiction
+ramp acts like a tangential damper of mu_s f_n / v_s at the tip; with ADAMS's usual 1e-3 m/s
+that is 1.6e5 N s/m at 200 N, which explicit integration of a 0.5 kg hand at a 5e-5 s step
+cannot hold (stable only below 2 m / c = 6e-6 s): the hands chattered in stick-slip at the
+control rate. At 0.02 m/s the damper is 8e3 N s/m (stable below 1.2e-4 s) and a stuck hand
+creeps at F_t / (mu_s f_n / v_s), a few mm/s at most.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .constants import (
+    CONTACT_C_N_S_PER_M,
+    CONTACT_DEPTH_M,
+    CONTACT_EXPONENT,
+    CONTACT_K_N_PER_M_E,
+    FRICTION_MU_K,
+    FRICTION_MU_S,
+)
+from .errors import ParameterError, require_positive
+
+
+def step(x: float, x0: float, h0: float, x1: float, h1: float) -> float:
+    """ADAMS STEP: cubic from (x0, h0) to (x1, h1), flat outside, C1-smooth."""
+    if x <= x0:
+        return h0
+    if x >= x1:
+        return h1
+    u = (x - x0) / (x1 - x0)
+    return h0 + (h1 - h0) * u * u * (3.0 - 2.0 * u)
+
+
+@dataclass(frozen=True)
+class ContactParams:
+    """Contact constants (Table II) and friction (Section V.B.4), SI units.
+
+    Attributes:
+        k_n_per_m_e: stiffness k_a, N/m^e.
+        exponent: e_a.
+        c_max_n_s_per_m: maximum damping c_a, N s/m.
+        depth_m: penetration d at which the damping is full, m.
+        mu_s, mu_k: static and kinetic friction coefficients.
+        v_stiction_m_s: stiction transition speed v_s, m/s.
+        v_friction_m_s: friction transition speed v_d, m/s.
+    """
+
+    k_n_per_m_e: float = CONTACT_K_N_PER_M_E
+    exponent: float = CONTACT_EXPONENT
+    c_max_n_s_per_m: float = CONTACT_C_N_S_PER_M
+    depth_m: float = CONTACT_DEPTH_M
+    mu_s: float = FRICTION_MU_S
+    mu_k: float = FRICTION_MU_K
+    v_stiction_m_s: float = 2e-2
+    v_friction_m_s: float = 5e-2
+
+    def __post_init__(self) -> None:
+        for name in ("k_n_per_m_e", "exponent", "depth_m", "v_stiction_m_s", "v_friction_m_s"):
+            require_positive(name, getattr(self, name))
+        for name in ("c_max_n_s_per_m", "mu_s", "mu_k"):
+            v = getattr(self, name)
+            if not math.isfinite(v) or v < 0:
+                raise ParameterError(f"{name} must be a finite number >= 0, got {v!r}")
+        if self.mu_k > self.mu_s:
+            raise ParameterError(f"mu_k={self.mu_k!r} must not exceed mu_s={self.mu_s!r}")
+        if self.v_friction_m_s <= self.v_stiction_m_s:
+            raise ParameterError(
+                f"v_friction_m_s={self.v_friction_m_s!r} must exceed v_stiction_m_s={self.v_stiction_m_s!r}"
+            )
+
+
+def normal_force(delta_m: float, delta_rate_m_s: float, p: ContactParams) -> float:
+    """IMPACT normal force, N (>= 0): zero without penetration."""
+    if delta_m <= 0.0:
+        return 0.0
+    f = p.k_n_per_m_e * delta_m**p.exponent + step(delta_m, 0.0, 0.0, p.depth_m, p.c_max_n_s_per_m) * delta_rate_m_s
+    return f if f > 0.0 else 0.0
+
+
+def friction_coefficient(slip_speed_m_s: float, p: ContactParams) -> float:
+    """ADAMS regularised friction coefficient for a slip speed >= 0."""
+    v = abs(slip_speed_m_s)
+    if v < p.v_stiction_m_s:
+        return step(v, 0.0, 0.0, p.v_stiction_m_s, p.mu_s)
+    if v < p.v_friction_m_s:
+        return step(v, p.v_stiction_m_s, p.mu_s, p.v_friction_m_s, p.mu_k)
+    return p.mu_k
+
+
+def tangential_force(slip_m_s: float, f_n: float, p: ContactParams) -> float:
+    """Friction force along the wall on the hand, N: opposes the slip velocity ``slip_m_s``."""
+    if f_n <= 0.0 or slip_m_s == 0.0:
+        return 0.0
+    mu = friction_coefficient(slip_m_s, p)
+    return -math.copysign(mu * f_n, slip_m_s)

@@ -1,0 +1,282 @@
+"""The humanoid parking controller (spec section 6, eqs. 12-23), from sensor readings only.
+
+Four separate pieces behind one small interface (:class:`ParkingController`):
+
+1. :class:`NormalForceMap`: the expected model, started at contact, gives the desired total
+   normal force f_x(t) and the expected torso velocity v_d(t); per arm tau = J^T F (eq. 13).
+2. :class:`TangentialControl`: f_y = k_f f_x, pushed along the torso's tangential velocity so
+   the wall's reaction opposes it (eqs. 14-16); smoothed through zero speed with tanh.
+3. :class:`AttitudeControl`: delta_f = k_n theta + k_d omega. A counter-clockwise yaw (theta
+   > 0) is reduced by pushing harder with the *right* hand (y < 0):
+   f_left = f/2 - delta_f, f_right = f/2 + delta_f (checked in the tests).
+4. :class:`VelocityMapping`: tau_out = lambda tau with the incremental PD law of eq. 22 on
+   e = v - v_d (robot faster than expected -> lambda grows). **Wind-up**: the incremental law
+   has no integral action, so it is implemented in its exactly equivalent positional form
+   lambda_k = 1 + k_p e_k + k_d (e_k - e_{k-1}) and only the output is clamped to
+   [lambda_min, lambda_max]; clamping the increment's state instead (the literal reading)
+   leaves a permanent offset after every saturation.
+
+**Rest** (engineering choice): a parking is over when the expected model has stopped
+(its speed is below v_stop) or the robot has stopped after the force peak. The controller then
+ramps the mapped force down to zero over ``rest_ramp_s`` and holds only a damping force
+b max(v_x, 0) that soaks up residual approach speed; it never keeps pushing a body at rest
+(which would push it off the wall).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ParameterError, require_non_negative, require_positive
+from .expected_model import ExpectedModelParams, model_state
+
+ARMS = ("left", "right")
+
+
+@dataclass(frozen=True)
+class SensorReadings:
+    """What the controller may see at one control tick (SI units).
+
+    Attributes:
+        time_s: time since contact, s.
+        torso_yaw_rad, torso_omega_rad_s: torso attitude and rate.
+        torso_position_m: torso centre (x, y) in the world frame.
+        torso_velocity_m_s: torso (v_x, v_y) in the world frame.
+        q_rad, qd_rad_s: per arm (shoulder, elbow, wrist) angles and rates, keys "left"/"right".
+        normal_force_n: measured hand normal force per arm.
+    """
+
+    time_s: float
+    torso_yaw_rad: float
+    torso_omega_rad_s: float
+    torso_position_m: tuple[float, float]
+    torso_velocity_m_s: tuple[float, float]
+    q_rad: dict[str, tuple[float, float, float]]
+    qd_rad_s: dict[str, tuple[float, float, float]]
+    normal_force_n: dict[str, float]
+
+
+@dataclass(frozen=True)
+class ArmKinematics:
+    """Planar arm geometry as the controller knows it (link lengths, shoulder offset, m)."""
+
+    upper_arm_m: float
+    forearm_m: float
+    hand_m: float
+    shoulder_y_m: float = 0.2
+
+    def tip_world(self, arm: str, xy: tuple[float, float], yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
+        """Hand tip position in the world frame, m."""
+        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
+        shoulder = np.array([xy[0] - sy * math.sin(yaw_rad), xy[1] + sy * math.cos(yaw_rad)])
+        return shoulder + self.tip_offset(yaw_rad, q)
+
+    def tip_velocity(
+        self, arm: str, xy: tuple[float, float], v_xy: tuple[float, float], yaw_rad: float, omega: float,
+        q: tuple[float, float, float], qd: tuple[float, float, float],
+    ) -> np.ndarray:
+        """Hand tip velocity in the world frame, m/s (rigid-body kinematics of the chain)."""
+        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
+        tip = self.tip_world(arm, xy, yaw_rad, q)
+        r = tip - np.asarray(xy)
+        v = np.array(v_xy) + omega * np.array([-r[1], r[0]])
+        a1 = yaw_rad + q[0]
+        a2 = a1 + q[1]
+        joint = np.array([xy[0] - sy * math.sin(yaw_rad), xy[1] + sy * math.cos(yaw_rad)])
+        for k, (length, ang) in enumerate(((self.upper_arm_m, a1), (self.forearm_m, a2), (None, None))):
+            rel = tip - joint
+            v = v + qd[k] * np.array([-rel[1], rel[0]])
+            if length is not None:
+                joint = joint + length * np.array([math.cos(ang), math.sin(ang)])
+        return v
+
+    def tip_offset(self, yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
+        """Hand tip position relative to the shoulder, world frame, m."""
+        a1 = yaw_rad + q[0]
+        a2 = a1 + q[1]
+        a3 = a2 + q[2]
+        return np.array([
+            self.upper_arm_m * math.cos(a1) + self.forearm_m * math.cos(a2) + self.hand_m * math.cos(a3),
+            self.upper_arm_m * math.sin(a1) + self.forearm_m * math.sin(a2) + self.hand_m * math.sin(a3),
+        ])
+
+    def tip_jacobian(self, yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
+        """2x2 Jacobian of the hand tip (x, y) over (shoulder, elbow) in the world frame."""
+        a1 = yaw_rad + q[0]
+        a2 = a1 + q[1]
+        a3 = a2 + q[2]
+        l1, l2, l3 = self.upper_arm_m, self.forearm_m, self.hand_m
+        # d tip / d q2 = rotation of links 2 and 3; d tip / d q1 adds link 1
+        j2 = np.array([-l2 * math.sin(a2) - l3 * math.sin(a3), l2 * math.cos(a2) + l3 * math.cos(a3)])
+        j1 = j2 + np.array([-l1 * math.sin(a1), l1 * math.cos(a1)])
+        return np.column_stack((j1, j2))
+
+
+@dataclass(frozen=True)
+class NormalForceMap:
+    """Desired normal force and velocity from the expected model (eqs. 12-13)."""
+
+    params: ExpectedModelParams
+
+    def desired(self, time_s: float) -> tuple[float, float]:
+        """(total normal force N, expected torso velocity m/s) at ``time_s`` after contact."""
+        f, _, v, _ = model_state(self.params, np.array([max(time_s, 0.0)]))
+        return float(f[0]), float(v[0])
+
+
+@dataclass(frozen=True)
+class TangentialControl:
+    """f_y = k_f f_x along the torso's tangential velocity (eqs. 14-16)."""
+
+    k_f: float = 0.5
+    v_smooth_m_s: float = 0.005
+
+    def __post_init__(self) -> None:
+        require_non_negative("k_f", self.k_f)
+        require_positive("v_smooth_m_s", self.v_smooth_m_s)
+
+    def force_y(self, f_x_n: float, v_y_m_s: float) -> float:
+        """Tangential force the hands exert on the wall, N (the wall's reaction opposes v_y)."""
+        return self.k_f * f_x_n * math.tanh(v_y_m_s / self.v_smooth_m_s)
+
+
+@dataclass(frozen=True)
+class AttitudeControl:
+    """Differential normal force delta_f = k_n theta + k_d omega (eqs. 17-19)."""
+
+    k_n_n_per_rad: float = 2000.0
+    k_d_n_s_per_rad: float = 200.0
+
+    def __post_init__(self) -> None:
+        require_non_negative("k_n_n_per_rad", self.k_n_n_per_rad)
+        require_non_negative("k_d_n_s_per_rad", self.k_d_n_s_per_rad)
+
+    def split(self, f_x_n: float, yaw_rad: float, omega_rad_s: float) -> dict[str, float]:
+        """Per-arm normal forces, each >= 0, summing to ``f_x_n`` where possible."""
+        df = self.k_n_n_per_rad * yaw_rad + self.k_d_n_s_per_rad * omega_rad_s
+        half = 0.5 * f_x_n
+        df = max(-half, min(half, df))
+        return {"left": half - df, "right": half + df}
+
+
+@dataclass(frozen=True)
+class HandHold:
+    """Task-space impedance that holds each hand tip at its contact point (engineering choice).
+
+    J^T F alone leaves the arm's own closed-chain dynamics uncompensated: while the torso
+    advances, the folding arm needs inertial forces, and where the mapped force cannot supply
+    them (it starts from zero at contact) the hand is pulled off the wall and chatters. This
+    PD on the tip's deviation from the point where it touched the wall (from kinematics and
+    sensor readings) supplies them; at the wall it only adds -K times the penetration.
+    """
+
+    k_n_per_m: float = 4000.0
+    d_n_s_per_m: float = 60.0
+
+    def __post_init__(self) -> None:
+        require_non_negative("k_n_per_m", self.k_n_per_m)
+        require_non_negative("d_n_s_per_m", self.d_n_s_per_m)
+
+    def force(self, tip: np.ndarray, tip_velocity: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        return -self.k_n_per_m * (tip - anchor) - self.d_n_s_per_m * tip_velocity
+
+
+@dataclass
+class VelocityMapping:
+    """Adaptive compensation factor lambda (eqs. 20-23), positional form, output clamped."""
+
+    k_p_s_per_m: float = 20.0
+    k_d_s_per_m: float = 0.01
+    lambda_min: float = 0.0
+    lambda_max: float = 3.0
+    _e_prev: float = field(default=0.0, init=False)
+    value: float = field(default=1.0, init=False)
+
+    def __post_init__(self) -> None:
+        require_non_negative("k_p_s_per_m", self.k_p_s_per_m)
+        require_non_negative("k_d_s_per_m", self.k_d_s_per_m)
+        require_non_negative("lambda_min", self.lambda_min)
+        if not self.lambda_max > max(1.0, self.lambda_min):
+            raise ParameterError(f"lambda_max must exceed 1 and lambda_min, got {self.lambda_max!r}")
+
+    def reset(self) -> None:
+        self._e_prev = 0.0
+        self.value = 1.0
+
+    def update(self, v_m_s: float, v_expected_m_s: float) -> float:
+        e = v_m_s - v_expected_m_s
+        lam = 1.0 + self.k_p_s_per_m * e + self.k_d_s_per_m * (e - self._e_prev)
+        self._e_prev = e
+        self.value = min(self.lambda_max, max(self.lambda_min, lam))
+        return self.value
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """Joint torques (shoulder, elbow per arm, N m) and the controller's internals."""
+
+    torque_n_m: dict[str, tuple[float, float]]
+    force_command_n: dict[str, tuple[float, float]]
+    expected_force_n: float
+    expected_velocity_m_s: float
+    lam: float
+    resting: bool
+
+
+@dataclass
+class ParkingController:
+    """Normal force mapping + tangential + attitude control + velocity mapping, with rest."""
+
+    expected: NormalForceMap
+    kinematics: ArmKinematics
+    tangential: TangentialControl = field(default_factory=TangentialControl)
+    attitude: AttitudeControl = field(default_factory=AttitudeControl)
+    velocity: VelocityMapping = field(default_factory=VelocityMapping)
+    hold: HandHold = field(default_factory=HandHold)
+    v_stop_m_s: float = 0.01
+    rest_ramp_s: float = 0.05
+    rest_damping_n_s_per_m: float = 300.0
+    _rest_since: float | None = field(default=None, init=False)
+    _peak_seen: bool = field(default=False, init=False)
+    _anchors: dict[str, np.ndarray] = field(default_factory=dict, init=False)
+
+    def reset(self) -> None:
+        self.velocity.reset()
+        self._rest_since = None
+        self._peak_seen = False
+        self._anchors = {}
+
+    def compute(self, s: SensorReadings) -> ControlOutput:
+        f_x, v_d = self.expected.desired(s.time_s)
+        v_x, v_y = s.torso_velocity_m_s
+        if s.time_s >= self.expected.params.t_s_s:
+            self._peak_seen = True
+        if self._rest_since is None and self._peak_seen and (v_d < self.v_stop_m_s or abs(v_x) < self.v_stop_m_s):
+            self._rest_since = s.time_s
+        lam = self.velocity.update(v_x, v_d)
+        total = lam * f_x
+        resting = self._rest_since is not None
+        if resting:
+            w = max(0.0, 1.0 - (s.time_s - self._rest_since) / self.rest_ramp_s)
+            total = w * total + (1.0 - w) * self.rest_damping_n_s_per_m * max(v_x, 0.0)
+        per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s)
+        torques: dict[str, tuple[float, float]] = {}
+        commands: dict[str, tuple[float, float]] = {}
+        kin = self.kinematics
+        for arm in ARMS:
+            fx = per_arm[arm]
+            fy = self.tangential.force_y(fx, v_y)
+            tip = kin.tip_world(arm, s.torso_position_m, s.torso_yaw_rad, s.q_rad[arm])
+            if arm not in self._anchors:
+                self._anchors[arm] = tip
+            tip_v = kin.tip_velocity(arm, s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad,
+                                     s.torso_omega_rad_s, s.q_rad[arm], s.qd_rad_s[arm])
+            f_hold = self.hold.force(tip, tip_v, self._anchors[arm])
+            jac = kin.tip_jacobian(s.torso_yaw_rad, s.q_rad[arm])
+            tau = jac.T @ (np.array([fx, fy]) + f_hold)
+            torques[arm] = (float(tau[0]), float(tau[1]))
+            commands[arm] = (fx, fy)
+        return ControlOutput(torques, commands, f_x, v_d, lam, resting)

@@ -1,0 +1,156 @@
+"""One robot parking against the human and its expected model (the paper's study B.1 by default).
+
+:func:`run_parking` builds the robot for a scenario, the expected model (the refined fit of
+the reference human trial at the reference mass and speed; the paper scaling elsewhere),
+simulates, and scores both the expected model and the robot against the human with Gamma.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .controller import ArmKinematics, NormalForceMap, ParkingController
+from .contact import ContactParams
+from .errors import require_positive
+from .expected_model import ExpectedModelParams, simulate
+from .features import Features, extract_features
+from .identification import fit_expected_model
+from .preprocess import PreparedTrial, prepare_trial
+from .record import ParkingRecord
+from .reference import reference_trial
+from .robot import RobotConfig, build_robot
+from .scaling import scale_paper
+from .score import ParkingScore, score
+from .simulation import Simulator, Trajectory
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A parking to simulate (SI units).
+
+    Attributes:
+        mass_kg: robot total mass, kg.
+        v0_m_s: normal (x) torso speed at contact, m/s.
+        v_y_m_s: tangential torso speed at contact, m/s.
+        yaw_rad: torso yaw at contact, rad.
+        duration_s: simulated time after contact, s.
+        timestep_s: physics step, s.
+        control_period_s: controller period, s (a whole multiple of ``timestep_s``).
+    """
+
+    mass_kg: float = 80.0
+    v0_m_s: float = 1.0716
+    v_y_m_s: float = 0.0
+    yaw_rad: float = 0.0
+    duration_s: float = 1.2
+    timestep_s: float = 2e-5
+    control_period_s: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name in ("mass_kg", "v0_m_s", "duration_s", "timestep_s", "control_period_s"):
+            require_positive(name, getattr(self, name))
+
+
+@dataclass(frozen=True, eq=False)
+class ParkingResult:
+    """Everything a parking produced."""
+
+    scenario: Scenario
+    human: PreparedTrial
+    expected_params: ExpectedModelParams
+    expected: ParkingRecord
+    expected_features: Features
+    expected_score: ParkingScore
+    trajectory: Trajectory
+    robot: ParkingRecord
+    robot_features: Features
+    robot_score: ParkingScore
+    touchdown_peak_force_n: float
+    s_max_m: float
+
+    def summary(self) -> dict[str, object]:
+        def fin(x: float) -> float | None:
+            return float(x) if math.isfinite(x) else None
+
+        tr = self.trajectory
+        robot = self.robot_features.to_json_dict() | {
+            "gamma": fin(self.robot_score.gamma),
+            "failed": self.robot_score.failed,
+            "reason": self.robot_score.reason,
+            "touchdown_peak_force_n": self.touchdown_peak_force_n,
+            "final_yaw_deg": math.degrees(float(tr.column("torso_yaw_rad")[-1])),
+            "final_vx_m_s": float(tr.column("torso_vx_m_s")[-1]),
+            "final_vy_m_s": float(tr.column("torso_vy_m_s")[-1]),
+            "hand_slip_m": float(max(np.ptp(tr.column("tip_y_left_m")[1:]), np.ptp(tr.column("tip_y_right_m")[1:]))),
+            "final_gap_m": float(max(tr.column("gap_left_m")[-1], tr.column("gap_right_m")[-1])),
+        }
+        return {
+            "scenario": self.scenario.__dict__,
+            "s_max_m": self.s_max_m,
+            "human": self.human.features.to_json_dict() | {"gamma": 1.0},
+            "expected": self.expected_features.to_json_dict() | {"gamma": fin(self.expected_score.gamma)},
+            "robot": robot,
+            "expected_parameters": self.expected_params.to_json_dict(),
+        }
+
+
+def expected_for(scenario: Scenario, human: PreparedTrial) -> ExpectedModelParams:
+    """The refined fit of ``human`` at its own mass and speed, the paper scaling elsewhere."""
+    ref = fit_expected_model(human, method="refined").params
+    same_mass = abs(scenario.mass_kg - ref.mass_kg) < 1e-9
+    if same_mass and abs(scenario.v0_m_s - ref.v0_m_s) / ref.v0_m_s < 0.01:
+        return ref.replace(v0_m_s=scenario.v0_m_s)
+    return scale_paper(scenario.mass_kg, scenario.v0_m_s)
+
+
+def run_parking(
+    scenario: Scenario | None = None,
+    *,
+    human: PreparedTrial | None = None,
+    contact: ContactParams | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> ParkingResult:
+    """Simulate ``scenario`` and score the robot and the expected model against the human."""
+    sc = scenario or Scenario()
+    hp = human or prepare_trial(reference_trial())
+    params = expected_for(sc, hp)
+    cfg = RobotConfig(mass_kg=sc.mass_kg, v_x_m_s=sc.v0_m_s, v_y_m_s=sc.v_y_m_s, yaw_rad=sc.yaw_rad,
+                      timestep_s=sc.timestep_s)
+    robot = build_robot(cfg)
+    controller = ParkingController(NormalForceMap(params), ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
+    traj = Simulator(robot, controller, contact=contact, control_period_s=sc.control_period_s).run(
+        sc.duration_s, progress=progress
+    )
+    th = hp.thresholds
+    expected = simulate(params, duration_s=max(sc.duration_s, 1.5))
+    exp_features = extract_features(expected, th)
+    robot_rec = traj.to_record()
+    failure = traj.failure
+    final_gap = max(traj.column("gap_left_m")[-1], traj.column("gap_right_m")[-1])
+    if failure is None and final_gap > 2e-3:
+        failure = f"a hand left the wall (gap {final_gap * 1e3:.1f} mm at the end)"
+    if failure is not None:
+        from dataclasses import replace
+
+        robot_rec = replace(robot_rec, failure=failure)
+    rf = extract_features(robot_rec, th)
+    t = traj.column("time_s")
+    early = t <= 0.05
+    return ParkingResult(
+        scenario=sc,
+        human=hp,
+        expected_params=params,
+        expected=expected,
+        expected_features=exp_features,
+        expected_score=score(expected, hp.record, human_features=hp.features, s_max_m=robot.s_max_m),
+        trajectory=traj,
+        robot=robot_rec,
+        robot_features=rf,
+        robot_score=score(robot_rec, hp.record, human_features=hp.features, s_max_m=robot.s_max_m),
+        touchdown_peak_force_n=float(np.max(traj.column("fn_max_in_period_n")[early])),
+        s_max_m=robot.s_max_m,
+    )

@@ -1,0 +1,250 @@
+"""The simulation loop: MuJoCo physics, the contact law at both hands, the controller.
+
+Each physics step: ``mj_step1`` (kinematics at the current state), the contact law at both
+hand tips from the fresh tip positions and velocities, the forces mapped to joint space with
+the tip Jacobians into ``qfrc_applied``, then ``mj_step2`` (integration). The controller runs
+every ``control_period_s`` (a whole multiple of the physics step) from sensor readings only and
+its torques are held in between (zero-order hold). Divergence (non-finite state, a MuJoCo
+warning, time not advancing) raises :class:`~astropark.errors.PhysicsError`; a torso-wall
+contact ends the run as a failed parking.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pandas as pd
+
+from .contact import ContactParams, normal_force, tangential_force
+from .controller import ARMS, ControlOutput, ParkingController, SensorReadings
+from .errors import ParameterError, PhysicsError, require_positive
+from .record import ParkingRecord
+from .robot import Robot
+
+LOG_COLUMNS = (
+    "time_s", "torso_x_m", "torso_y_m", "torso_yaw_rad", "torso_vx_m_s", "torso_vy_m_s", "torso_omega_rad_s",
+    "q_shoulder_left_rad", "q_elbow_left_rad", "q_wrist_left_rad",
+    "q_shoulder_right_rad", "q_elbow_right_rad", "q_wrist_right_rad",
+    "qd_shoulder_left_rad_s", "qd_elbow_left_rad_s", "qd_wrist_left_rad_s",
+    "qd_shoulder_right_rad_s", "qd_elbow_right_rad_s", "qd_wrist_right_rad_s",
+    "tau_shoulder_left_n_m", "tau_elbow_left_n_m", "tau_shoulder_right_n_m", "tau_elbow_right_n_m",
+    "fn_left_n", "fn_right_n", "ft_left_n", "ft_right_n", "gap_left_m", "gap_right_m",
+    "tip_y_left_m", "tip_y_right_m", "fn_max_in_period_n",
+    "expected_force_n", "expected_velocity_m_s", "lambda",
+)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A simulated parking, one row per control tick (columns in :data:`LOG_COLUMNS`).
+
+    ``gap_*_m`` is the hand tip's distance from the wall (negative = penetration).
+    ``failure`` is set when the run ended as a failed parking (e.g. torso-wall contact).
+    """
+
+    data: np.ndarray
+    mass_kg: float
+    s_max_m: float
+    failure: str | None = None
+    meta: dict[str, float | str] = field(default_factory=dict)
+
+    def column(self, name: str) -> np.ndarray:
+        return self.data[:, LOG_COLUMNS.index(name)]
+
+    def to_dataframe(self) -> pd.DataFrame:
+        return pd.DataFrame(self.data, columns=list(LOG_COLUMNS))
+
+    def to_parquet(self, path: str | Path) -> Path:
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        self.to_dataframe().to_parquet(p, index=False)
+        return p
+
+    def to_record(self, label: str = "robot") -> ParkingRecord:
+        """The robot's parking as a :class:`ParkingRecord` (total normal force, torso x)."""
+        t = self.column("time_s")
+        v = self.column("torso_vx_m_s")
+        return ParkingRecord(
+            time_s=t,
+            force_n=self.column("fn_left_n") + self.column("fn_right_n"),
+            position_m=self.column("torso_x_m") - self.column("torso_x_m")[0],
+            velocity_m_s=v,
+            acceleration_m_s2=np.gradient(v, t),
+            mass_kg=self.mass_kg,
+            label=label,
+            failure=self.failure,
+        )
+
+
+class Simulator:
+    """Runs one parking of ``robot`` under ``controller``.
+
+    Args:
+        robot: the compiled robot (its model's timestep is the physics step).
+        controller: the parking controller.
+        contact: contact-law constants.
+        control_period_s: controller period, a whole multiple of the physics step.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        controller: ParkingController,
+        *,
+        contact: ContactParams | None = None,
+        control_period_s: float = 1e-3,
+    ) -> None:
+        require_positive("control_period_s", control_period_s)
+        dt = float(robot.model.opt.timestep)
+        ratio = control_period_s / dt
+        if abs(ratio - round(ratio)) > 1e-6 * ratio or round(ratio) < 1:
+            raise ParameterError(
+                f"control_period_s={control_period_s!r} is not a whole multiple of the physics step {dt!r} s"
+            )
+        if robot.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
+            raise ParameterError("integrator rk4 cannot be split into mj_step1/mj_step2; use euler or implicitfast")
+        self.robot = robot
+        self.controller = controller
+        self.contact = contact or ContactParams()
+        self.substeps = int(round(ratio))
+        self.control_period_s = control_period_s
+
+    def _readings(self, data: mujoco.MjData, t: float, fn: dict[str, float]) -> SensorReadings:
+        ids = self.robot.ids
+        sd = data.sensordata
+        m = self.robot.model
+        def sens(name: str) -> np.ndarray:
+            sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)
+            adr, dim = m.sensor_adr[sid], m.sensor_dim[sid]
+            return sd[adr:adr + dim]
+        if not hasattr(self, "_sensor_slices"):
+            self._sensor_slices = {}
+        lin = sens("torso_linvel")
+        pos = sens("torso_pos")
+        q = {a: tuple(float(sens(f"{j}_{a}_pos")[0]) for j in ("shoulder", "elbow", "wrist")) for a in ARMS}
+        qd = {a: tuple(float(sens(f"{j}_{a}_vel")[0]) for j in ("shoulder", "elbow", "wrist")) for a in ARMS}
+        del ids
+        return SensorReadings(
+            time_s=t,
+            torso_yaw_rad=float(sens("torso_yaw_pos")[0]),
+            torso_omega_rad_s=float(sens("torso_angvel")[2]),
+            torso_position_m=(float(pos[0]), float(pos[1])),
+            torso_velocity_m_s=(float(lin[0]), float(lin[1])),
+            q_rad=q,  # type: ignore[arg-type]
+            qd_rad_s=qd,  # type: ignore[arg-type]
+            normal_force_n=dict(fn),
+        )
+
+    def run(self, duration_s: float, *, progress: Callable[[float], None] | None = None) -> Trajectory:
+        """Simulate ``duration_s`` seconds from contact and return the trajectory."""
+        require_positive("duration_s", duration_s)
+        robot, model = self.robot, self.robot.model
+        data = mujoco.MjData(model)
+        data.qpos[:] = robot.qpos0
+        data.qvel[:] = robot.qvel0
+        mujoco.mj_forward(model, data)
+        ids = robot.ids
+        tips = [ids[f"hand_tip_{a}"] for a in ARMS]
+        front = ids["torso_front"]
+        wall = robot.wall_x_m
+        cp = self.contact
+        dt = float(model.opt.timestep)
+        n_ctrl = int(math.floor(duration_s / self.control_period_s + 1e-9))
+        jac = [np.zeros((3, model.nv)) for _ in ARMS]
+        act = {a: (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"shoulder_{a}_motor"),
+                   mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"elbow_{a}_motor")) for a in ARMS}
+        qadr = [ids[f"{j}_{a}_qpos"] for a in ARMS for j in ("shoulder", "elbow", "wrist")]
+        dadr = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ("shoulder", "elbow", "wrist")]
+        log = np.zeros((n_ctrl + 1, len(LOG_COLUMNS)))
+        fn = {a: 0.0 for a in ARMS}
+        ft = {a: 0.0 for a in ARMS}
+        gap = {a: 0.0 for a in ARMS}
+        tip_y = {a: 0.0 for a in ARMS}
+        failure: str | None = None
+        self.controller.reset()
+        out: ControlOutput | None = None
+        fn_max = 0.0
+        qfrc = data.qfrc_applied
+
+        def contact_step() -> None:
+            nonlocal fn_max
+            qfrc[:] = 0.0
+            qvel = data.qvel
+            total = 0.0
+            for k, a in enumerate(ARMS):
+                sid = tips[k]
+                mujoco.mj_jacSite(model, data, jac[k], None, sid)
+                x = data.site_xpos[sid, 0]
+                delta = x - wall
+                gap[a] = -delta
+                tip_y[a] = data.site_xpos[sid, 1]
+                if delta > 0.0:
+                    jk = jac[k]
+                    vx = float(jk[0] @ qvel)
+                    vy = float(jk[1] @ qvel)
+                    f_n = normal_force(delta, vx, cp)
+                    f_t = tangential_force(vy, f_n, cp)
+                    # the wall pushes the hand in -x; friction acts along y
+                    qfrc[:] += jk[0] * (-f_n) + jk[1] * f_t
+                else:
+                    f_n, f_t = 0.0, 0.0
+                fn[a], ft[a] = f_n, f_t
+                total += f_n
+            fn_max = max(fn_max, total)
+
+        def record(row: int, t: float) -> None:
+            assert out is not None
+            log[row, 0] = t
+            log[row, 1:4] = data.qpos[[ids["torso_x_qpos"], ids["torso_y_qpos"], ids["torso_yaw_qpos"]]]
+            log[row, 4:7] = data.qvel[[ids["torso_x_dof"], ids["torso_y_dof"], ids["torso_yaw_dof"]]]
+            log[row, 7:13] = data.qpos[qadr]
+            log[row, 13:19] = data.qvel[dadr]
+            log[row, 19:23] = (*out.torque_n_m["left"], *out.torque_n_m["right"])
+            log[row, 23:35] = (fn["left"], fn["right"], ft["left"], ft["right"], gap["left"], gap["right"],
+                               tip_y["left"], tip_y["right"], fn_max, out.expected_force_n,
+                               out.expected_velocity_m_s, out.lam)
+
+        t0 = float(data.time)
+        warn0 = int(sum(w.number for w in data.warning))
+        rows = 0
+        for k in range(n_ctrl + 1):
+            t = float(data.time) - t0
+            readings = self._readings(data, t, fn)
+            out = self.controller.compute(readings)
+            for a in ARMS:
+                data.ctrl[act[a][0]], data.ctrl[act[a][1]] = out.torque_n_m[a]
+            record(k, t)
+            rows = k + 1
+            fn_max = 0.0
+            if k == n_ctrl:
+                break
+            if data.site_xpos[front, 0] >= wall:
+                failure = f"torso touched the wall at t = {t:.3f} s"
+                break
+            for _ in range(self.substeps):
+                before = data.time
+                mujoco.mj_step1(model, data)
+                contact_step()
+                mujoco.mj_step2(model, data)
+                if not data.time > before:
+                    raise PhysicsError(f"simulation time did not advance at t = {t:.6f} s")
+            if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
+                raise PhysicsError(f"non-finite state at t = {t:.6f} s (diverged)")
+            nwarn = int(sum(w.number for w in data.warning))
+            if nwarn > warn0:
+                names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
+                raise PhysicsError(f"MuJoCo warning(s) {', '.join(names)} at t = {t:.6f} s")
+            if progress is not None and k % 50 == 0:
+                progress(t)
+        if progress is not None:
+            progress(float(data.time) - t0)
+        return Trajectory(
+            data=log[:rows].copy(), mass_kg=robot.total_mass_kg, s_max_m=robot.s_max_m, failure=failure,
+            meta={"timestep_s": float(model.opt.timestep), "control_period_s": self.control_period_s,
+                  "integrator": robot.config.integrator, "wall_x_m": wall},
+        )
