@@ -1,0 +1,53 @@
+"""Full parking loop vs bare mujoco.mj_step on the same model, integrator and step.
+
+Prints a profile summary and, as its last line, a JSON object
+{"loop_s_per_sim_s": ..., "bare_step_s_per_sim_s": ..., "ratio": ...}.
+"""
+
+from __future__ import annotations
+
+import cProfile
+import io
+import json
+import pstats
+import time
+
+import mujoco
+
+from astropark.controller import ArmKinematics, NormalForceMap, ParkingController
+from astropark.expected_model import ExpectedModelParams
+from astropark.robot import RobotConfig, build_robot
+from astropark.simulation import Simulator
+
+SIM_S = 0.5
+PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
+
+
+def main() -> None:
+    cfg = RobotConfig()
+    robot = build_robot(cfg)
+    model = robot.model
+    data = mujoco.MjData(model)
+    data.qpos[:], data.qvel[:] = robot.qpos0, robot.qvel0
+    n = int(round(SIM_S / model.opt.timestep))
+    t0 = time.perf_counter()
+    for _ in range(n):
+        mujoco.mj_step(model, data)
+    bare = (time.perf_counter() - t0) / SIM_S
+    ctrl = ParkingController(NormalForceMap(PARAMS), ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
+    sim = Simulator(robot, ctrl)
+    t0 = time.perf_counter()
+    sim.run(SIM_S)
+    loop = (time.perf_counter() - t0) / SIM_S
+    prof = cProfile.Profile()
+    prof.enable()
+    sim.run(0.1)
+    prof.disable()
+    buf = io.StringIO()
+    pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(8)
+    print(buf.getvalue())
+    print(json.dumps({"loop_s_per_sim_s": loop, "bare_step_s_per_sim_s": bare, "ratio": loop / bare}))
+
+
+if __name__ == "__main__":
+    main()
