@@ -90,3 +90,14 @@ def test_free_body_drop_matches_solve_ivp(v_in):
     assert t_ref[i_eul] == pytest.approx(t_ref[i_ref], rel=0.02)
     assert vs[i_eul] == pytest.approx(v_ref[i_ref], rel=0.05, abs=1e-5)
     assert abs(v_ref[i_ref]) < v_in  # the damper dissipates
+
+
+def test_fast_law_equals_reference_law():
+    from astropark.contact import make_hand_force
+
+    fast = make_hand_force(P)
+    rng = np.random.default_rng(0)
+    for delta, rate, slip in zip(rng.uniform(-2e-4, 2e-3, 3000), rng.normal(0, 0.2, 3000), rng.normal(0, 0.05, 3000)):
+        f_n = normal_force(delta, rate, P)
+        f_t = tangential_force(slip, f_n, P)
+        assert fast(delta, rate, slip) == pytest.approx((f_n, f_t), rel=1e-12, abs=1e-12)

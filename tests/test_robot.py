@@ -88,10 +88,20 @@ def test_tangential_force_direction():
 
 def test_velocity_mapping_sign_and_no_windup():
     vm = VelocityMapping(k_p_s_per_m=20.0, k_d_s_per_m=0.0, lambda_max=2.0)
-    assert vm.update(1.1, 1.0) == pytest.approx(3.0 if False else 2.0)  # faster -> grows, clamped
+    assert vm.update(1.02, 1.0) == pytest.approx(1.4)  # faster than expected -> lambda grows
+    assert vm.update(0.98, 1.0) == pytest.approx(0.6)  # slower -> shrinks
+    assert vm.update(1.1, 1.0) == pytest.approx(2.0)  # clamped at lambda_max
     for _ in range(100):
         vm.update(2.0, 1.0)  # long saturation
     assert vm.update(1.0, 1.0) == pytest.approx(1.0)  # back on track: no wound-up offset
+
+
+def test_velocity_mapping_defaults_are_the_papers_and_start_resets():
+    vm = VelocityMapping()
+    assert (vm.k_p_s_per_m, vm.k_d_s_per_m) == (20.0, 0.01)
+    vm.start(0.95, 1.0)  # an existing error at the start becomes the reference
+    assert vm.update(0.95, 1.0) == pytest.approx(1.0)
+    assert vm.update(0.96, 1.0) == pytest.approx(1.0 + 20 * 0.01 + 0.01 * 0.01)
 
 
 def _free_run(cfg: RobotConfig, steps: int, damping_off: bool):

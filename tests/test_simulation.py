@@ -57,12 +57,16 @@ def test_trajectory_dataframe_and_parquet(tmp_path):
 
 
 @pytest.mark.slow
-def test_short_b1_integration():
+def test_b1_meets_quality_bar():
     res = run_parking(Scenario(duration_s=1.0))
     rf, ef = res.robot_features, res.expected_features
     assert not res.robot_score.failed, res.robot_score.reason
     assert math.isfinite(res.robot_score.gamma)
     assert rf.parking_distance_m == pytest.approx(ef.parking_distance_m, rel=0.05)
+    assert rf.peak_force_n == pytest.approx(ef.peak_force_n, rel=0.02)
+    assert rf.stabilization_time_s == pytest.approx(ef.stabilization_time_s, rel=0.03)
+    assert 0.98 <= res.robot_score.gamma <= 1.05
     assert res.touchdown_peak_force_n <= 1.5 * ef.peak_force_n
     s = res.summary()["robot"]
     assert abs(s["final_yaw_deg"]) < 1.0 and s["hand_slip_m"] < 5e-3
+    assert all(ok for _, ok in res.quality_checks().values())

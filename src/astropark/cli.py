@@ -251,6 +251,13 @@ def run_cmd(
     )
     if result.robot_score.failed:
         out.print(f"[red]robot parking FAILED: {result.robot_score.reason}[/red]")
+    qt = Table(title="quality bar (issue 3, study B.1)")
+    qt.add_column("check")
+    qt.add_column("value", justify="right")
+    qt.add_column("", justify="center")
+    for name, (value, ok) in result.quality_checks().items():
+        qt.add_row(name, _fmt(value), "[green]pass[/green]" if ok else "[red]FAIL[/red]")
+    out.print(qt)
     out.print(f"wrote {folder}/trajectory.parquet, summary.json and fig15-18 PNGs")
 
 

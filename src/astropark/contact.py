@@ -108,3 +108,40 @@ def tangential_force(slip_m_s: float, f_n: float, p: ContactParams) -> float:
         return 0.0
     mu = friction_coefficient(slip_m_s, p)
     return -math.copysign(mu * f_n, slip_m_s)
+
+
+def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
+    """A fast, closure-compiled version of the law: ``f(delta, delta_rate, slip) -> (f_n, f_t)``.
+
+    Same mathematics as :func:`normal_force` and :func:`tangential_force` (the tests check them
+    equal on a grid); the constants are bound once because the simulator calls this twice per
+    physics step.
+    """
+    k, e, c_max, d = p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m
+    mu_s, mu_k, v_s, v_d = p.mu_s, p.mu_k, p.v_stiction_m_s, p.v_friction_m_s
+
+    def hand_force(delta: float, delta_rate: float, slip: float) -> tuple[float, float]:
+        if delta <= 0.0:
+            return 0.0, 0.0
+        if delta >= d:
+            c = c_max
+        else:
+            u = delta / d
+            c = c_max * u * u * (3.0 - 2.0 * u)
+        f_n = k * delta**e + c * delta_rate
+        if f_n <= 0.0:
+            return 0.0, 0.0
+        v = slip if slip >= 0.0 else -slip
+        if v == 0.0:
+            return f_n, 0.0
+        if v < v_s:
+            u = v / v_s
+            mu = mu_s * u * u * (3.0 - 2.0 * u)
+        elif v < v_d:
+            u = (v - v_s) / (v_d - v_s)
+            mu = mu_s + (mu_k - mu_s) * u * u * (3.0 - 2.0 * u)
+        else:
+            mu = mu_k
+        return f_n, (-mu * f_n if slip > 0.0 else mu * f_n)
+
+    return hand_force

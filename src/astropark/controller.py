@@ -10,14 +10,19 @@ Four separate pieces behind one small interface (:class:`ParkingController`):
    > 0) is reduced by pushing harder with the *right* hand (y < 0):
    f_left = f/2 - delta_f, f_right = f/2 + delta_f (checked in the tests).
 4. :class:`VelocityMapping`: tau_out = lambda tau with the incremental PD law of eq. 22 on
-   e = v - v_d (robot faster than expected -> lambda grows). **Wind-up**: the incremental law
+   e = v - v_d (robot faster than expected -> lambda grows), the paper's gains. It starts at
+   t_s (engineering choice, ``mapping_from_t_s``): in the elastic phase the force is mapped
+   open loop (lambda = 1). A soft touchdown stops the hands and forearms, so the robot carries
+   8 % less momentum than the expected model's 80 kg point mass (73.3 kg x v0); a velocity
+   loop running from contact cuts the force by that much to follow the model's velocity, and
+   the human-like peak force is lost (B.1: -5 % with the mapping from contact, +0.1 % from t_s). **Wind-up**: the incremental law
    has no integral action, so it is implemented in its exactly equivalent positional form
    lambda_k = 1 + k_p e_k + k_d (e_k - e_{k-1}) and only the output is clamped to
    [lambda_min, lambda_max]; clamping the increment's state instead (the literal reading)
    leaves a permanent offset after every saturation.
 
-**Rest** (engineering choice): a parking is over when the expected model has stopped
-(its speed is below v_stop) or the robot has stopped after the force peak. The controller then
+**Rest** (engineering choice): a parking is over when the robot has stopped after the force
+peak (torso speed below v_stop). The controller then
 ramps the mapped force down to zero over ``rest_ramp_s`` and holds only a damping force
 b max(v_x, 0) that soaks up residual approach speed; it never keeps pushing a body at rest
 (which would push it off the wall).
@@ -117,14 +122,27 @@ class ArmKinematics:
 
 @dataclass(frozen=True)
 class NormalForceMap:
-    """Desired normal force and velocity from the expected model (eqs. 12-13)."""
+    """Desired normal force and velocity from the expected model (eqs. 12-13).
+
+    Elastic phase: the model's force trajectory k x_model(t). Damping phase (engineering
+    choice, ``damping_law=True``): the model's damping law applied to the measured torso
+    velocity, c(t) max(v, 0). It equals the model's force whenever the robot follows the
+    model; it keeps braking a robot that lags behind the model after the model's own force has
+    faded (where a multiplicative lambda has no authority left); and it vanishes when the
+    robot stops, so a stopped robot is never pushed off the wall.
+    """
 
     params: ExpectedModelParams
+    damping_law: bool = True
 
-    def desired(self, time_s: float) -> tuple[float, float]:
+    def desired(self, time_s: float, v_m_s: float | None = None) -> tuple[float, float]:
         """(total normal force N, expected torso velocity m/s) at ``time_s`` after contact."""
         f, _, v, _ = model_state(self.params, np.array([max(time_s, 0.0)]))
-        return float(f[0]), float(v[0])
+        p = self.params
+        force, v_d = float(f[0]), float(v[0])
+        if self.damping_law and v_m_s is not None and time_s >= p.t_s_s:
+            force = (p.c_ts_n_s_per_m + p.s_c_n_s_per_m2 * (time_s - p.t_s_s)) * max(v_m_s, 0.0)
+        return force, v_d
 
 
 @dataclass(frozen=True)
@@ -184,15 +202,26 @@ class HandHold:
         return -self.k_n_per_m * (tip - anchor) - self.d_n_s_per_m * tip_velocity
 
 
+#: The paper's velocity-mapping gains (Section V.B.2): k_p = 20.0, k_d = 0.01.
+PAPER_VELOCITY_KP_S_PER_M = 20.0
+PAPER_VELOCITY_KD_S_PER_M = 0.01
+
+
 @dataclass
 class VelocityMapping:
-    """Adaptive compensation factor lambda (eqs. 20-23), positional form, output clamped."""
+    """Adaptive compensation factor lambda (eqs. 20-23), positional form, output clamped.
 
-    k_p_s_per_m: float = 20.0
-    k_d_s_per_m: float = 0.01
+    Defaults are the paper's gains, k_p = 20 s/m and k_d = 0.01 s/m, acting on
+    e = (v - v_d) - e_0, the velocity error's change since the mapping started (its reference
+    e_0 is taken by :meth:`start`; lambda_0 = 1 there, as in eq. 23).
+    """
+
+    k_p_s_per_m: float = PAPER_VELOCITY_KP_S_PER_M
+    k_d_s_per_m: float = PAPER_VELOCITY_KD_S_PER_M
     lambda_min: float = 0.0
     lambda_max: float = 3.0
     _e_prev: float = field(default=0.0, init=False)
+    _e0: float = field(default=0.0, init=False)
     value: float = field(default=1.0, init=False)
 
     def __post_init__(self) -> None:
@@ -204,10 +233,16 @@ class VelocityMapping:
 
     def reset(self) -> None:
         self._e_prev = 0.0
+        self._e0 = 0.0
         self.value = 1.0
 
+    def start(self, v_m_s: float, v_expected_m_s: float) -> None:
+        """(Re)start the mapping here: lambda = 1 and the current error as reference."""
+        self.reset()
+        self._e0 = v_m_s - v_expected_m_s
+
     def update(self, v_m_s: float, v_expected_m_s: float) -> float:
-        e = v_m_s - v_expected_m_s
+        e = v_m_s - v_expected_m_s - self._e0
         lam = 1.0 + self.k_p_s_per_m * e + self.k_d_s_per_m * (e - self._e_prev)
         self._e_prev = e
         self.value = min(self.lambda_max, max(self.lambda_min, lam))
@@ -239,6 +274,7 @@ class ParkingController:
     v_stop_m_s: float = 0.01
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
+    mapping_from_t_s: bool = True
     _rest_since: float | None = field(default=None, init=False)
     _peak_seen: bool = field(default=False, init=False)
     _anchors: dict[str, np.ndarray] = field(default_factory=dict, init=False)
@@ -250,13 +286,17 @@ class ParkingController:
         self._anchors = {}
 
     def compute(self, s: SensorReadings) -> ControlOutput:
-        f_x, v_d = self.expected.desired(s.time_s)
         v_x, v_y = s.torso_velocity_m_s
+        f_x, v_d = self.expected.desired(s.time_s, v_x)
         if s.time_s >= self.expected.params.t_s_s:
             self._peak_seen = True
-        if self._rest_since is None and self._peak_seen and (v_d < self.v_stop_m_s or abs(v_x) < self.v_stop_m_s):
+        if self._rest_since is None and self._peak_seen and abs(v_x) < self.v_stop_m_s:
             self._rest_since = s.time_s
-        lam = self.velocity.update(v_x, v_d)
+        if self.mapping_from_t_s and s.time_s < self.expected.params.t_s_s:
+            self.velocity.start(v_x, v_d)  # elastic phase: open-loop force mapping, lambda = 1
+            lam = 1.0
+        else:
+            lam = self.velocity.update(v_x, v_d)
         total = lam * f_x
         resting = self._rest_since is not None
         if resting:

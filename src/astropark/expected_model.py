@@ -79,6 +79,14 @@ class ExpectedModelParams:
     def to_json_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
 
+    def with_mass(self, mass_kg: float) -> "ExpectedModelParams":
+        """The same motion x(t), v(t) for another mass: k, c_ts and s_c scale with m, so
+        the force scales by ``mass_kg / self.mass_kg``."""
+        require_positive("mass_kg", mass_kg)
+        r = mass_kg / self.mass_kg
+        return self.replace(mass_kg=mass_kg, k_n_per_m=self.k_n_per_m * r, c_ts_n_s_per_m=self.c_ts_n_s_per_m * r,
+                            s_c_n_s_per_m2=self.s_c_n_s_per_m2 * r)
+
     def replace(self, **changes: float) -> "ExpectedModelParams":
         """A copy with some fields changed (validated again)."""
         d = asdict(self)

@@ -4,8 +4,9 @@
   at t_s with the *model's* closed-form x(t_s), v(t_s) (the data-based value is reported too);
   s_c from the momentum balance over [t_s, t_d] of the trial's velocity, written with
   (t - t_s) to match the damping law.
-- ``refined``: starts from the paper's values and minimises, over (k_e, t_s, c_ts, s_c) in
-  log coordinates with Nelder-Mead, the squared relative deviations of the four Gamma parts
+- ``refined``: starts from the paper's values and minimises, over (k_e, t_s, s_c) in log
+  coordinates with Nelder-Mead (c_ts stays tied to k_e and t_s by force continuity, eq. 10,
+  so the refined model keeps the paper's continuous force), the squared relative deviations of the four Gamma parts
   from their ideal values (alpha, beta, gamma, eta) plus a small weight on the normalised
   RMS errors of the force and position curves (which keeps the curve shape human-like and
   the problem well posed). The mass and v0 are the trial's.
@@ -133,9 +134,13 @@ def fit_expected_model(
     ideal = np.array([ALPHA, BETA, GAMMA_S_WEIGHT, ETA])
 
     def unpack(z: np.ndarray) -> ExpectedModelParams | None:
-        k, t_s, c, s_c = np.exp(z)
+        k, t_s, s_c = (float(v) for v in np.exp(z))
+        w = math.sqrt(k / m)
+        if w * t_s >= math.pi / 2:
+            return None
+        c = math.sqrt(k * m) * math.tan(w * t_s)  # eq. 10: the force stays continuous at t_s
         try:
-            return ExpectedModelParams(m, v0, float(k), float(t_s), float(c), float(s_c))
+            return ExpectedModelParams(m, v0, k, t_s, c, s_c)
         except ParameterError:
             return None
 
@@ -153,18 +158,28 @@ def fit_expected_model(
         ef, ex = _curve_errors(p, prepared)
         return float(np.sum(((parts - ideal) / ideal) ** 2) + curve_weight * (ef * ef + ex * ex))
 
-    z0 = np.log([paper.k_n_per_m, paper.t_s_s, paper.c_ts_n_s_per_m, max(paper.s_c_n_s_per_m2, 1e-3)])
-    # Nelder-Mead, restarted once from its own optimum with a fresh simplex (the standard cure
-    # for a simplex that collapsed early on this non-smooth objective).
+    # Multi-start Nelder-Mead: the objective has separate basins in t_s (a short elastic
+    # phase with strong damping growth, or a long one), so start from the paper's t_s = 0.75 t_h
+    # and from 0.6, 0.9 and 1.05 t_h, keep the best, and restart it once with a fresh simplex.
+    t_h = prepared.features.peak_time_s
+    starts = [paper.t_s_s] + [f * t_h for f in (0.6, 0.9, 1.05)]
     nfev = 0
     res = None
-    for _ in range(2):
-        res = optimize.minimize(
-            objective, z0, method="Nelder-Mead",
-            options={"maxfev": max_evaluations // 2, "xatol": 1e-7, "fatol": 1e-12},
-        )
-        nfev += int(res.nfev)
-        z0 = res.x
+    per_start = max(max_evaluations // (2 * len(starts)), 50)
+    for t_s0 in starts:
+        z0 = np.log([paper.k_n_per_m, t_s0, max(paper.s_c_n_s_per_m2, 1e-3)])
+        if unpack(z0) is None:
+            continue
+        r = optimize.minimize(objective, z0, method="Nelder-Mead",
+                              options={"maxfev": per_start, "xatol": 1e-7, "fatol": 1e-12})
+        nfev += int(r.nfev)
+        if res is None or r.fun < res.fun:
+            res = r
+    if res is None:
+        raise FitError(f"{prepared.record.label}: no valid starting point for the refined fit")
+    res = optimize.minimize(objective, res.x, method="Nelder-Mead",
+                            options={"maxfev": max_evaluations // 2, "xatol": 1e-7, "fatol": 1e-12})
+    nfev += int(res.nfev)
     assert res is not None
     best = unpack(res.x)
     if best is None or not math.isfinite(res.fun) or res.fun >= 1e3:

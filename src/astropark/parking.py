@@ -72,6 +72,30 @@ class ParkingResult:
     touchdown_peak_force_n: float
     s_max_m: float
 
+    def quality_checks(self) -> dict[str, tuple[float, bool]]:
+        """Issue 3's B.1 quality bar: name -> (measured value, passed)."""
+        rf, ef = self.robot_features, self.expected_features
+        s = self.summary()["robot"]
+        assert isinstance(s, dict)
+        rel = lambda a, b: a / b - 1.0  # noqa: E731
+        g = self.robot_score.gamma
+        checks = {
+            "parked (finite Gamma)": (g, math.isfinite(g) and not self.robot_score.failed),
+            "peak force vs expected (rel, |.| <= 0.02)": (rel(rf.peak_force_n, ef.peak_force_n), False),
+            "t_d vs expected (rel, |.| <= 0.03)": (rel(rf.stabilization_time_s, ef.stabilization_time_s), False),
+            "s vs expected (rel, |.| <= 0.05)": (rel(rf.parking_distance_m, ef.parking_distance_m), False),
+            "Gamma vs human in [0.98, 1.05]": (g, 0.98 <= g <= 1.05),
+            "touchdown peak / expected peak (<= 1.5)": (self.touchdown_peak_force_n / ef.peak_force_n, False),
+            "hand slip (m, < 0.005)": (float(s["hand_slip_m"]), float(s["hand_slip_m"]) < 0.005),
+            "|final yaw| (deg, < 1)": (abs(float(s["final_yaw_deg"])), abs(float(s["final_yaw_deg"])) < 1.0),
+        }
+        for key, limit in (("peak force", 0.02), ("t_d", 0.03), ("s vs", 0.05)):
+            name = next(k for k in checks if k.startswith(key))
+            checks[name] = (checks[name][0], abs(checks[name][0]) <= limit)
+        name = "touchdown peak / expected peak (<= 1.5)"
+        checks[name] = (checks[name][0], checks[name][0] <= 1.5)
+        return checks
+
     def summary(self) -> dict[str, object]:
         def fin(x: float) -> float | None:
             return float(x) if math.isfinite(x) else None

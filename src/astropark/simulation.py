@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 import pandas as pd
 
-from .contact import ContactParams, normal_force, tangential_force
+from .contact import ContactParams, make_hand_force
 from .controller import ARMS, ControlOutput, ParkingController, SensorReadings
 from .errors import ParameterError, PhysicsError, require_positive
 from .record import ParkingRecord
@@ -114,25 +114,25 @@ class Simulator:
         self.substeps = int(round(ratio))
         self.control_period_s = control_period_s
 
-    def _readings(self, data: mujoco.MjData, t: float, fn: dict[str, float]) -> SensorReadings:
-        ids = self.robot.ids
-        sd = data.sensordata
+    def _sensor_slices(self) -> dict[str, slice]:
         m = self.robot.model
-        def sens(name: str) -> np.ndarray:
-            sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)
-            adr, dim = m.sensor_adr[sid], m.sensor_dim[sid]
-            return sd[adr:adr + dim]
-        if not hasattr(self, "_sensor_slices"):
-            self._sensor_slices = {}
-        lin = sens("torso_linvel")
-        pos = sens("torso_pos")
-        q = {a: tuple(float(sens(f"{j}_{a}_pos")[0]) for j in ("shoulder", "elbow", "wrist")) for a in ARMS}
-        qd = {a: tuple(float(sens(f"{j}_{a}_vel")[0]) for j in ("shoulder", "elbow", "wrist")) for a in ARMS}
-        del ids
+        out = {}
+        for sid in range(m.nsensor):
+            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SENSOR, sid)
+            out[name] = slice(int(m.sensor_adr[sid]), int(m.sensor_adr[sid] + m.sensor_dim[sid]))
+        return out
+
+    @staticmethod
+    def _readings(sd: np.ndarray, sl: dict[str, slice], t: float, fn: dict[str, float]) -> SensorReadings:
+        """Sensor readings (as of the last ``mj_step1``, one physics step old) and hand forces."""
+        lin = sd[sl["torso_linvel"]]
+        pos = sd[sl["torso_pos"]]
+        q = {a: tuple(float(sd[sl[f"{j}_{a}_pos"]][0]) for j in ("shoulder", "elbow", "wrist")) for a in ARMS}
+        qd = {a: tuple(float(sd[sl[f"{j}_{a}_vel"]][0]) for j in ("shoulder", "elbow", "wrist")) for a in ARMS}
         return SensorReadings(
             time_s=t,
-            torso_yaw_rad=float(sens("torso_yaw_pos")[0]),
-            torso_omega_rad_s=float(sens("torso_angvel")[2]),
+            torso_yaw_rad=float(sd[sl["torso_yaw_pos"]][0]),
+            torso_omega_rad_s=float(sd[sl["torso_angvel"]][2]),
             torso_position_m=(float(pos[0]), float(pos[1])),
             torso_velocity_m_s=(float(lin[0]), float(lin[1])),
             q_rad=q,  # type: ignore[arg-type]
@@ -155,47 +155,56 @@ class Simulator:
         cp = self.contact
         dt = float(model.opt.timestep)
         n_ctrl = int(math.floor(duration_s / self.control_period_s + 1e-9))
-        jac = [np.zeros((3, model.nv)) for _ in ARMS]
+        jac6 = np.zeros((6, model.nv))  # both hands' (x, y, z) Jacobian rows, stacked
+        jac_rows = (jac6[0:3], jac6[3:6])
+        force6 = np.zeros(6)
+        vel6 = np.zeros(6)
+        sl = self._sensor_slices()
         act = {a: (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"shoulder_{a}_motor"),
                    mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"elbow_{a}_motor")) for a in ARMS}
         qadr = [ids[f"{j}_{a}_qpos"] for a in ARMS for j in ("shoulder", "elbow", "wrist")]
         dadr = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ("shoulder", "elbow", "wrist")]
         log = np.zeros((n_ctrl + 1, len(LOG_COLUMNS)))
-        fn = {a: 0.0 for a in ARMS}
-        ft = {a: 0.0 for a in ARMS}
-        gap = {a: 0.0 for a in ARMS}
-        tip_y = {a: 0.0 for a in ARMS}
         failure: str | None = None
         self.controller.reset()
         out: ControlOutput | None = None
         fn_max = 0.0
         qfrc = data.qfrc_applied
 
+        site_xpos = data.site_xpos
+        hand_force = make_hand_force(cp)
+        qvel = data.qvel
+
+        last = [0.0, 0.0, 0.0, 0.0]  # f_n left, f_n right, f_t left, f_t right of the last step
+        tip_l, tip_r = tips
+        jac_l, jac_r = jac_rows
+
         def contact_step() -> None:
+            """Contact law at both tips; hot path (two calls per physics step), kept lean."""
             nonlocal fn_max
-            qfrc[:] = 0.0
-            qvel = data.qvel
-            total = 0.0
-            for k, a in enumerate(ARMS):
-                sid = tips[k]
-                mujoco.mj_jacSite(model, data, jac[k], None, sid)
-                x = data.site_xpos[sid, 0]
-                delta = x - wall
-                gap[a] = -delta
-                tip_y[a] = data.site_xpos[sid, 1]
-                if delta > 0.0:
-                    jk = jac[k]
-                    vx = float(jk[0] @ qvel)
-                    vy = float(jk[1] @ qvel)
-                    f_n = normal_force(delta, vx, cp)
-                    f_t = tangential_force(vy, f_n, cp)
-                    # the wall pushes the hand in -x; friction acts along y
-                    qfrc[:] += jk[0] * (-f_n) + jk[1] * f_t
-                else:
-                    f_n, f_t = 0.0, 0.0
-                fn[a], ft[a] = f_n, f_t
-                total += f_n
-            fn_max = max(fn_max, total)
+            d_l = site_xpos[tip_l, 0] - wall
+            d_r = site_xpos[tip_r, 0] - wall
+            if d_l <= 0.0 and d_r <= 0.0:
+                qfrc[:] = 0.0
+                last[0] = last[1] = last[2] = last[3] = 0.0
+                return
+            if d_l > 0.0:
+                mujoco.mj_jacSite(model, data, jac_l, None, tip_l)
+            else:
+                jac_l[:] = 0.0
+            if d_r > 0.0:
+                mujoco.mj_jacSite(model, data, jac_r, None, tip_r)
+            else:
+                jac_r[:] = 0.0
+            np.dot(jac6, qvel, out=vel6)
+            fn_l, ft_l = hand_force(d_l, vel6[0], vel6[1])
+            fn_r, ft_r = hand_force(d_r, vel6[3], vel6[4])
+            # the wall pushes each hand in -x; friction acts along y
+            force6[0], force6[1], force6[3], force6[4] = -fn_l, ft_l, -fn_r, ft_r
+            np.dot(force6, jac6, out=qfrc)
+            last[0], last[1], last[2], last[3] = fn_l, fn_r, ft_l, ft_r
+            if fn_l + fn_r > fn_max:
+                fn_max = fn_l + fn_r
 
         def record(row: int, t: float) -> None:
             assert out is not None
@@ -205,16 +214,18 @@ class Simulator:
             log[row, 7:13] = data.qpos[qadr]
             log[row, 13:19] = data.qvel[dadr]
             log[row, 19:23] = (*out.torque_n_m["left"], *out.torque_n_m["right"])
-            log[row, 23:35] = (fn["left"], fn["right"], ft["left"], ft["right"], gap["left"], gap["right"],
-                               tip_y["left"], tip_y["right"], fn_max, out.expected_force_n,
+            log[row, 23:35] = (last[0], last[1], last[2], last[3], wall - site_xpos[tip_l, 0],
+                               wall - site_xpos[tip_r, 0], site_xpos[tip_l, 1], site_xpos[tip_r, 1], fn_max,
+                               out.expected_force_n,
                                out.expected_velocity_m_s, out.lam)
 
         t0 = float(data.time)
+        badqacc = data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
         warn0 = int(sum(w.number for w in data.warning))
         rows = 0
         for k in range(n_ctrl + 1):
             t = float(data.time) - t0
-            readings = self._readings(data, t, fn)
+            readings = self._readings(data.sensordata, sl, t, {"left": last[0], "right": last[1]})
             out = self.controller.compute(readings)
             for a in ARMS:
                 data.ctrl[act[a][0]], data.ctrl[act[a][1]] = out.torque_n_m[a]
@@ -226,23 +237,24 @@ class Simulator:
             if data.site_xpos[front, 0] >= wall:
                 failure = f"torso touched the wall at t = {t:.3f} s"
                 break
+            before = data.time
             for _ in range(self.substeps):
-                before = data.time
                 mujoco.mj_step1(model, data)
                 contact_step()
                 mujoco.mj_step2(model, data)
-                if not data.time > before:
-                    raise PhysicsError(f"simulation time did not advance at t = {t:.6f} s")
+            if not data.time > before:
+                raise PhysicsError(f"simulation time did not advance at t = {t:.6f} s")
             if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
                 raise PhysicsError(f"non-finite state at t = {t:.6f} s (diverged)")
-            nwarn = int(sum(w.number for w in data.warning))
-            if nwarn > warn0:
-                names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
-                raise PhysicsError(f"MuJoCo warning(s) {', '.join(names)} at t = {t:.6f} s")
+            if badqacc.number:
+                raise PhysicsError(f"MuJoCo warning mjWARN_BADQACC (unstable accelerations) at t = {t:.6f} s")
             if progress is not None and k % 50 == 0:
                 progress(t)
         if progress is not None:
             progress(float(data.time) - t0)
+        if int(sum(w.number for w in data.warning)) > warn0:
+            names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
+            raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         return Trajectory(
             data=log[:rows].copy(), mass_kg=robot.total_mass_kg, s_max_m=robot.s_max_m, failure=failure,
             meta={"timestep_s": float(model.opt.timestep), "control_period_s": self.control_period_s,
