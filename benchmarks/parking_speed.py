@@ -20,6 +20,7 @@ from astropark.robot import RobotConfig, build_robot
 from astropark.simulation import Simulator
 
 SIM_S = 0.5
+REPEATS = 3  # best of three for both timings (the usual timeit practice on a shared machine)
 PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
 
 
@@ -27,18 +28,20 @@ def main() -> None:
     cfg = RobotConfig()
     robot = build_robot(cfg)
     model = robot.model
-    data = mujoco.MjData(model)
-    data.qpos[:], data.qvel[:] = robot.qpos0, robot.qvel0
     n = int(round(SIM_S / model.opt.timestep))
-    t0 = time.perf_counter()
-    for _ in range(n):
-        mujoco.mj_step(model, data)
-    bare = (time.perf_counter() - t0) / SIM_S
     ctrl = ParkingController(NormalForceMap(PARAMS), ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
     sim = Simulator(robot, ctrl)
-    t0 = time.perf_counter()
-    sim.run(SIM_S)
-    loop = (time.perf_counter() - t0) / SIM_S
+    bare = loop = float("inf")
+    for _ in range(REPEATS):
+        data = mujoco.MjData(model)
+        data.qpos[:], data.qvel[:] = robot.qpos0, robot.qvel0
+        t0 = time.perf_counter()
+        for _ in range(n):
+            mujoco.mj_step(model, data)
+        bare = min(bare, (time.perf_counter() - t0) / SIM_S)
+        t0 = time.perf_counter()
+        sim.run(SIM_S)
+        loop = min(loop, (time.perf_counter() - t0) / SIM_S)
     prof = cProfile.Profile()
     prof.enable()
     sim.run(0.1)

@@ -107,3 +107,12 @@ def test_travel_grows_with_v0(v0, dv):
     s1 = model_features(p1, rate_hz=2000).parking_distance_m
     s2 = model_features(p2, rate_hz=2000).parking_distance_m
     assert s2 > s1
+
+
+def test_scalar_state_equals_vector_state():
+    from astropark.expected_model import model_state_at
+
+    t = np.linspace(0, 1.5, 301)
+    f, x, v, a = model_state(P, t)
+    for i, ti in enumerate(t):
+        assert model_state_at(P, ti) == pytest.approx((f[i], x[i], v[i], a[i]), rel=1e-12, abs=1e-12)

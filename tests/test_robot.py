@@ -155,3 +155,24 @@ def test_energy_drift_shrinks_with_step(integrator):
 def test_bad_robot_config(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         RobotConfig(**kwargs)
+
+
+def test_tip_velocity_matches_mujoco():
+    cfg = RobotConfig(yaw_rad=0.1, v_y_m_s=0.2)
+    r = build_robot(cfg)
+    d = mujoco.MjData(r.model)
+    rng = np.random.default_rng(1)
+    d.qpos[:] = r.qpos0 + rng.normal(0, 0.1, r.model.nq)
+    d.qvel[:] = rng.normal(0, 1.0, r.model.nv)
+    mujoco.mj_forward(r.model, d)
+    kin = ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m)
+    i = r.ids
+    jac = np.zeros((3, r.model.nv))
+    for a in ARMS:
+        q = tuple(d.qpos[i[f"{j}_{a}_qpos"]] for j in ("shoulder", "elbow", "wrist"))
+        qd = tuple(d.qvel[i[f"{j}_{a}_dof"]] for j in ("shoulder", "elbow", "wrist"))
+        mujoco.mj_jacSite(r.model, d, jac, None, i[f"hand_tip_{a}"])
+        v = kin.tip_velocity(a, (d.qpos[i["torso_x_qpos"]], d.qpos[i["torso_y_qpos"]]),
+                             (d.qvel[i["torso_x_dof"]], d.qvel[i["torso_y_dof"]]), d.qpos[i["torso_yaw_qpos"]],
+                             d.qvel[i["torso_yaw_dof"]], q, qd)
+        np.testing.assert_allclose(v, (jac @ d.qvel)[:2], atol=1e-12)

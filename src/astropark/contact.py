@@ -118,6 +118,7 @@ def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
     physics step.
     """
     k, e, c_max, d = p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m
+    sqrt = math.sqrt
     mu_s, mu_k, v_s, v_d = p.mu_s, p.mu_k, p.v_stiction_m_s, p.v_friction_m_s
 
     def hand_force(delta: float, delta_rate: float, slip: float) -> tuple[float, float]:
@@ -128,7 +129,7 @@ def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
         else:
             u = delta / d
             c = c_max * u * u * (3.0 - 2.0 * u)
-        f_n = k * delta**e + c * delta_rate
+        f_n = k * (delta * sqrt(delta) if e == 1.5 else delta**e) + c * delta_rate
         if f_n <= 0.0:
             return 0.0, 0.0
         v = slip if slip >= 0.0 else -slip

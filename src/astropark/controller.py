@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError, require_non_negative, require_positive
-from .expected_model import ExpectedModelParams, model_state
+from .expected_model import ExpectedModelParams, model_state_at
 
 ARMS = ("left", "right")
 
@@ -73,40 +73,46 @@ class ArmKinematics:
     hand_m: float
     shoulder_y_m: float = 0.2
 
+    def _shoulder(self, arm: str, xy: tuple[float, float], yaw_rad: float) -> tuple[float, float]:
+        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
+        return xy[0] - sy * math.sin(yaw_rad), xy[1] + sy * math.cos(yaw_rad)
+
     def tip_world(self, arm: str, xy: tuple[float, float], yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
         """Hand tip position in the world frame, m."""
-        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
-        shoulder = np.array([xy[0] - sy * math.sin(yaw_rad), xy[1] + sy * math.cos(yaw_rad)])
-        return shoulder + self.tip_offset(yaw_rad, q)
+        sx, sy = self._shoulder(arm, xy, yaw_rad)
+        ox, oy = self.tip_offset(yaw_rad, q)
+        return np.array([sx + ox, sy + oy])
 
     def tip_velocity(
         self, arm: str, xy: tuple[float, float], v_xy: tuple[float, float], yaw_rad: float, omega: float,
         q: tuple[float, float, float], qd: tuple[float, float, float],
     ) -> np.ndarray:
         """Hand tip velocity in the world frame, m/s (rigid-body kinematics of the chain)."""
-        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
-        tip = self.tip_world(arm, xy, yaw_rad, q)
-        r = tip - np.asarray(xy)
-        v = np.array(v_xy) + omega * np.array([-r[1], r[0]])
         a1 = yaw_rad + q[0]
         a2 = a1 + q[1]
-        joint = np.array([xy[0] - sy * math.sin(yaw_rad), xy[1] + sy * math.cos(yaw_rad)])
-        for k, (length, ang) in enumerate(((self.upper_arm_m, a1), (self.forearm_m, a2), (None, None))):
-            rel = tip - joint
-            v = v + qd[k] * np.array([-rel[1], rel[0]])
-            if length is not None:
-                joint = joint + length * np.array([math.cos(ang), math.sin(ang)])
-        return v
+        a3 = a2 + q[2]
+        # link vectors, and the absolute rate of each link
+        l1x, l1y = self.upper_arm_m * math.cos(a1), self.upper_arm_m * math.sin(a1)
+        l2x, l2y = self.forearm_m * math.cos(a2), self.forearm_m * math.sin(a2)
+        l3x, l3y = self.hand_m * math.cos(a3), self.hand_m * math.sin(a3)
+        sx, sy = self._shoulder(arm, xy, yaw_rad)
+        w1 = omega + qd[0]
+        w2 = w1 + qd[1]
+        w3 = w2 + qd[2]
+        rx, ry = sx - xy[0], sy - xy[1]  # shoulder relative to the torso centre
+        vx = v_xy[0] - omega * ry - w1 * l1y - w2 * l2y - w3 * l3y
+        vy = v_xy[1] + omega * rx + w1 * l1x + w2 * l2x + w3 * l3x
+        return np.array([vx, vy])
 
-    def tip_offset(self, yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
+    def tip_offset(self, yaw_rad: float, q: tuple[float, float, float]) -> tuple[float, float]:
         """Hand tip position relative to the shoulder, world frame, m."""
         a1 = yaw_rad + q[0]
         a2 = a1 + q[1]
         a3 = a2 + q[2]
-        return np.array([
+        return (
             self.upper_arm_m * math.cos(a1) + self.forearm_m * math.cos(a2) + self.hand_m * math.cos(a3),
             self.upper_arm_m * math.sin(a1) + self.forearm_m * math.sin(a2) + self.hand_m * math.sin(a3),
-        ])
+        )
 
     def tip_jacobian(self, yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
         """2x2 Jacobian of the hand tip (x, y) over (shoulder, elbow) in the world frame."""
@@ -137,9 +143,8 @@ class NormalForceMap:
 
     def desired(self, time_s: float, v_m_s: float | None = None) -> tuple[float, float]:
         """(total normal force N, expected torso velocity m/s) at ``time_s`` after contact."""
-        f, _, v, _ = model_state(self.params, np.array([max(time_s, 0.0)]))
+        force, _, v_d, _ = model_state_at(self.params, time_s)
         p = self.params
-        force, v_d = float(f[0]), float(v[0])
         if self.damping_law and v_m_s is not None and time_s >= p.t_s_s:
             force = (p.c_ts_n_s_per_m + p.s_c_n_s_per_m2 * (time_s - p.t_s_s)) * max(v_m_s, 0.0)
         return force, v_d

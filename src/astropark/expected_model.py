@@ -133,6 +133,33 @@ def model_state(params: ExpectedModelParams, time_s: np.ndarray) -> tuple[np.nda
     return f, x, v, -f / m
 
 
+def model_state_at(params: ExpectedModelParams, time_s: float) -> tuple[float, float, float, float]:
+    """Scalar twin of :func:`model_state` for one time (the controller's per-tick call).
+
+    Same closed forms, evaluated with ``math`` (about 10x faster than numpy on one sample);
+    the tests check the two agree.
+    """
+    p = params
+    m, w, t = p.mass_kg, p.omega_rad_s, max(float(time_s), 0.0)
+    if t < p.t_s_s:
+        x = p.v0_m_s / w * math.sin(w * t)
+        f = p.k_n_per_m * x
+        return f, x, p.v0_m_s * math.cos(w * t), -f / m
+    tau = t - p.t_s_s
+    a = p.c_ts_n_s_per_m / m
+    b = p.s_c_n_s_per_m2 / (2.0 * m)
+    decay = math.exp(-(a * tau + b * tau * tau))
+    v = p.v_ts_m_s * decay
+    if b <= 0.0:
+        integral = -math.expm1(-a * tau) / a if a > 0 else tau
+    else:
+        sb = math.sqrt(b)
+        z0 = a / (2.0 * sb)
+        integral = math.sqrt(math.pi) / (2.0 * sb) * (float(special.erfcx(z0)) - decay * float(special.erfcx(z0 + sb * tau)))
+    f = (p.c_ts_n_s_per_m + p.s_c_n_s_per_m2 * tau) * v
+    return f, p.x_ts_m + p.v_ts_m_s * integral, v, -f / m
+
+
 def speed_stop_time_s(params: ExpectedModelParams, v_stop_m_s: float) -> float:
     """Time at which the model's speed falls to ``v_stop_m_s`` (closed form), s."""
     require_positive("v_stop_m_s", v_stop_m_s)

@@ -178,6 +178,7 @@ class Simulator:
         last = [0.0, 0.0, 0.0, 0.0]  # f_n left, f_n right, f_t left, f_t right of the last step
         tip_l, tip_r = tips
         jac_l, jac_r = jac_rows
+        jac_site, dot = mujoco.mj_jacSite, np.dot  # bound once: this is the hot path
 
         def contact_step() -> None:
             """Contact law at both tips; hot path (two calls per physics step), kept lean."""
@@ -189,19 +190,19 @@ class Simulator:
                 last[0] = last[1] = last[2] = last[3] = 0.0
                 return
             if d_l > 0.0:
-                mujoco.mj_jacSite(model, data, jac_l, None, tip_l)
+                jac_site(model, data, jac_l, None, tip_l)
             else:
                 jac_l[:] = 0.0
             if d_r > 0.0:
-                mujoco.mj_jacSite(model, data, jac_r, None, tip_r)
+                jac_site(model, data, jac_r, None, tip_r)
             else:
                 jac_r[:] = 0.0
-            np.dot(jac6, qvel, out=vel6)
+            dot(jac6, qvel, out=vel6)
             fn_l, ft_l = hand_force(d_l, vel6[0], vel6[1])
             fn_r, ft_r = hand_force(d_r, vel6[3], vel6[4])
             # the wall pushes each hand in -x; friction acts along y
             force6[0], force6[1], force6[3], force6[4] = -fn_l, ft_l, -fn_r, ft_r
-            np.dot(force6, jac6, out=qfrc)
+            dot(force6, jac6, out=qfrc)
             last[0], last[1], last[2], last[3] = fn_l, fn_r, ft_l, ft_r
             if fn_l + fn_r > fn_max:
                 fn_max = fn_l + fn_r
@@ -219,6 +220,7 @@ class Simulator:
                                out.expected_force_n,
                                out.expected_velocity_m_s, out.lam)
 
+        step1, step2, substeps = mujoco.mj_step1, mujoco.mj_step2, range(self.substeps)
         t0 = float(data.time)
         badqacc = data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
         warn0 = int(sum(w.number for w in data.warning))
@@ -238,10 +240,10 @@ class Simulator:
                 failure = f"torso touched the wall at t = {t:.3f} s"
                 break
             before = data.time
-            for _ in range(self.substeps):
-                mujoco.mj_step1(model, data)
+            for _ in substeps:
+                step1(model, data)
                 contact_step()
-                mujoco.mj_step2(model, data)
+                step2(model, data)
             if not data.time > before:
                 raise PhysicsError(f"simulation time did not advance at t = {t:.6f} s")
             if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
