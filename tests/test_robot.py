@@ -81,9 +81,22 @@ def test_attitude_sign_reduces_rotation():
     assert moment < 0
 
 
-def test_tangential_force_direction():
-    assert TangentialControl(0.5).force_y(100.0, 0.2) == pytest.approx(50.0, rel=1e-6)
-    assert TangentialControl(0.5).force_y(100.0, -0.2) == pytest.approx(-50.0, rel=1e-6)
+def test_tangential_force_direction_ratio_and_caps():
+    tc = TangentialControl(k_f_max=0.5)
+    assert tc.force_y(100.0, 1.0, 0.2) == pytest.approx(20.0)  # k_f = v_y / v_x
+    assert tc.force_y(100.0, 1.0, -0.2) == pytest.approx(-20.0)  # the reaction opposes v_y
+    assert tc.force_y(100.0, 1.0, 0.9) == pytest.approx(50.0)  # capped below mu_k
+    assert tc.force_y(100.0, 1.0, 0.9, budget=0.25) == pytest.approx(25.0)  # yaw-moment budget
+    assert tc.force_y(100.0, 0.0, 0.0) == 0.0
+
+
+def test_attitude_feedforward_cancels_friction_moment():
+    """Moment of the wall's reactions about the torso centre is zero with the feedforward."""
+    d_x, d_y, f_x, f_y = 0.75, 0.2, 200.0, 40.0
+    split = AttitudeControl(0.0, 0.0).split(f_x, 0.0, 0.0, -d_x * f_y, d_y)
+    moment = d_y * split["left"] - d_y * split["right"] - d_x * f_y
+    assert moment == pytest.approx(0.0, abs=1e-9)
+    assert split["left"] > split["right"]  # moving +y: the left hand pushes harder (Fig. 24)
 
 
 def test_velocity_mapping_sign_and_no_windup():

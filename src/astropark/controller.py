@@ -152,18 +152,33 @@ class NormalForceMap:
 
 @dataclass(frozen=True)
 class TangentialControl:
-    """f_y = k_f f_x along the torso's tangential velocity (eqs. 14-16)."""
+    """f_y = k_f f_x, the wall's reaction opposing the torso's tangential velocity (eqs. 14-16).
 
-    k_f: float = 0.5
-    v_smooth_m_s: float = 0.005
+    k_f (engineering choice) follows eq. 16 read as a feedback law: k_f = v_y / v_x, so that
+    the tangential and normal speeds fall in proportion and reach zero together (the paper's
+    "v_y = k_f v_x"). It is capped by ``k_f_max`` (< mu_k, so the hands never slide) and by the
+    yaw-moment budget the controller passes in: the friction at hands d_x ahead of the torso
+    turns it, and the differential normal force over the hands' lateral spacing can cancel at
+    most f_y <= f_x d_y / d_x of it. That budget (about 0.27 for this robot's arms) is the
+    physical reason for the paper's remark that about 30 % of v_x can be parked.
+    """
+
+    k_f_max: float = 0.5
+    v_min_m_s: float = 0.05
 
     def __post_init__(self) -> None:
-        require_non_negative("k_f", self.k_f)
-        require_positive("v_smooth_m_s", self.v_smooth_m_s)
+        require_non_negative("k_f_max", self.k_f_max)
+        require_positive("v_min_m_s", self.v_min_m_s)
 
-    def force_y(self, f_x_n: float, v_y_m_s: float) -> float:
-        """Tangential force the hands exert on the wall, N (the wall's reaction opposes v_y)."""
-        return self.k_f * f_x_n * math.tanh(v_y_m_s / self.v_smooth_m_s)
+    def k_f(self, v_x_m_s: float, v_y_m_s: float, budget: float = math.inf) -> float:
+        """Signed ratio f_y / f_x (positive pushes the wall along +y)."""
+        cap = min(self.k_f_max, budget)
+        ratio = v_y_m_s / max(v_x_m_s, self.v_min_m_s)
+        return max(-cap, min(cap, ratio))
+
+    def force_y(self, f_x_n: float, v_x_m_s: float, v_y_m_s: float, budget: float = math.inf) -> float:
+        """Tangential force the hands exert on the wall, N."""
+        return f_x_n * self.k_f(v_x_m_s, v_y_m_s, budget)
 
 
 @dataclass(frozen=True)
@@ -177,9 +192,16 @@ class AttitudeControl:
         require_non_negative("k_n_n_per_rad", self.k_n_n_per_rad)
         require_non_negative("k_d_n_s_per_rad", self.k_d_n_s_per_rad)
 
-    def split(self, f_x_n: float, yaw_rad: float, omega_rad_s: float) -> dict[str, float]:
-        """Per-arm normal forces, each >= 0, summing to ``f_x_n`` where possible."""
-        df = self.k_n_n_per_rad * yaw_rad + self.k_d_n_s_per_rad * omega_rad_s
+    def split(
+        self, f_x_n: float, yaw_rad: float, omega_rad_s: float, moment_ff_n_m: float = 0.0, half_spacing_m: float = 0.2
+    ) -> dict[str, float]:
+        """Per-arm normal forces, each >= 0, summing to ``f_x_n`` where possible.
+
+        ``moment_ff_n_m`` is a yaw moment (counter-clockwise positive) the split must cancel,
+        e.g. the tangential forces' moment; hands ``half_spacing_m`` either side of the torso.
+        """
+        # the wall's reaction f at lateral offset +-y turns the torso by +-y f: left CCW
+        df = self.k_n_n_per_rad * yaw_rad + self.k_d_n_s_per_rad * omega_rad_s + moment_ff_n_m / (2 * half_spacing_m)
         half = 0.5 * f_x_n
         df = max(-half, min(half, df))
         return {"left": half - df, "right": half + df}
@@ -280,6 +302,7 @@ class ParkingController:
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
     mapping_from_t_s: bool = True
+    yaw_budget: float = 0.9
     _rest_since: float | None = field(default=None, init=False)
     _peak_seen: bool = field(default=False, init=False)
     _anchors: dict[str, np.ndarray] = field(default_factory=dict, init=False)
@@ -307,14 +330,20 @@ class ParkingController:
         if resting:
             w = max(0.0, 1.0 - (s.time_s - self._rest_since) / self.rest_ramp_s)
             total = w * total + (1.0 - w) * self.rest_damping_n_s_per_m * max(v_x, 0.0)
-        per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s)
+        kin = self.kinematics
+        tips = {a: kin.tip_world(a, s.torso_position_m, s.torso_yaw_rad, s.q_rad[a]) for a in ARMS}
+        # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
+        d_x = max(0.5 * (tips["left"][0] + tips["right"][0]) - s.torso_position_m[0], 1e-3)
+        d_y = max(0.5 * (tips["left"][1] - tips["right"][1]), 1e-3)
+        f_y_total = self.tangential.force_y(total, v_x, v_y, budget=self.yaw_budget * d_y / d_x)
+        # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
+        per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s, -d_x * f_y_total, d_y)
         torques: dict[str, tuple[float, float]] = {}
         commands: dict[str, tuple[float, float]] = {}
-        kin = self.kinematics
         for arm in ARMS:
             fx = per_arm[arm]
-            fy = self.tangential.force_y(fx, v_y)
-            tip = kin.tip_world(arm, s.torso_position_m, s.torso_yaw_rad, s.q_rad[arm])
+            fy = 0.5 * f_y_total
+            tip = tips[arm]
             if arm not in self._anchors:
                 self._anchors[arm] = tip
             tip_v = kin.tip_velocity(arm, s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad,

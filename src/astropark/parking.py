@@ -23,7 +23,8 @@ from .preprocess import PreparedTrial, prepare_trial
 from .record import ParkingRecord
 from .reference import reference_trial
 from .robot import RobotConfig, build_robot
-from .scaling import scale_paper
+from .errors import ParameterError
+from .scaling import TRAVEL_TARGET_FRACTION, limit_travel, paper_table_params, scale_paper, travel_m
 from .score import ParkingScore, score
 from .simulation import Simulator, Trajectory
 
@@ -40,6 +41,7 @@ class Scenario:
         duration_s: simulated time after contact, s.
         timestep_s: physics step, s.
         control_period_s: controller period, s (a whole multiple of ``timestep_s``).
+        scaling: ``paper`` or ``travel-limited`` (see :func:`expected_for`).
     """
 
     mass_kg: float = 80.0
@@ -49,10 +51,13 @@ class Scenario:
     duration_s: float = 1.2
     timestep_s: float = 2e-5
     control_period_s: float = 1e-3
+    scaling: str = "paper"
 
     def __post_init__(self) -> None:
         for name in ("mass_kg", "v0_m_s", "duration_s", "timestep_s", "control_period_s"):
             require_positive(name, getattr(self, name))
+        if self.scaling not in SCALING_NAMES:
+            raise ParameterError(f"scaling must be one of {', '.join(SCALING_NAMES)}, got {self.scaling!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,13 +127,30 @@ class ParkingResult:
         }
 
 
-def expected_for(scenario: Scenario, human: PreparedTrial) -> ExpectedModelParams:
-    """The refined fit of ``human`` at its own mass and speed, the paper scaling elsewhere."""
+SCALING_NAMES = ("paper", "travel-limited")
+
+
+def expected_for(scenario: Scenario, human: PreparedTrial, *, s_max_m: float) -> ExpectedModelParams:
+    """The robot's expected model for ``scenario``.
+
+    - At the human's own mass and speed (within 1 %): the refined fit of ``human`` (B.1).
+    - ``paper``: elsewhere, the paper's printed Tables V-VII model where the case is printed
+      (what the paper asked of its robot), else the paper scaling law
+      (:func:`astropark.scaling.scale_paper`).
+    - ``travel-limited``: the human fit or the paper scaling law, time-compressed where its
+      travel would exceed 90 % of the robot's s_max (:func:`astropark.scaling.limit_travel`).
+    """
     ref = fit_expected_model(human, method="refined").params
     same_mass = abs(scenario.mass_kg - ref.mass_kg) < 1e-9
     if same_mass and abs(scenario.v0_m_s - ref.v0_m_s) / ref.v0_m_s < 0.01:
-        return ref.replace(v0_m_s=scenario.v0_m_s)
-    return scale_paper(scenario.mass_kg, scenario.v0_m_s)
+        base = ref.replace(v0_m_s=scenario.v0_m_s)
+    elif scenario.scaling == "paper":
+        base = paper_table_params(scenario.mass_kg, scenario.v0_m_s) or scale_paper(scenario.mass_kg, scenario.v0_m_s)
+    else:
+        base = scale_paper(scenario.mass_kg, scenario.v0_m_s)
+    if scenario.scaling == "travel-limited":
+        return limit_travel(base, TRAVEL_TARGET_FRACTION * s_max_m)
+    return base
 
 
 def run_parking(
@@ -141,10 +163,10 @@ def run_parking(
     """Simulate ``scenario`` and score the robot and the expected model against the human."""
     sc = scenario or Scenario()
     hp = human or prepare_trial(reference_trial())
-    params = expected_for(sc, hp)
     cfg = RobotConfig(mass_kg=sc.mass_kg, v_x_m_s=sc.v0_m_s, v_y_m_s=sc.v_y_m_s, yaw_rad=sc.yaw_rad,
                       timestep_s=sc.timestep_s)
     robot = build_robot(cfg)
+    params = expected_for(sc, hp, s_max_m=robot.s_max_m)
     controller = ParkingController(NormalForceMap(params), ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
     traj = Simulator(robot, controller, contact=contact, control_period_s=sc.control_period_s).run(
         sc.duration_s, progress=progress

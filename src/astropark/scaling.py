@@ -17,8 +17,16 @@
   s_c = sigma m w^2 = sigma kappa m v0, which scales in proportion to the mass exactly as the
   paper's Table VI does.
 
-A travel-limited scaling (issue 4) registers itself in :data:`SCALINGS` with the same
-signature.
+``travel-limited`` scaling (engineering choice, spec section 3): the paper's model for
+(m, v0), compressed in time where its travel would exceed a target below the robot's travel
+limit (default 90 % of s_max). Time compression by alpha < 1 at the same mass and v0,
+x'(t) = alpha x(t / alpha), keeps the human-like shape exactly (the same elastic rise and
+damping fall, the same dimensionless curve) and scales the travel by alpha:
+k' = k / alpha^2, t_s' = alpha t_s, c_ts' = c_ts / alpha, s_c' = s_c / alpha^2. The price is
+a peak force 1 / alpha times higher and a stop alpha times sooner.
+
+:func:`paper_table_params` gives the paper's printed Tables V-VII rows as models (S_c read as
+N s/m^2), which is what the paper's own scaling asks of the robot at those cases.
 """
 
 from __future__ import annotations
@@ -82,10 +90,67 @@ def scale_paper(mass_kg: float, v0_m_s: float, *, growth_ratio: float | None = N
     return ExpectedModelParams(mass_kg, v0_m_s, k, t_s, c_ts, sigma * mass_kg * w * w)
 
 
+def travel_m(params: ExpectedModelParams) -> float:
+    """Total travel of the expected model, x(t -> infinity) (closed form), m."""
+    from scipy import special
+
+    p = params
+    a = p.c_ts_n_s_per_m / p.mass_kg
+    b = p.s_c_n_s_per_m2 / (2.0 * p.mass_kg)
+    if b <= 0.0:
+        integral = 1.0 / a
+    else:
+        integral = math.sqrt(math.pi) / (2.0 * math.sqrt(b)) * float(special.erfcx(a / (2.0 * math.sqrt(b))))
+    return p.x_ts_m + p.v_ts_m_s * integral
+
+
+def compress_time(params: ExpectedModelParams, alpha: float) -> ExpectedModelParams:
+    """The same parking shape run ``alpha`` times faster in time (same m, v0); travel x alpha."""
+    require_positive("alpha", alpha)
+    p = params
+    return p.replace(
+        k_n_per_m=p.k_n_per_m / alpha**2, t_s_s=p.t_s_s * alpha, c_ts_n_s_per_m=p.c_ts_n_s_per_m / alpha,
+        s_c_n_s_per_m2=p.s_c_n_s_per_m2 / alpha**2,
+    )
+
+
+def limit_travel(params: ExpectedModelParams, target_m: float) -> ExpectedModelParams:
+    """``params`` if its travel is within ``target_m``, else its time-compressed copy at the target."""
+    require_positive("target_m", target_m)
+    s = travel_m(params)
+    return params if s <= target_m else compress_time(params, target_m / s)
+
+
+def paper_table_params(mass_kg: float, v0_m_s: float) -> ExpectedModelParams | None:
+    """The paper's printed Tables V-VII model at (m, v0), or ``None`` if not printed.
+
+    Where a case is printed twice with different S_c (80 kg, 2.0 m/s: 4.27 in Table V,
+    4.57 in Table VI) the first printing is used.
+    """
+    for m, v0, k, t_s, c_ts, s_c in PAPER_SCALING_TABLE:
+        if abs(m - mass_kg) < 1e-9 and abs(v0 - v0_m_s) < 1e-9:
+            return ExpectedModelParams(m, v0, k, t_s, c_ts, s_c)
+    return None
+
+
+#: Default travel target of the travel-limited scaling, as a fraction of s_max.
+TRAVEL_TARGET_FRACTION = 0.9
+
+
+def scale_travel_limited(
+    mass_kg: float, v0_m_s: float, *, growth_ratio: float | None = None, s_max_m: float | None = None
+) -> ExpectedModelParams:
+    """The paper scaling, time-compressed where needed so that travel <= 0.9 s_max."""
+    from .constants import PAPER_S_MAX_M
+
+    limit = PAPER_S_MAX_M if s_max_m is None else s_max_m
+    return limit_travel(scale_paper(mass_kg, v0_m_s, growth_ratio=growth_ratio), TRAVEL_TARGET_FRACTION * limit)
+
+
 ScalingLaw = Callable[..., ExpectedModelParams]
 
 #: Scaling laws by name: ``f(mass_kg, v0_m_s, *, growth_ratio=None) -> ExpectedModelParams``.
-SCALINGS: dict[str, ScalingLaw] = {"paper": scale_paper}
+SCALINGS: dict[str, ScalingLaw] = {"paper": scale_paper, "travel-limited": scale_travel_limited}
 
 
 def scale(name: str, mass_kg: float, v0_m_s: float, *, growth_ratio: float | None = None) -> ExpectedModelParams:
