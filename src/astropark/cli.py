@@ -261,6 +261,56 @@ def run_cmd(
     out.print(f"wrote {folder}/trajectory.parquet, summary.json and fig15-18 PNGs")
 
 
+@app.command()
+def study(
+    name: Annotated[str, typer.Argument(help="B.1 .. B.4, 'all', or a study .toml file.")],
+    json_out: JsonOpt = False,
+    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Write study.json here too.")] = None,
+    jobs: Annotated[int, typer.Option("--jobs", help="Parallel processes (joblib).")] = 1,
+) -> None:
+    """Run the paper's studies (Table III) with the paper's and the travel-limited scaling."""
+    from .errors import require_positive
+    from .studies import case_checks, resolve_studies, run_studies
+
+    require_positive("jobs", jobs)
+    studies = resolve_studies(name)
+    err = Console(stderr=True)
+    with err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots") if not json_out else _null():
+        rows = run_studies(studies, n_jobs=jobs)
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "study.json").write_text(json.dumps(rows, indent=2))
+    if json_out:
+        typer.echo(json.dumps(rows, indent=2))
+        return
+    table = Table(title="studies: robot vs its expected model")
+    for c in ("study", "case", "scaling", "exp. travel (m)", "f_max r/e (N)", "t_d r/e (s)", "s r/e (m)", "Gamma",
+              "yaw (deg)", "v_y end", "bar", "reason"):
+        table.add_column(c)
+    for row in rows:
+        r, e = row.get("robot") or {}, row.get("expected") or {}
+        def pair(k: str) -> str:
+            a, b = r.get(k), e.get(k)
+            return f"{_fmt(a) if a is not None else '-'} / {_fmt(b) if b is not None else '-'}"
+        checks = case_checks(row)
+        verdict = "pass" if all(checks.values()) else "FAIL: " + ", ".join(k for k, v in checks.items() if not v)
+        table.add_row(str(row["study"]), str(row["case"]), str(row["scaling"]), _fmt(row.get("expected_travel_m") or math.nan),
+                      pair("peak_force_n"), pair("stabilization_time_s"), pair("parking_distance_m"),
+                      _fmt(row["gamma"]) if row["gamma"] is not None else "inf",
+                      _fmt(row["final_yaw_deg"]) if row["final_yaw_deg"] is not None else "-",
+                      _fmt(row["final_vy_m_s"]) if row["final_vy_m_s"] is not None else "-", verdict,
+                      str(row["reason"] or ""))
+    out.print(table)
+
+
+class _null:
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+
 @app.command("make-reference")
 def make_reference(
     out_path: Annotated[Path, typer.Option("--out", help="Where to write the CSV.")],

@@ -9,6 +9,12 @@ s_max = 0.433 m (:func:`travel_limit_m` computes it for any configuration). Shor
 average-adult arms (0.31 / 0.29 m) would have to start at 21.5 deg from straight, close to
 the singular straight arm, and fold at 19 rad/s at contact; these fold at 7.5 rad/s.
 
+Wrist (engineering choice): a passive spring of 150 N m/rad, relaxed in the contact pose.
+The hand is a 0.08 m strut pushed end-on against the wall, which buckles at k / L = 375 N
+per hand with the prototype's 30 N m/rad: at 2 m/s the hands then folded, the stiff contact
+damper acted on the hand's small rotational inertia and chattered. 150 N m/rad moves the
+buckling load to 1.9 kN per hand; the B.1 hand slip is 3.3 mm (1.4 mm at 30 N m/rad).
+
 Touchdown (engineering choice): the robot "catches" the wall like a human. In the last
 moments of free flight the arms retract the hands relative to the torso, so that the hand
 tips meet the wall at zero normal speed; the simulation starts at that instant, with the
@@ -65,7 +71,7 @@ class RobotConfig:
     yaw_rad: float = 0.0
     timestep_s: float = 2e-5
     integrator: str = "euler"
-    wrist_stiffness_n_m_per_rad: float = 30.0
+    wrist_stiffness_n_m_per_rad: float = 150.0
 
     def __post_init__(self) -> None:
         for name in ("mass_kg", "upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad", "timestep_s", "v_x_m_s"):

@@ -33,7 +33,7 @@
           <inertial pos="0.165 0 0" mass="2.75" diaginertia="0.00138 0.01927 0.01927"/>
           <geom name="forearm_left_geom" type="capsule" fromto="0 0 0 0.33 0 0" size="0.035" contype="0" conaffinity="0"/>
           <body name="hand_left" pos="0.33 0 0">
-            <joint name="wrist_left" type="hinge" axis="0 0 1" range="-1.5708 1.5708" stiffness="30" damping="0.5"/>
+            <joint name="wrist_left" type="hinge" axis="0 0 1" range="-1.5708 1.5708" stiffness="150" damping="0.5"/>
             <inertial pos="0.04 0 0" mass="0.5" diaginertia="0.0001 0.000267 0.000267"/>
             <geom name="hand_left_geom" type="box" size="0.04 0.02 0.045" pos="0.04 0 0" contype="0" conaffinity="0"/>
             <site name="hand_tip_left" pos="0.08 0 0" size="0.008"/>
@@ -49,7 +49,7 @@
           <inertial pos="0.165 0 0" mass="2.75" diaginertia="0.00138 0.01927 0.01927"/>
           <geom name="forearm_right_geom" type="capsule" fromto="0 0 0 0.33 0 0" size="0.035" contype="0" conaffinity="0"/>
           <body name="hand_right" pos="0.33 0 0">
-            <joint name="wrist_right" type="hinge" axis="0 0 1" range="-1.5708 1.5708" stiffness="30" damping="0.5"/>
+            <joint name="wrist_right" type="hinge" axis="0 0 1" range="-1.5708 1.5708" stiffness="150" damping="0.5"/>
             <inertial pos="0.04 0 0" mass="0.5" diaginertia="0.0001 0.000267 0.000267"/>
             <geom name="hand_right_geom" type="box" size="0.04 0.02 0.045" pos="0.04 0 0" contype="0" conaffinity="0"/>
             <site name="hand_tip_right" pos="0.08 0 0" size="0.008"/>

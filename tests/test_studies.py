@@ -1,0 +1,89 @@
+"""Studies as data, and the travel-limited scaling."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from astropark.errors import ParameterError
+from astropark.expected_model import model_features
+from astropark.scaling import compress_time, limit_travel, paper_table_params, scale_paper, scale_travel_limited, travel_m
+from astropark.studies import StudyFormatError, builtin_studies, case_checks, load_study, resolve_studies, run_case
+
+
+def test_builtin_studies_match_table_iii():
+    st_ = builtin_studies()
+    assert set(st_) == {"B.1", "B.2", "B.3", "B.4"}
+    assert [c.v_x_m_s for c in st_["B.2"].cases] == [0.8, 2.0, 3.5]
+    assert [c.mass_kg for c in st_["B.3"].cases] == [60.0, 80.0, 100.0]
+    b4 = st_["B.4"].cases[0]
+    assert (b4.mass_kg, b4.v_x_m_s, b4.v_y_m_s) == (67.0, 1.0716, 0.3)
+
+
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("not toml [[[", "not valid TOML"),
+        ("[[case]]\nname='a'\nmass_kg=80.0\nv_x_m_s=1.0\n", "needs a \\[study\\] table"),
+        ("[study]\nname='X'\n", "at least one"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=80.0\n", "missing key.*v_x_m_s"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=80.0\nv_x_m_s=1.0\nspeed=3\n", "unknown key.*speed"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg='heavy'\nv_x_m_s=1.0\n", "mass_kg must be a float"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=-80.0\nv_x_m_s=1.0\n", "mass_kg must be a finite number > 0"),
+    ],
+)
+def test_bad_study_files(tmp_path, text, match):
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    with pytest.raises(StudyFormatError, match=match):
+        load_study(p)
+
+
+def test_user_study_file_and_unknown_name(tmp_path):
+    p = tmp_path / "mine.toml"
+    p.write_text("[study]\nname='mine'\n[[case]]\nname='a'\nmass_kg=70\nv_x_m_s=0.9\n")
+    assert resolve_studies(str(p))[0].cases[0].mass_kg == 70.0
+    with pytest.raises(ParameterError, match="unknown study"):
+        resolve_studies("B.9")
+
+
+def test_paper_tables_ask_for_more_travel_than_the_arm_has():
+    assert travel_m(paper_table_params(80.0, 2.0)) > 0.6
+    assert travel_m(paper_table_params(80.0, 3.5)) > 1.2
+    assert travel_m(paper_table_params(80.0, 0.8)) < 0.433
+
+
+def test_travel_closed_form_matches_simulation():
+    p = scale_paper(80.0, 1.5, growth_ratio=0.8)
+    assert model_features(p, duration_s=6.0, rate_hz=5000).parking_distance_m == pytest.approx(travel_m(p), rel=2e-3)
+
+
+def test_time_compression_keeps_shape():
+    p = scale_paper(80.0, 2.0, growth_ratio=0.8)
+    q = compress_time(p, 0.5)
+    assert travel_m(q) == pytest.approx(0.5 * travel_m(p))
+    fp, fq = model_features(p), model_features(q)
+    assert fq.peak_force_n == pytest.approx(2.0 * fp.peak_force_n, rel=1e-3)
+    assert fq.peak_time_s == pytest.approx(0.5 * fp.peak_time_s, abs=2e-4)
+
+
+@settings(max_examples=30, deadline=None)
+@given(m=st.floats(40.0, 140.0), v0=st.floats(0.3, 4.0), s_max=st.floats(0.2, 0.6))
+def test_travel_limited_bound_holds(m, v0, s_max):
+    p = scale_travel_limited(m, v0, growth_ratio=0.8, s_max_m=s_max)
+    assert travel_m(p) <= 0.9 * s_max * (1 + 1e-9)
+    base = scale_paper(m, v0, growth_ratio=0.8)
+    if travel_m(base) <= 0.9 * s_max:
+        assert p == base  # untouched where the paper scaling already fits
+
+
+@pytest.mark.slow
+def test_paper_scaling_failure_is_reported_not_hidden():
+    case = builtin_studies()["B.2"].cases[2]  # 3.5 m/s
+    row = run_case(case, "paper")
+    assert row["failed"] is True
+    assert "travel" in row["reason"] and "s_max" in row["reason"]
+    assert case_checks(row) == {"parked": False}
