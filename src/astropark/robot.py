@@ -58,6 +58,7 @@ class RobotConfig:
         timestep_s: physics step, s.
         integrator: ``euler`` (MuJoCo's semi-implicit Euler), ``rk4`` or ``implicitfast``.
         wrist_stiffness_n_m_per_rad: passive wrist spring, N m/rad.
+        hand_offset_m: how far outside the shoulder line each hand touches the wall, m.
     """
 
     mass_kg: float = NOMINAL_MASS_KG
@@ -72,6 +73,7 @@ class RobotConfig:
     timestep_s: float = 2e-5
     integrator: str = "euler"
     wrist_stiffness_n_m_per_rad: float = 150.0
+    hand_offset_m: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("mass_kg", "upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad", "timestep_s", "v_x_m_s"):
@@ -85,6 +87,8 @@ class RobotConfig:
                 "need 0 < initial_elbow_flexion_rad < elbow_limit_rad < pi, got "
                 f"{self.initial_elbow_flexion_rad!r}, {self.elbow_limit_rad!r}"
             )
+        if not math.isfinite(self.hand_offset_m) or not 0 <= self.hand_offset_m < 0.5 * self.upper_arm_m:
+            raise ParameterError(f"hand_offset_m must be in [0, {0.5 * self.upper_arm_m:g}) m, got {self.hand_offset_m!r}")
         if abs(self.yaw_rad) > 0.5:
             raise ParameterError(f"yaw_rad must be within +-0.5 rad for the hands to reach the wall, got {self.yaw_rad!r}")
         if self.integrator not in INTEGRATORS:
@@ -104,15 +108,25 @@ def _reach(l1: float, l2: float, flexion: float) -> float:
     return math.sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * math.cos(flexion))
 
 
+SHOULDER_Y_M = 0.2
+
+
+def _normal_reach(cfg: RobotConfig, flexion: float) -> float:
+    """Shoulder-to-wrist distance along the wall normal, the wrist ``hand_offset_m`` outside."""
+    r = _reach(cfg.upper_arm_m, cfg.forearm_m, flexion)
+    if r <= cfg.hand_offset_m:
+        return 0.0
+    return math.sqrt(r * r - cfg.hand_offset_m**2)
+
+
 def travel_limit_m(cfg: RobotConfig) -> float:
     """Geometric travel limit s_max: torso travel until the elbow reaches its flexion limit.
 
-    The hand stays square to the wall at its contact point, so the wrist is fixed and
-    straight ahead of the shoulder; the torso advances by the loss of shoulder-wrist reach.
+    The hand stays square to the wall at its contact point, so the wrist is fixed
+    ``hand_offset_m`` outside the shoulder line; the torso advances by the loss of the
+    shoulder-wrist reach along the normal.
     """
-    return _reach(cfg.upper_arm_m, cfg.forearm_m, cfg.initial_elbow_flexion_rad) - _reach(
-        cfg.upper_arm_m, cfg.forearm_m, cfg.elbow_limit_rad
-    )
+    return _normal_reach(cfg, cfg.initial_elbow_flexion_rad) - _normal_reach(cfg, cfg.elbow_limit_rad)
 
 
 def _rod_inertia(mass: float, length: float, radius: float) -> list[float]:
@@ -146,9 +160,11 @@ def _asset_path() -> str:
 
 
 def arm_ik(cfg: RobotConfig, side: str, shoulder_xy: np.ndarray, wall_x: float, yaw: float) -> tuple[float, float, float]:
-    """Joint angles (shoulder, elbow, wrist) putting the hand square on the wall ahead of the shoulder."""
+    """Joint angles (shoulder, elbow, wrist) putting the hand square on the wall, ``hand_offset_m``
+    outside the shoulder."""
     l1, l2, l3 = cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m
-    wrist = np.array([wall_x - l3, shoulder_xy[1]])
+    out = cfg.hand_offset_m if side == "left" else -cfg.hand_offset_m
+    wrist = np.array([wall_x - l3, shoulder_xy[1] + out])
     d = wrist - shoulder_xy
     r = float(np.hypot(*d))
     c = (r * r - l1 * l1 - l2 * l2) / (2 * l1 * l2)
@@ -194,8 +210,8 @@ def build_robot(cfg: RobotConfig | None = None) -> Robot:
         lim = cfg.elbow_limit_rad
         spec.joint(f"elbow_{side}").range = [-lim, 0] if side == "left" else [0, lim]
     # Contact pose with the torso at the origin: wall where the hand tips are.
-    shoulder_y = 0.2
-    wall_x = shoulder_y * 0 + _reach(cfg.upper_arm_m, cfg.forearm_m, cfg.initial_elbow_flexion_rad) + cfg.hand_m
+    shoulder_y = SHOULDER_Y_M
+    wall_x = _normal_reach(cfg, cfg.initial_elbow_flexion_rad) + cfg.hand_m
     # The passive wrist is relaxed in the contact pose (hand square to the wall): a spring
     # preloaded at contact would push the tip along the wall from the first instant.
     c, s_ = math.cos(cfg.yaw_rad), math.sin(cfg.yaw_rad)
@@ -229,7 +245,7 @@ def _contact_state(cfg: RobotConfig, model: mujoco.MjModel, ids: dict[str, int],
     qvel = np.zeros(model.nv)
     qpos[ids["torso_yaw_qpos"]] = cfg.yaw_rad
     c, s = math.cos(cfg.yaw_rad), math.sin(cfg.yaw_rad)
-    for side, y in (("left", 0.2), ("right", -0.2)):
+    for side, y in (("left", SHOULDER_Y_M), ("right", -SHOULDER_Y_M)):
         shoulder = np.array([-s * y, c * y])
         q = arm_ik(cfg, side, shoulder, wall_x, cfg.yaw_rad)
         for j, val in zip(("shoulder", "elbow", "wrist"), q):
