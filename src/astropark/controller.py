@@ -220,13 +220,20 @@ class HandHold:
 
     k_n_per_m: float = 4000.0
     d_n_s_per_m: float = 60.0
+    k_tangential_n_per_m: float = 4000.0
+    d_tangential_n_s_per_m: float = 60.0
 
     def __post_init__(self) -> None:
-        require_non_negative("k_n_per_m", self.k_n_per_m)
-        require_non_negative("d_n_s_per_m", self.d_n_s_per_m)
+        for name in ("k_n_per_m", "d_n_s_per_m", "k_tangential_n_per_m", "d_tangential_n_s_per_m"):
+            require_non_negative(name, getattr(self, name))
 
     def force(self, tip: np.ndarray, tip_velocity: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        return -self.k_n_per_m * (tip - anchor) - self.d_n_s_per_m * tip_velocity
+        """Hold force on the wall (x normal, y tangential), N."""
+        e = tip - anchor
+        return np.array([
+            -self.k_n_per_m * e[0] - self.d_n_s_per_m * tip_velocity[0],
+            -self.k_tangential_n_per_m * e[1] - self.d_tangential_n_s_per_m * tip_velocity[1],
+        ])
 
 
 #: The paper's velocity-mapping gains (Section V.B.2): k_p = 20.0, k_d = 0.01.
