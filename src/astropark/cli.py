@@ -311,6 +311,70 @@ class _null:
         return None
 
 
+@app.command()
+def sweep(
+    spec_path: Annotated[Path, typer.Argument(metavar="SPEC.toml", help="Sweep spec (see astropark.sweep).")],
+    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Results folder (default runs/sweep-<name>).")] = None,
+    workers: Annotated[int, typer.Option("--workers", help="Local worker processes.")] = 2,
+    cluster: Annotated[Optional[str], typer.Option("--cluster", help="tcp://HOST:PORT (Dask), ray://HOST:PORT or ray.")] = None,
+    restart: Annotated[bool, typer.Option("--restart", help="Discard results of a different spec in --out.")] = False,
+) -> None:
+    """Run a parameter sweep; rerunning resumes where it stopped."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from .errors import ParameterError
+    from .sweep import load_spec, run_sweep, stored_keys
+
+    if workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {workers}")
+    spec = load_spec(spec_path)
+    folder = out_dir or Path("runs") / f"sweep-{spec.name}"
+    total = len(spec.runs())
+    already = len(stored_keys(folder) & {r.key for r in spec.runs()}) if not restart else 0
+    counts = {"failed": 0}
+    t0 = __import__("time").perf_counter()
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                  TextColumn("failed {task.fields[failed]}"), TextColumn("{task.fields[rate]} runs/s"),
+                  TimeRemainingColumn(), console=Console(stderr=True)) as prog:
+        task = prog.add_task(spec.name, total=total, completed=already, failed=0, rate="-")
+
+        def on_row(row: dict[str, object]) -> None:
+            counts["failed"] += bool(row.get("failed"))
+            done = prog.tasks[0].completed + 1 - already
+            rate = done / max(__import__("time").perf_counter() - t0, 1e-9)
+            prog.update(task, advance=1, failed=counts["failed"], rate=f"{rate:.2f}")
+
+        had, ran = run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, on_row=on_row)
+    out.print(f"{spec.name}: {had} runs were already stored, {ran} run now ({counts['failed']} failed); results in {folder}")
+
+
+@app.command("sweep-summary")
+def sweep_summary(
+    folder: Annotated[Path, typer.Argument(help="A sweep's results folder.")],
+    json_out: JsonOpt = False,
+) -> None:
+    """Summarise a sweep: parked / failed by reason, Gamma quantiles, and maps."""
+    from .plotting import write_sweep_maps
+    from .sweep import read_results, summarize
+
+    df = read_results(folder)
+    summary = summarize(df)
+    paths = write_sweep_maps(df, folder)
+    if json_out:
+        typer.echo(json.dumps(summary | {"figures": [str(p) for p in paths]}, indent=2))
+        return
+    t = Table(title=f"sweep {folder}: {summary['runs']} runs")
+    t.add_column("outcome")
+    t.add_column("runs", justify="right")
+    t.add_row("parked", str(summary["parked"]))
+    for reason, n in summary["failed_by_reason"].items():
+        t.add_row(f"failed: {reason}", str(n))
+    out.print(t)
+    if summary["gamma_quantiles"]:
+        out.print("Gamma quantiles (parked runs): " + ", ".join(f"{k} {v:.3f}" for k, v in summary["gamma_quantiles"].items()))
+    out.print("wrote " + ", ".join(str(p) for p in paths))
+
+
 @app.command("make-reference")
 def make_reference(
     out_path: Annotated[Path, typer.Option("--out", help="Where to write the CSV.")],

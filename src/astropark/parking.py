@@ -10,10 +10,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
-from .controller import ArmKinematics, NormalForceMap, ParkingController
+from .controller import (
+    ArmKinematics,
+    AttitudeControl,
+    HandHold,
+    NormalForceMap,
+    ParkingController,
+    TangentialControl,
+    VelocityMapping,
+)
 from .contact import ContactParams
 from .errors import require_positive
 from .expected_model import ExpectedModelParams, simulate
@@ -26,7 +35,7 @@ from .robot import RobotConfig, build_robot
 from .errors import ParameterError
 from .scaling import TRAVEL_TARGET_FRACTION, limit_travel, paper_table_params, scale_paper, travel_m
 from .score import ParkingScore, score
-from .simulation import Simulator, Trajectory
+from .simulation import SensorNoise, Simulator, Trajectory
 
 
 @dataclass(frozen=True)
@@ -58,6 +67,41 @@ class Scenario:
             require_positive(name, getattr(self, name))
         if self.scaling not in SCALING_NAMES:
             raise ParameterError(f"scaling must be one of {', '.join(SCALING_NAMES)}, got {self.scaling!r}")
+        ratio = self.control_period_s / self.timestep_s
+        if abs(ratio - round(ratio)) > 1e-6 * ratio or round(ratio) < 1:
+            raise ParameterError(
+                f"control_period_s={self.control_period_s!r} is not a whole multiple of timestep_s={self.timestep_s!r}"
+            )
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """The controller's tunable gains (defaults: the paper's where it gives them).
+
+    Every value is validated by the controller piece it configures.
+    """
+
+    velocity_kp_s_per_m: float = 20.0
+    velocity_kd_s_per_m: float = 0.01
+    lambda_max: float = 3.0
+    attitude_kn_n_per_rad: float = 2000.0
+    attitude_kd_n_s_per_rad: float = 200.0
+    k_f_max: float = 0.5
+    yaw_budget: float = 0.9
+    hold_k_n_per_m: float = 4000.0
+    hold_d_n_s_per_m: float = 60.0
+
+    def build(self, expected: ExpectedModelParams, kinematics: ArmKinematics) -> ParkingController:
+        return ParkingController(
+            NormalForceMap(expected),
+            kinematics,
+            tangential=TangentialControl(k_f_max=self.k_f_max),
+            attitude=AttitudeControl(self.attitude_kn_n_per_rad, self.attitude_kd_n_s_per_rad),
+            velocity=VelocityMapping(k_p_s_per_m=self.velocity_kp_s_per_m, k_d_s_per_m=self.velocity_kd_s_per_m,
+                                     lambda_max=self.lambda_max),
+            hold=HandHold(self.hold_k_n_per_m, self.hold_d_n_s_per_m),
+            yaw_budget=self.yaw_budget,
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,6 +174,18 @@ class ParkingResult:
 SCALING_NAMES = ("paper", "travel-limited")
 
 
+@lru_cache(maxsize=4)
+def _refined_fit(human: PreparedTrial) -> ExpectedModelParams:
+    """The refined fit of ``human``, once per trial object (the fit costs about a second)."""
+    return fit_expected_model(human, method="refined").params
+
+
+@lru_cache(maxsize=1)
+def reference_human() -> PreparedTrial:
+    """The embedded reference trial, prepared once per process."""
+    return prepare_trial(reference_trial())
+
+
 def expected_for(scenario: Scenario, human: PreparedTrial, *, s_max_m: float) -> ExpectedModelParams:
     """The robot's expected model for ``scenario``.
 
@@ -140,7 +196,7 @@ def expected_for(scenario: Scenario, human: PreparedTrial, *, s_max_m: float) ->
     - ``travel-limited``: the human fit or the paper scaling law, time-compressed where its
       travel would exceed 90 % of the robot's s_max (:func:`astropark.scaling.limit_travel`).
     """
-    ref = fit_expected_model(human, method="refined").params
+    ref = _refined_fit(human)
     same_mass = abs(scenario.mass_kg - ref.mass_kg) < 1e-9
     if same_mass and abs(scenario.v0_m_s - ref.v0_m_s) / ref.v0_m_s < 0.01:
         base = ref.replace(v0_m_s=scenario.v0_m_s)
@@ -158,19 +214,20 @@ def run_parking(
     *,
     human: PreparedTrial | None = None,
     contact: ContactParams | None = None,
+    controller: ControllerSettings | None = None,
+    sensor_noise: SensorNoise | None = None,
     progress: Callable[[float], None] | None = None,
 ) -> ParkingResult:
     """Simulate ``scenario`` and score the robot and the expected model against the human."""
     sc = scenario or Scenario()
-    hp = human or prepare_trial(reference_trial())
+    hp = human or reference_human()
     cfg = RobotConfig(mass_kg=sc.mass_kg, v_x_m_s=sc.v0_m_s, v_y_m_s=sc.v_y_m_s, yaw_rad=sc.yaw_rad,
                       timestep_s=sc.timestep_s)
     robot = build_robot(cfg)
     params = expected_for(sc, hp, s_max_m=robot.s_max_m)
-    controller = ParkingController(NormalForceMap(params), ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
-    traj = Simulator(robot, controller, contact=contact, control_period_s=sc.control_period_s).run(
-        sc.duration_s, progress=progress
-    )
+    ctrl = (controller or ControllerSettings()).build(params, ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
+    traj = Simulator(robot, ctrl, contact=contact, control_period_s=sc.control_period_s,
+                     sensor_noise=sensor_noise).run(sc.duration_s, progress=progress)
     th = hp.thresholds
     expected = simulate(params, duration_s=max(sc.duration_s, 1.5))
     exp_features = extract_features(expected, th)

@@ -59,3 +59,35 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     ax.legend()
     paths.append(_save(fig, out / "fig18_joint_angles.png"))
     return paths
+
+
+def write_sweep_maps(df: "pd.DataFrame", out_dir: str | Path) -> list[Path]:
+    """Gamma over v0 x mass, and the failure map over v_x x v_y, for a sweep's results."""
+    import pandas as pd  # noqa: F401  (type only)
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    failed = df["failed"].astype(bool).to_numpy()
+    paths = []
+    vx = df["v_x_m_s"].to_numpy(dtype=float) if "v_x_m_s" in df else np.full(len(df), 1.0716)
+    vy = df["v_y_m_s"].to_numpy(dtype=float) if "v_y_m_s" in df else np.zeros(len(df))
+    mass = df["mass_kg"].to_numpy(dtype=float) if "mass_kg" in df else np.full(len(df), 80.0)
+    gamma = pd.to_numeric(df["gamma"], errors="coerce").to_numpy(dtype=float)
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ok = ~failed & np.isfinite(gamma)
+    sc = ax.scatter(vx[ok], mass[ok], c=gamma[ok], cmap="viridis", s=28, vmin=1.0, vmax=max(1.2, np.nanmax(gamma[ok]) if ok.any() else 1.2))
+    ax.scatter(vx[~ok], mass[~ok], marker="x", color="r", s=28, label="failed")
+    fig.colorbar(sc, ax=ax, label="Gamma (1 = human)")
+    ax.set(xlabel="v_x at contact (m/s)", ylabel="mass (kg)", title="Gamma over v0 x mass")
+    if (~ok).any():
+        ax.legend()
+    paths.append(_save(fig, out / "gamma_v0_mass.png"))
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.scatter(vx[~failed], vy[~failed], color="g", s=24, label="parked")
+    ax.scatter(vx[failed], vy[failed], color="r", marker="x", s=28, label="failed")
+    xs = np.linspace(max(vx.min(), 1e-3), vx.max(), 50) if len(vx) else np.array([0.0, 1.0])
+    ax.plot(xs, 0.3 * xs, "k--", lw=1, label="paper's claim: v_y = 0.3 v_x")
+    ax.set(xlabel="v_x at contact (m/s)", ylabel="v_y at contact (m/s)", title="Where parking works")
+    ax.legend()
+    paths.append(_save(fig, out / "failure_map_vx_vy.png"))
+    return paths

@@ -81,6 +81,51 @@ class Trajectory:
         )
 
 
+@dataclass(frozen=True)
+class SensorNoise:
+    """White Gaussian noise on the controller's sensor readings (standard deviations, SI).
+
+    Attributes:
+        velocity_m_s: torso linear velocity.
+        position_m: torso position.
+        angle_rad: joint angles and torso yaw.
+        angular_rate_rad_s: joint rates and torso yaw rate.
+        seed: noise seed (same seed, same run).
+    """
+
+    velocity_m_s: float = 0.0
+    position_m: float = 0.0
+    angle_rad: float = 0.0
+    angular_rate_rad_s: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("velocity_m_s", "position_m", "angle_rad", "angular_rate_rad_s"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+                raise ParameterError(f"sensor noise {name} must be a finite number >= 0, got {v!r}")
+
+    @property
+    def active(self) -> bool:
+        return any((self.velocity_m_s, self.position_m, self.angle_rad, self.angular_rate_rad_s))
+
+
+def _noisy(s: SensorReadings, n: SensorNoise, rng: np.random.Generator) -> SensorReadings:
+    from dataclasses import replace
+
+    g = rng.normal
+    return replace(
+        s,
+        torso_yaw_rad=s.torso_yaw_rad + g(0, n.angle_rad) if n.angle_rad else s.torso_yaw_rad,
+        torso_omega_rad_s=s.torso_omega_rad_s + g(0, n.angular_rate_rad_s) if n.angular_rate_rad_s else s.torso_omega_rad_s,
+        torso_position_m=tuple(v + g(0, n.position_m) for v in s.torso_position_m) if n.position_m else s.torso_position_m,
+        torso_velocity_m_s=tuple(v + g(0, n.velocity_m_s) for v in s.torso_velocity_m_s) if n.velocity_m_s else s.torso_velocity_m_s,
+        q_rad={a: tuple(v + g(0, n.angle_rad) for v in q) for a, q in s.q_rad.items()} if n.angle_rad else s.q_rad,
+        qd_rad_s={a: tuple(v + g(0, n.angular_rate_rad_s) for v in q) for a, q in s.qd_rad_s.items()}
+        if n.angular_rate_rad_s else s.qd_rad_s,
+    )
+
+
 class Simulator:
     """Runs one parking of ``robot`` under ``controller``.
 
@@ -89,6 +134,7 @@ class Simulator:
         controller: the parking controller.
         contact: contact-law constants.
         control_period_s: controller period, a whole multiple of the physics step.
+        sensor_noise: noise added to the controller's readings (none by default).
     """
 
     def __init__(
@@ -98,6 +144,7 @@ class Simulator:
         *,
         contact: ContactParams | None = None,
         control_period_s: float = 1e-3,
+        sensor_noise: SensorNoise | None = None,
     ) -> None:
         require_positive("control_period_s", control_period_s)
         dt = float(robot.model.opt.timestep)
@@ -113,6 +160,7 @@ class Simulator:
         self.contact = contact or ContactParams()
         self.substeps = int(round(ratio))
         self.control_period_s = control_period_s
+        self.sensor_noise = sensor_noise if sensor_noise is not None and sensor_noise.active else None
 
     def _sensor_slices(self) -> dict[str, slice]:
         m = self.robot.model
@@ -221,6 +269,8 @@ class Simulator:
                                out.expected_velocity_m_s, out.lam)
 
         step1, step2, substeps = mujoco.mj_step1, mujoco.mj_step2, range(self.substeps)
+        noise = self.sensor_noise
+        rng = np.random.default_rng(noise.seed) if noise is not None else None
         t0 = float(data.time)
         badqacc = data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
         warn0 = int(sum(w.number for w in data.warning))
@@ -228,6 +278,8 @@ class Simulator:
         for k in range(n_ctrl + 1):
             t = float(data.time) - t0
             readings = self._readings(data.sensordata, sl, t, {"left": last[0], "right": last[1]})
+            if noise is not None:
+                readings = _noisy(readings, noise, rng)
             out = self.controller.compute(readings)
             for a in ARMS:
                 data.ctrl[act[a][0]], data.ctrl[act[a][1]] = out.torque_n_m[a]

@@ -26,9 +26,8 @@ from importlib import resources
 from pathlib import Path
 
 from .errors import AstroparkError, ParameterError, PhysicsError, require_positive
-from .parking import SCALING_NAMES, Scenario, run_parking
-from .preprocess import PreparedTrial, prepare_trial
-from .reference import reference_trial
+from .parking import SCALING_NAMES, Scenario, reference_human, run_parking
+from .preprocess import PreparedTrial
 from .scaling import travel_m
 
 CASE_KEYS = {"name": str, "mass_kg": float, "v_x_m_s": float, "v_y_m_s": float, "yaw_rad": float, "duration_s": float}
@@ -131,7 +130,7 @@ def resolve_studies(name: str) -> list[Study]:
 
 def run_case(case: Case, scaling: str, human: PreparedTrial | None = None) -> dict[str, object]:
     """Run one case with one scaling; a diverged or failed run is reported, never hidden."""
-    hp = human or prepare_trial(reference_trial())
+    hp = human or reference_human()
     row: dict[str, object] = {"study": case.study, "case": case.name, "scaling": scaling,
                               "mass_kg": case.mass_kg, "v_x_m_s": case.v_x_m_s, "v_y_m_s": case.v_y_m_s}
     try:
@@ -178,7 +177,7 @@ def run_studies(studies: list[Study], *, scalings: tuple[str, ...] = SCALING_NAM
             raise ParameterError(f"scaling must be one of {', '.join(SCALING_NAMES)}, got {s!r}")
     jobs = [(c, s) for st in studies for c in st.cases for s in scalings]
     if n_jobs == 1:
-        hp = prepare_trial(reference_trial())
+        hp = reference_human()
         return [run_case(c, s, hp) for c, s in jobs]
     from joblib import Parallel, delayed
 

@@ -1,0 +1,163 @@
+"""Sweeps: spec validation, dispersion, storage and resume, cluster back ends."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from astropark.sweep import SweepSpecError, execute_run, load_spec, read_results, run_sweep, stored_keys, summarize
+
+SMALL = """
+[sweep]
+name = "t"
+seed = 5
+samples = {samples}
+
+[fixed]
+duration_s = {duration}
+scaling = "travel-limited"
+
+[random]
+v_x_m_s = {{ uniform = [0.8, 1.3] }}
+v_y_m_s = {{ uniform = [0.0, 0.1] }}
+mass_kg = {{ uniform = [70.0, 90.0] }}
+"""
+
+
+def _spec(tmp_path: Path, samples: int = 4, duration: float = 0.15, name: str = "s.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(SMALL.format(samples=samples, duration=duration))
+    return p
+
+
+@pytest.mark.parametrize(
+    "body,match",
+    [
+        ("[fixed]\nwarp_speed = 9.0\n", "unknown parameter 'warp_speed'"),
+        ("[fixed]\nmass_kg = -80.0\n", "mass_kg"),
+        ("[fixed]\ncontrol_period_s = 0.00105\n", "whole multiple"),
+        ("[fixed]\nmu_s = 0.5\nmu_k = 0.7\n", "mu_k"),
+        ("[grid]\nmass_kg = []\n", "non-empty list"),
+        ("[random]\nv_x_m_s = { triangle = [1, 2] }\n", "uniform"),
+        ("[random]\nv_x_m_s = { uniform = [2.0, 1.0] }\n", "low < high"),
+        ("[fixed]\nscaling = 'magic'\n", "scaling"),
+        ("[fixed]\nmass_kg = 80.0\n[grid]\nmass_kg = [60.0]\n", "both"),
+        ("[sweep]\nsamples = 0\n", "samples"),
+        ("[extra]\nx = 1\n", "unknown table"),
+    ],
+)
+def test_bad_specs_rejected_before_running(tmp_path, body, match):
+    p = tmp_path / "bad.toml"
+    p.write_text(body)
+    with pytest.raises(SweepSpecError, match=match):
+        load_spec(p)
+
+
+def test_runs_are_deterministic_and_keyed(tmp_path):
+    a = load_spec(_spec(tmp_path, samples=6)).runs()
+    b = load_spec(_spec(tmp_path, samples=6, name="t2.toml")).runs()
+    assert [r.key for r in a] == [r.key for r in b]
+    assert len({r.key for r in a}) == 6
+
+
+def test_grid_times_draws(tmp_path):
+    p = tmp_path / "g.toml"
+    p.write_text(SMALL.format(samples=3, duration=0.1) + "\n[grid]\nmu_s = [0.8, 0.9]\nangle_noise_rad = [0.0, 0.001]\n")
+    runs = load_spec(p).runs()
+    assert len(runs) == 12
+    assert {r.as_dict["mu_s"] for r in runs} == {0.8, 0.9}
+
+
+def test_dispersion_reaches_the_simulation(tmp_path):
+    runs = load_spec(_spec(tmp_path, samples=3, duration=0.1)).runs()
+    rows = [execute_run(r) for r in runs]
+    for r, row in zip(runs, rows):
+        # the sampled contact speed is the robot's measured torso speed at contact
+        assert row["robot_v0_m_s"] == pytest.approx(r.as_dict["v_x_m_s"], rel=1e-9)
+    # the sampled mass reaches the expected model (its force scales with m v0)
+    forces = [row["expected_peak_force_n"] for row in rows]
+    assert len(set(round(f, 6) for f in forces)) == 3
+
+
+def test_noise_and_contact_parameters_reach_the_simulation():
+    from astropark.sweep import RunConfig
+
+    base = {"duration_s": 0.1, "v_x_m_s": 1.0}
+    quiet = execute_run(RunConfig(tuple(sorted(base.items())), 1))
+    noisy = execute_run(RunConfig(tuple(sorted((base | {"velocity_noise_m_s": 0.05}).items())), 1))
+    stiff = execute_run(RunConfig(tuple(sorted((base | {"contact_k_n_per_m_e": 5e6}).items())), 1))
+    assert noisy["robot_peak_force_n"] != quiet["robot_peak_force_n"]
+    assert stiff["robot_peak_force_n"] != quiet["robot_peak_force_n"]
+
+
+def test_resume_skips_finished_and_refuses_changed_spec(tmp_path):
+    spec = load_spec(_spec(tmp_path, samples=3, duration=0.1))
+    out = tmp_path / "out"
+    assert run_sweep(spec, out) == (0, 3)
+    assert run_sweep(spec, out) == (3, 0)
+    df = read_results(out)
+    assert sorted(df["key"]) == sorted(r.key for r in spec.runs())
+    other = load_spec(_spec(tmp_path, samples=4, duration=0.1, name="other.toml"))
+    with pytest.raises(SweepSpecError, match="different sweep"):
+        run_sweep(other, out)
+    assert run_sweep(other, out, restart=True) == (0, 4)
+    assert summarize(read_results(out))["runs"] == 4
+
+
+@pytest.mark.slow
+def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path):
+    spec_path = _spec(tmp_path, samples=8, duration=0.3)
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "astropark", "sweep", str(spec_path), "--out", str(out), "--workers", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(stored_keys(out)) < 2:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = stored_keys(out)
+    expected = {r.key for r in load_spec(spec_path).runs()}
+    assert 2 <= len(partial) < len(expected), "the kill should land mid-sweep"
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    files = list((out / "parts").glob("run-*.parquet"))
+    assert stored_keys(out) == expected and len(files) == len(expected)
+    assert not list((out / "parts").glob(".tmp-*"))
+    df = read_results(out)
+    assert df["key"].is_unique and set(df["key"]) == expected
+
+
+NUMERIC = ["robot_peak_force_n", "robot_stabilization_time_s", "robot_parking_distance_m", "gamma"]
+
+
+def _compare(a: pd.DataFrame, b: pd.DataFrame) -> None:
+    a = a.sort_values("key").reset_index(drop=True)
+    b = b.sort_values("key").reset_index(drop=True)
+    assert list(a["key"]) == list(b["key"])
+    pd.testing.assert_frame_equal(a[NUMERIC], b[NUMERIC])
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_gives_identical_results(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    spec = load_spec(_spec(tmp_path, samples=3, duration=0.1))
+    run_sweep(spec, tmp_path / "local", workers=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as lc:
+        run_sweep(spec, tmp_path / "dask", cluster=lc.scheduler_address)
+    _compare(read_results(tmp_path / "local"), read_results(tmp_path / "dask"))
+
+
+@pytest.mark.slow
+def test_local_ray_gives_identical_results(tmp_path):
+    pytest.importorskip("ray")
+    spec = load_spec(_spec(tmp_path, samples=3, duration=0.1))
+    run_sweep(spec, tmp_path / "local", workers=1)
+    run_sweep(spec, tmp_path / "ray", cluster="ray")
+    _compare(read_results(tmp_path / "local"), read_results(tmp_path / "ray"))
