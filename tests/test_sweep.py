@@ -161,3 +161,41 @@ def test_local_ray_gives_identical_results(tmp_path):
     run_sweep(spec, tmp_path / "local", workers=1)
     run_sweep(spec, tmp_path / "ray", cluster="ray")
     _compare(read_results(tmp_path / "local"), read_results(tmp_path / "ray"))
+
+
+def test_outcome_classes():
+    from astropark.sweep import outcome
+
+    base = {"failed": False, "reason": None, "final_vx_m_s": 0.001, "final_vy_m_s": 0.002, "final_yaw_deg": 0.5}
+    assert outcome(base) == "parked"
+    assert outcome(base | {"final_vy_m_s": 0.05}) == "not at rest"
+    assert outcome(base | {"final_yaw_deg": -3.0}) == "not at rest"
+    assert outcome(base | {"failed": True, "reason": "a hand left the wall (gap 3.0 mm at the end)"}) == \
+        "a hand left the wall"
+    assert outcome(base | {"failed": True, "reason": "parking distance 0.5 m >= travel limit"}) == "travel beyond s_max"
+
+
+def test_summary_cli(tmp_path, capsys):
+    import json as _json
+
+    from astropark.cli import main
+
+    spec = load_spec(_spec(tmp_path, samples=2, duration=0.1))
+    run_sweep(spec, tmp_path / "o")
+    with pytest.raises(SystemExit) as exc:
+        main(["sweep-summary", str(tmp_path / "o"), "--json"])
+    assert exc.value.code == 0
+    doc = _json.loads(capsys.readouterr().out)
+    assert doc["runs"] == 2 and len(doc["figures"]) == 2
+    assert all(Path(f).exists() for f in doc["figures"])
+
+
+def test_sweep_cli_bad_spec_is_one_line(tmp_path, capsys):
+    from astropark.cli import main
+
+    p = tmp_path / "bad.toml"
+    p.write_text("[fixed]\nfoo = 1\n")
+    with pytest.raises(SystemExit) as exc:
+        main(["sweep", str(p), "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.count("\n") == 1 and "unknown parameter 'foo'" in err

@@ -366,7 +366,8 @@ def sweep_summary(
     t = Table(title=f"sweep {folder}: {summary['runs']} runs")
     t.add_column("outcome")
     t.add_column("runs", justify="right")
-    t.add_row("parked", str(summary["parked"]))
+    t.add_row("parked (finite Gamma, at rest, |yaw| < 2 deg)", str(summary["parked"]))
+    t.add_row("stopped but sliding along the wall or turned", str(summary["not_at_rest"]))
     for reason, n in summary["failed_by_reason"].items():
         t.add_row(f"failed: {reason}", str(n))
     out.print(t)

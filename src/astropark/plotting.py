@@ -82,8 +82,13 @@ def write_sweep_maps(df: "pd.DataFrame", out_dir: str | Path) -> list[Path]:
     if (~ok).any():
         ax.legend()
     paths.append(_save(fig, out / "gamma_v0_mass.png"))
+    from .sweep import outcome
+
+    kinds = df.apply(outcome, axis=1).to_numpy()
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.scatter(vx[~failed], vy[~failed], color="g", s=24, label="parked")
+    parked, loose = kinds == "parked", kinds == "not at rest"
+    ax.scatter(vx[parked], vy[parked], color="g", s=24, label="parked (at rest)")
+    ax.scatter(vx[loose], vy[loose], color="orange", s=24, label="stopped, still sliding or turned")
     ax.scatter(vx[failed], vy[failed], color="r", marker="x", s=28, label="failed")
     xs = np.linspace(max(vx.min(), 1e-3), vx.max(), 50) if len(vx) else np.array([0.0, 1.0])
     ax.plot(xs, 0.3 * xs, "k--", lw=1, label="paper's claim: v_y = 0.3 v_x")

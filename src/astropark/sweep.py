@@ -307,7 +307,7 @@ def read_results(out: str | Path) -> pd.DataFrame:
     files = sorted(_parts_dir(Path(out)).glob("run-*.parquet"))
     if not files:
         raise SweepSpecError(f"no sweep results in {out}")
-    return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+    return pd.DataFrame.from_records([rec for f in files for rec in pd.read_parquet(f).to_dict("records")])
 
 
 def prepare_output(spec: SweepSpec, out: Path, *, restart: bool) -> None:
@@ -405,14 +405,47 @@ def run_sweep(
     return len(done), n
 
 
+REASON_KINDS = ("torso touched the wall", "a hand left the wall", "parking distance", "rebound", "did not stop",
+                "diverged")
+
+
+def reason_kind(reason: object) -> str:
+    """The kind of a failure reason, without its numbers (for counting)."""
+    text = str(reason or "unknown")
+    for kind in REASON_KINDS:
+        if text.startswith(kind):
+            return "travel beyond s_max" if kind == "parking distance" else kind
+    return text
+
+
+#: A run is "at rest" when the torso's final speeds are below these (issue 4's B.4 bar).
+REST_SPEED_M_S = 0.01
+REST_YAW_DEG = 2.0
+
+
+def outcome(row: pd.Series | dict[str, Any]) -> str:
+    """``parked`` (finite Gamma, at rest: |v_x|, |v_y| < 0.01 m/s, |yaw| < 2 deg),
+    ``not at rest`` (finite Gamma but still sliding along the wall or turned), or the
+    failure kind."""
+    if bool(row["failed"]):
+        return reason_kind(row.get("reason"))
+    vx, vy, yaw = (abs(float(row.get(k) or 0.0)) for k in ("final_vx_m_s", "final_vy_m_s", "final_yaw_deg"))
+    if vx < REST_SPEED_M_S and vy < REST_SPEED_M_S and yaw < REST_YAW_DEG:
+        return "parked"
+    return "not at rest"
+
+
 def summarize(df: pd.DataFrame) -> dict[str, Any]:
-    """Parked / failed counts by reason and Gamma quantiles."""
-    failed = df["failed"].astype(bool)
-    reasons = df.loc[failed, "reason"].fillna("unknown").str.split(":").str[0].value_counts().to_dict()
-    g = pd.to_numeric(df.loc[~failed, "gamma"], errors="coerce").dropna()
+    """Counts by outcome (parked / not at rest / failure kinds) and Gamma quantiles of parked runs."""
+    kinds = df.apply(outcome, axis=1)
+    parked = kinds == "parked"
+    g = pd.to_numeric(df.loc[parked, "gamma"], errors="coerce").dropna()
     q = {f"q{int(p * 100):02d}": float(g.quantile(p)) for p in (0.05, 0.25, 0.5, 0.75, 0.95)} if len(g) else {}
-    return {"runs": int(len(df)), "parked": int((~failed).sum()), "failed": int(failed.sum()),
-            "failed_by_reason": {str(k): int(v) for k, v in reasons.items()}, "gamma_quantiles": q}
+    counts = kinds.value_counts().to_dict()
+    return {"runs": int(len(df)), "parked": int(parked.sum()),
+            "not_at_rest": int(counts.pop("not at rest", 0)),
+            "failed_by_reason": {str(k): int(v) for k, v in counts.items() if k != "parked"},
+            "gamma_quantiles": q}
 
 
 __all__ = ["PARAMETERS", "RunConfig", "SweepSpec", "SweepSpecError", "execute_run", "load_spec", "read_results",

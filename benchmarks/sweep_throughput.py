@@ -1,0 +1,79 @@
+"""Sweep throughput: runs per second with 1 and 2 local workers, same runs, same machine.
+
+Last line: {"runs_per_s_1": ..., "runs_per_s_2": ..., "ratio": ...}.
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+import time
+from pathlib import Path
+
+from astropark.sweep import load_spec, run_sweep
+
+SPEC = """
+[sweep]
+name = "bench"
+seed = 11
+samples = {n}
+
+[fixed]
+duration_s = 0.6
+scaling = "travel-limited"
+
+[random]
+v_x_m_s = {{ uniform = [0.8, 1.4] }}
+mass_kg = {{ uniform = [70.0, 90.0] }}
+"""
+
+
+def rate(workers: int, n: int) -> float:
+    with tempfile.TemporaryDirectory() as d:
+        spec_path = Path(d) / "bench.toml"
+        spec_path.write_text(SPEC.format(n=n))
+        spec = load_spec(spec_path)
+        # warm the worker pool and the per-process caches (reference fit) outside the timing
+        run_sweep(load_spec(_warm(d, workers)), Path(d) / "warm", workers=workers)
+        t0 = time.perf_counter()
+        run_sweep(spec, Path(d) / "out", workers=workers)
+        return n / (time.perf_counter() - t0)
+
+
+def _warm(d: str, workers: int) -> Path:
+    p = Path(d) / "warm.toml"
+    p.write_text(SPEC.format(n=2 * workers).replace("duration_s = 0.6", "duration_s = 0.05"))
+    return p
+
+
+def _spin(n: int) -> float:
+    s = 0.0
+    for i in range(n):
+        s += i * 0.5
+    return s
+
+
+def machine_ceiling() -> float:
+    """Speed-up of 2 joblib workers over 1 on pure-Python CPU work: what this machine allows."""
+    from joblib import Parallel, delayed
+
+    n = 3_000_000
+    t0 = time.perf_counter()
+    for _ in range(8):
+        _spin(n)
+    serial = time.perf_counter() - t0
+    Parallel(n_jobs=2)(delayed(_spin)(10) for _ in range(2))
+    t0 = time.perf_counter()
+    Parallel(n_jobs=2)(delayed(_spin)(n) for _ in range(8))
+    return serial / (time.perf_counter() - t0)
+
+
+def main(n: int = 48) -> None:
+    print(json.dumps({"machine_ceiling_ratio_2_workers": machine_ceiling()}))
+    r1 = rate(1, n)
+    r2 = rate(2, n)
+    print(json.dumps({"runs_per_s_1": r1, "runs_per_s_2": r2, "ratio": r2 / r1}))
+
+
+if __name__ == "__main__":
+    main()
