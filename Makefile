@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.astropark-installed
 
-.PHONY: install test demo bench clean
+.PHONY: install test demo bench report system-deps clean
 
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "astropark needs Python >= 3.11, found " + sys.version.split()[0])'
@@ -22,6 +22,20 @@ test: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/astropark fit
 	$(BIN)/astropark run --out runs/demo-b1
+
+# System packages for offscreen rendering (Mesa EGL/OSMesa) and the report's browser check
+# (Chromium). Installed with apt-get when this machine has it and we are root; otherwise a
+# clear message, and the features fall back (matplotlib animation) or their tests skip.
+SYSTEM_PACKAGES := chromium libgl1-mesa-dri libegl1 libosmesa6
+system-deps:
+	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	  missing=""; for p in $(SYSTEM_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	  if [ -n "$$missing" ]; then echo "installing:$$missing"; \
+	    (apt-get install -y --no-install-recommends $$missing || (apt-get update && apt-get install -y --no-install-recommends $$missing)) >/dev/null; fi; \
+	else echo "system-deps: cannot install $(SYSTEM_PACKAGES) here (needs apt-get as root); animations fall back to matplotlib and the Chromium check is skipped"; fi
+
+report: $(STAMP) system-deps
+	$(BIN)/astropark report --out runs/report
 
 bench: $(STAMP)
 	@for b in benchmarks/*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

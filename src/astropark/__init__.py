@@ -7,6 +7,13 @@ Dynamics": human trials, the two-phase spring-damper expected model, the parking
 
 from __future__ import annotations
 
+import os as _os
+
+# Offscreen rendering only (no windows): MuJoCo picks its GL back end when it is imported, so
+# the default is set here, before anything imports mujoco. EGL works on CPU-only machines with
+# Mesa (llvmpipe); set MUJOCO_GL=osmesa to use OSMesa instead.
+_os.environ.setdefault("MUJOCO_GL", "egl")
+
 __version__ = "0.1.0"
 
 from .errors import (  # noqa: E402

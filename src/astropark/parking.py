@@ -164,6 +164,7 @@ class ParkingResult:
         return {
             "scenario": self.scenario.__dict__,
             "s_max_m": self.s_max_m,
+            "wall_x_m": float(tr.meta.get("wall_x_m", 0.0)),
             "human": self.human.features.to_json_dict() | {"gamma": 1.0},
             "expected": self.expected_features.to_json_dict() | {"gamma": fin(self.expected_score.gamma)},
             "robot": robot,

@@ -26,7 +26,7 @@ from importlib import resources
 from pathlib import Path
 
 from .errors import AstroparkError, ParameterError, PhysicsError, require_positive
-from .parking import SCALING_NAMES, Scenario, reference_human, run_parking
+from .parking import SCALING_NAMES, ParkingResult, Scenario, reference_human, run_parking
 from .preprocess import PreparedTrial
 from .scaling import travel_m
 
@@ -130,6 +130,13 @@ def resolve_studies(name: str) -> list[Study]:
 
 def run_case(case: Case, scaling: str, human: PreparedTrial | None = None) -> dict[str, object]:
     """Run one case with one scaling; a diverged or failed run is reported, never hidden."""
+    return run_case_full(case, scaling, human)[0]
+
+
+def run_case_full(
+    case: Case, scaling: str, human: PreparedTrial | None = None
+) -> tuple[dict[str, object], ParkingResult | None]:
+    """:func:`run_case` plus the full result (``None`` if the simulation diverged)."""
     hp = human or reference_human()
     row: dict[str, object] = {"study": case.study, "case": case.name, "scaling": scaling,
                               "mass_kg": case.mass_kg, "v_x_m_s": case.v_x_m_s, "v_y_m_s": case.v_y_m_s}
@@ -138,7 +145,7 @@ def run_case(case: Case, scaling: str, human: PreparedTrial | None = None) -> di
     except PhysicsError as exc:
         row.update({"robot": None, "expected": None, "gamma": None, "failed": True,
                     "reason": f"diverged: {exc}", "final_yaw_deg": None, "final_vy_m_s": None})
-        return row
+        return row, None
     summary = res.summary()
     robot = summary["robot"]
     assert isinstance(robot, dict)
@@ -167,7 +174,7 @@ def run_case(case: Case, scaling: str, human: PreparedTrial | None = None) -> di
         "mean_normal_force_right_n": float(right.mean()),
         "touchdown_peak_force_n": robot["touchdown_peak_force_n"],
     })
-    return row
+    return row, res
 
 
 def run_studies(studies: list[Study], *, scalings: tuple[str, ...] = SCALING_NAMES, n_jobs: int = 1) -> list[dict[str, object]]:

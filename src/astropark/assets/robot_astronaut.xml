@@ -13,7 +13,11 @@
   <option timestep="2e-05" integrator="Euler" gravity="0 0 0">
     <flag contact="disable" gravity="disable"/>
   </option>
+  <visual>
+    <headlight ambient="0.45 0.45 0.45" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1"/>
+  </visual>
   <worldbody>
+    <light name="top_light" pos="0 0 3" dir="0 0 -1" diffuse="0.5 0.5 0.5"/>
     <geom name="wall_plate" type="box" size="0.01 1.0 0.5" pos="0.81 0 0" contype="0" conaffinity="0" rgba="0.6 0.6 0.65 0.4"/>
     <site name="wall_surface" pos="0.8 0 0" size="0.005"/>
     <body name="torso" pos="0 0 0">
