@@ -11,7 +11,7 @@ import sys
 from astropark.parking import Scenario, run_parking
 
 
-def main(dt: float = 2e-5) -> None:
+def main(dt: float = 1e-5) -> None:
     rows = {}
     for step in (dt, dt / 5):
         res = run_parking(Scenario(timestep_s=step, duration_s=1.2))
@@ -25,4 +25,4 @@ def main(dt: float = 2e-5) -> None:
 
 
 if __name__ == "__main__":
-    main(float(sys.argv[1]) if len(sys.argv) > 1 else 2e-5)
+    main(float(sys.argv[1]) if len(sys.argv) > 1 else 1e-5)

@@ -112,9 +112,11 @@ def test_velocity_mapping_sign_and_no_windup():
 def test_velocity_mapping_defaults_are_the_papers_and_start_resets():
     vm = VelocityMapping()
     assert (vm.k_p_s_per_m, vm.k_d_s_per_m) == (20.0, 0.01)
-    vm.start(0.95, 1.0)  # an existing error at the start becomes the reference
+    vm.start(0.95, 1.0)  # the reference profile is scaled to the velocity at the start
     assert vm.update(0.95, 1.0) == pytest.approx(1.0)
     assert vm.update(0.96, 1.0) == pytest.approx(1.0 + 20 * 0.01 + 0.01 * 0.01)
+    vm.start(0.95, 1.0)
+    assert vm.update(0.02, 0.0) == pytest.approx(1.0 + 20 * 0.02 + 0.01 * 0.02)  # lagging at the end: brake
 
 
 def _free_run(cfg: RobotConfig, steps: int, damping_off: bool):
@@ -138,7 +140,7 @@ def test_linear_momentum_conserved_without_contact():
     """Free robot (no contact, no control, no joint damping), RK4: momentum conserved to 1e-9.
 
     The simulator's semi-implicit Euler conserves momentum only to O(h) in generalized
-    coordinates (about 6e-6 relative over 0.1 s at 2e-5 s); that bound is the next test.
+    coordinates (a few 1e-6 relative over 0.05 s); that bound is the next test.
     """
     r, out = _free_run(RobotConfig(v_y_m_s=0.3, integrator="rk4"), 5000, damping_off=True)
     p = np.array([o[0] for o in out]) * r.total_mass_kg

@@ -11,11 +11,12 @@ Four separate pieces behind one small interface (:class:`ParkingController`):
    f_left = f/2 - delta_f, f_right = f/2 + delta_f (checked in the tests).
 4. :class:`VelocityMapping`: tau_out = lambda tau with the incremental PD law of eq. 22 on
    e = v - v_d (robot faster than expected -> lambda grows), the paper's gains. It starts at
-   t_s (engineering choice, ``mapping_from_t_s``): in the elastic phase the force is mapped
-   open loop (lambda = 1). A soft touchdown stops the hands and forearms, so the robot carries
+   the expected model's force peak (engineering choice, ``mapping_from_peak``; the peak is at
+   or after t_s): up to the peak the force is mapped open loop (lambda = 1). A soft touchdown stops the hands and forearms, so the robot carries
    8 % less momentum than the expected model's 80 kg point mass (73.3 kg x v0); a velocity
    loop running from contact cuts the force by that much to follow the model's velocity, and
-   the human-like peak force is lost (B.1: -5 % with the mapping from contact, +0.1 % from t_s). **Wind-up**: the incremental law
+   the human-like peak force is lost (B.1: -5 % with the mapping from contact, +0.2 % from the
+   peak; B.2 at 2 m/s travel-limited: -10 % from t_s, -0.9 % from the peak). **Wind-up**: the incremental law
    has no integral action, so it is implemented in its exactly equivalent positional form
    lambda_k = 1 + k_p e_k + k_d (e_k - e_{k-1}) and only the output is clamped to
    [lambda_min, lambda_max]; clamping the increment's state instead (the literal reading)
@@ -36,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError, require_non_negative, require_positive
-from .expected_model import ExpectedModelParams, model_state_at
+from .expected_model import ExpectedModelParams, model_state, model_state_at
 
 ARMS = ("left", "right")
 
@@ -140,6 +141,13 @@ class NormalForceMap:
 
     params: ExpectedModelParams
     damping_law: bool = True
+
+    @property
+    def peak_time_s(self) -> float:
+        """Time of the model's force peak (at or after t_s), s."""
+        t = np.linspace(0.0, max(5.0 * self.params.t_s_s, 1.5), 6001)
+        f, _, _, _ = model_state(self.params, t)
+        return float(t[int(np.argmax(f))])
 
     def desired(self, time_s: float, v_m_s: float | None = None) -> tuple[float, float]:
         """(total normal force N, expected torso velocity m/s) at ``time_s`` after contact."""
@@ -246,8 +254,10 @@ class VelocityMapping:
     """Adaptive compensation factor lambda (eqs. 20-23), positional form, output clamped.
 
     Defaults are the paper's gains, k_p = 20 s/m and k_d = 0.01 s/m, acting on
-    e = (v - v_d) - e_0, the velocity error's change since the mapping started (its reference
-    e_0 is taken by :meth:`start`; lambda_0 = 1 there, as in eq. 23).
+    e = v - r_0 v_d: the robot's velocity against the model's velocity profile scaled by the
+    ratio r_0 = v / v_d at the moment the mapping starts (:meth:`start`; lambda_0 = 1 there, as
+    in eq. 23). The scaled profile keeps the model's deceleration shape and reaches zero with
+    the model, so a robot that lags at the end is still braked.
     """
 
     k_p_s_per_m: float = PAPER_VELOCITY_KP_S_PER_M
@@ -255,7 +265,7 @@ class VelocityMapping:
     lambda_min: float = 0.0
     lambda_max: float = 3.0
     _e_prev: float = field(default=0.0, init=False)
-    _e0: float = field(default=0.0, init=False)
+    _r0: float = field(default=1.0, init=False)
     value: float = field(default=1.0, init=False)
 
     def __post_init__(self) -> None:
@@ -267,16 +277,17 @@ class VelocityMapping:
 
     def reset(self) -> None:
         self._e_prev = 0.0
-        self._e0 = 0.0
+        self._r0 = 1.0
         self.value = 1.0
 
     def start(self, v_m_s: float, v_expected_m_s: float) -> None:
-        """(Re)start the mapping here: lambda = 1 and the current error as reference."""
+        """(Re)start the mapping here: lambda = 1, reference profile scaled to the current velocity."""
         self.reset()
-        self._e0 = v_m_s - v_expected_m_s
+        if v_expected_m_s > 1e-6:
+            self._r0 = v_m_s / v_expected_m_s
 
     def update(self, v_m_s: float, v_expected_m_s: float) -> float:
-        e = v_m_s - v_expected_m_s - self._e0
+        e = v_m_s - self._r0 * v_expected_m_s
         lam = 1.0 + self.k_p_s_per_m * e + self.k_d_s_per_m * (e - self._e_prev)
         self._e_prev = e
         self.value = min(self.lambda_max, max(self.lambda_min, lam))
@@ -308,11 +319,12 @@ class ParkingController:
     v_stop_m_s: float = 0.01
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
-    mapping_from_t_s: bool = True
+    mapping_from_peak: bool = True
     yaw_budget: float = 0.9
     _rest_since: float | None = field(default=None, init=False)
     _peak_seen: bool = field(default=False, init=False)
     _anchors: dict[str, np.ndarray] = field(default_factory=dict, init=False)
+    _mapping_start_s: float | None = field(default=None, init=False)
 
     def reset(self) -> None:
         self.velocity.reset()
@@ -327,7 +339,9 @@ class ParkingController:
             self._peak_seen = True
         if self._rest_since is None and self._peak_seen and abs(v_x) < self.v_stop_m_s:
             self._rest_since = s.time_s
-        if self.mapping_from_t_s and s.time_s < self.expected.params.t_s_s:
+        if self._mapping_start_s is None:
+            self._mapping_start_s = max(self.expected.params.t_s_s, self.expected.peak_time_s)
+        if self.mapping_from_peak and s.time_s < self._mapping_start_s:
             self.velocity.start(v_x, v_d)  # elastic phase: open-loop force mapping, lambda = 1
             lam = 1.0
         else:

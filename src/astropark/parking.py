@@ -58,7 +58,7 @@ class Scenario:
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
     duration_s: float = 1.2
-    timestep_s: float = 2e-5
+    timestep_s: float = 1e-5
     control_period_s: float = 1e-3
     scaling: str = "paper"
 

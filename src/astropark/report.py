@@ -57,8 +57,9 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
      "At 30 N m/rad the hand strut buckles at 375 N per hand. A preloaded spring made kN spikes."),
     ("Friction transition speeds v_s = 0.02 m/s, v_d = 0.05 m/s",
      "The stiction damper mu_s f_n/v_s must stay stable for the explicit step."),
-    ("MuJoCo Euler at 2e-5 s, contact applied between mj_step1 and mj_step2",
-     "5e-5 s chatters. See the convergence table for dt against dt/5."),
+    ("MuJoCo Euler at 1e-5 s, contact applied between mj_step1 and mj_step2",
+     "5e-5 s chatters at touchdown. 2e-5 s is converged for B.1 but chatters above about 1 kN (B.2 at 3.5 m/s, "
+     "travel-limited). See the convergence table for dt against dt/5."),
     ("Damping law c(t) v in the damping phase",
      "It equals the model's force when the robot follows the model, keeps braking a lagging robot, and is zero at rest."),
     ("Velocity mapping with the paper's gains, positional form, output clamped, started at t_s",
@@ -212,12 +213,17 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
     b4 = _b4_figs(tl[b4_key])
     # convergence: B.1 at the default step and a fifth of it
     conv = []
-    for dt in (2e-5, 4e-6):
-        r = b1 if dt == 2e-5 else run_parking(Scenario(timestep_s=dt))
-        f = r.robot_features
-        conv.append({"dt": dt, "f": f.peak_force_n, "td": f.stabilization_time_s, "s": f.parking_distance_m,
-                     "touch": r.touchdown_peak_force_n})
-    conv_rel = {k: abs(conv[0][k] / conv[1][k] - 1) for k in ("f", "td", "s")}
+    dt0 = Scenario().timestep_s
+    for name, sc in (("B.1", Scenario()), ("B.2 3.5 m/s travel-limited",
+                                           Scenario(v0_m_s=3.5, scaling="travel-limited", duration_s=1.0))):
+        for dt in (dt0, dt0 / 5):
+            r = b1 if (name == "B.1" and dt == dt0) else run_parking(
+                Scenario(**(sc.__dict__ | {"timestep_s": dt})))
+            f = r.robot_features
+            conv.append({"case": name, "dt": dt, "f": f.peak_force_n, "td": f.stabilization_time_s,
+                         "s": f.parking_distance_m, "touch": r.touchdown_peak_force_n})
+    conv_rel = [{"case": conv[i]["case"], **{k: abs(conv[i][k] / conv[i + 1][k] - 1) for k in ("f", "td", "s")}}
+                for i in (0, 2)]
     table_iv = []
     for key, label in (("peak_force_n", "Peak contact force (N)"), ("stabilization_time_s", "Stabilization time (s)"),
                        ("velocity_fluctuation_m_s2", "Velocity fluctuation (m/s^2)"),

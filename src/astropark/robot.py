@@ -70,7 +70,7 @@ class RobotConfig:
     v_x_m_s: float = 1.0716
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
-    timestep_s: float = 2e-5
+    timestep_s: float = 1e-5
     integrator: str = "euler"
     wrist_stiffness_n_m_per_rad: float = 150.0
     hand_offset_m: float = 0.0

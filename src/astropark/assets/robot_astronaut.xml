@@ -10,7 +10,7 @@
 -->
 <mujoco model="robot_astronaut">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="2e-05" integrator="Euler" gravity="0 0 0">
+  <option timestep="1e-05" integrator="Euler" gravity="0 0 0">
     <flag contact="disable" gravity="disable"/>
   </option>
   <visual>
