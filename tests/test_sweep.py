@@ -42,7 +42,7 @@ def _spec(tmp_path: Path, samples: int = 4, duration: float = 0.15, name: str = 
     [
         ("[fixed]\nwarp_speed = 9.0\n", "unknown parameter 'warp_speed'"),
         ("[fixed]\nmass_kg = -80.0\n", "mass_kg"),
-        ("[fixed]\ncontrol_period_s = 0.00105\n", "whole multiple"),
+        ("[fixed]\ncontrol_period_s = 0.0010025\n", "whole multiple"),
         ("[fixed]\nmu_s = 0.5\nmu_k = 0.7\n", "mu_k"),
         ("[grid]\nmass_kg = []\n", "non-empty list"),
         ("[random]\nv_x_m_s = { triangle = [1, 2] }\n", "uniform"),
