@@ -87,3 +87,12 @@ def test_paper_scaling_failure_is_reported_not_hidden():
     assert row["failed"] is True
     assert "travel" in row["reason"] and "s_max" in row["reason"]
     assert case_checks(row) == {"parked": False}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("study,case_index", [("B.2", 2), ("B.4", 0)], ids=["B.2-3.5m_s", "B.4"])
+def test_travel_limited_cases_meet_the_bar(study, case_index):
+    case = builtin_studies()[study].cases[case_index]
+    row = run_case(case, "travel-limited")
+    checks = case_checks(row)
+    assert all(checks.values()), checks

@@ -195,10 +195,13 @@ class AttitudeControl:
 
     k_n_n_per_rad: float = 2000.0
     k_d_n_s_per_rad: float = 200.0
+    min_share: float = 0.02
 
     def __post_init__(self) -> None:
         require_non_negative("k_n_n_per_rad", self.k_n_n_per_rad)
         require_non_negative("k_d_n_s_per_rad", self.k_d_n_s_per_rad)
+        if not 0.0 <= self.min_share < 0.5:
+            raise ParameterError(f"min_share must be in [0, 0.5), got {self.min_share!r}")
 
     def split(
         self, f_x_n: float, yaw_rad: float, omega_rad_s: float, moment_ff_n_m: float = 0.0, half_spacing_m: float = 0.2
@@ -211,7 +214,10 @@ class AttitudeControl:
         # the wall's reaction f at lateral offset +-y turns the torso by +-y f: left CCW
         df = self.k_n_n_per_rad * yaw_rad + self.k_d_n_s_per_rad * omega_rad_s + moment_ff_n_m / (2 * half_spacing_m)
         half = 0.5 * f_x_n
-        df = max(-half, min(half, df))
+        # each hand keeps at least min_share of the load: an unloaded hand lifts off the wall
+        # and its re-touchdown is an impact (B.4: a 21 N spike on top of the peak force)
+        lim = half - self.min_share * f_x_n
+        df = max(-lim, min(lim, df))
         return {"left": half - df, "right": half + df}
 
 
@@ -228,7 +234,7 @@ class HandHold:
 
     k_n_per_m: float = 4000.0
     d_n_s_per_m: float = 60.0
-    k_tangential_n_per_m: float = 4000.0
+    k_tangential_n_per_m: float = 0.0
     d_tangential_n_s_per_m: float = 60.0
 
     def __post_init__(self) -> None:
@@ -236,7 +242,12 @@ class HandHold:
             require_non_negative(name, getattr(self, name))
 
     def force(self, tip: np.ndarray, tip_velocity: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        """Hold force on the wall (x normal, y tangential), N."""
+        """Hold force on the wall (x normal, y tangential), N.
+
+        Along the wall the hold is a damper by default: a spring to the first contact point
+        would, once friction has let the hand creep a few mm, push the wall the wrong way and
+        undo the tangential braking (B.4: v_y left at 0.22 m/s with a 4000 N/m spring).
+        """
         e = tip - anchor
         return np.array([
             -self.k_n_per_m * e[0] - self.d_n_s_per_m * tip_velocity[0],
@@ -356,14 +367,17 @@ class ParkingController:
         # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
         d_x = max(0.5 * (tips["left"][0] + tips["right"][0]) - s.torso_position_m[0], 1e-3)
         d_y = max(0.5 * (tips["left"][1] - tips["right"][1]), 1e-3)
-        f_y_total = self.tangential.force_y(total, v_x, v_y, budget=self.yaw_budget * d_y / d_x)
+        f_y_total = self.tangential.force_y(total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x)
         # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
         per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s, -d_x * f_y_total, d_y)
         torques: dict[str, tuple[float, float]] = {}
         commands: dict[str, tuple[float, float]] = {}
         for arm in ARMS:
             fx = per_arm[arm]
-            fy = 0.5 * f_y_total
+            # each hand pushes along the wall in proportion to its own normal force (eq. 16 per
+            # arm), so neither exceeds k_f < mu of its own load; the total and its moment about
+            # the torso (both hands d_x ahead) are the same as for an even split
+            fy = f_y_total * (fx / total) if total > 0 else 0.0
             tip = tips[arm]
             if arm not in self._anchors:
                 self._anchors[arm] = tip

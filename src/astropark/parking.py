@@ -88,18 +88,22 @@ class ControllerSettings:
     attitude_kd_n_s_per_rad: float = 200.0
     k_f_max: float = 0.5
     yaw_budget: float = 0.9
+    attitude_min_share: float = 0.02
     hold_k_n_per_m: float = 4000.0
     hold_d_n_s_per_m: float = 60.0
+    hold_k_tangential_n_per_m: float = 0.0
+    hold_d_tangential_n_s_per_m: float = 60.0
 
     def build(self, expected: ExpectedModelParams, kinematics: ArmKinematics) -> ParkingController:
         return ParkingController(
             NormalForceMap(expected),
             kinematics,
             tangential=TangentialControl(k_f_max=self.k_f_max),
-            attitude=AttitudeControl(self.attitude_kn_n_per_rad, self.attitude_kd_n_s_per_rad),
+            attitude=AttitudeControl(self.attitude_kn_n_per_rad, self.attitude_kd_n_s_per_rad, self.attitude_min_share),
             velocity=VelocityMapping(k_p_s_per_m=self.velocity_kp_s_per_m, k_d_s_per_m=self.velocity_kd_s_per_m,
                                      lambda_max=self.lambda_max),
-            hold=HandHold(self.hold_k_n_per_m, self.hold_d_n_s_per_m),
+            hold=HandHold(self.hold_k_n_per_m, self.hold_d_n_s_per_m, self.hold_k_tangential_n_per_m,
+                          self.hold_d_tangential_n_s_per_m),
             yaw_budget=self.yaw_budget,
         )
 

@@ -59,6 +59,8 @@ class RobotConfig:
         integrator: ``euler`` (MuJoCo's semi-implicit Euler), ``rk4`` or ``implicitfast``.
         wrist_stiffness_n_m_per_rad: passive wrist spring, N m/rad.
         hand_offset_m: how far outside the shoulder line each hand touches the wall, m.
+        catch_tangential: the catch also stops the hands along the wall (they touch without
+            sliding); otherwise they touch moving along the wall with the torso.
     """
 
     mass_kg: float = NOMINAL_MASS_KG
@@ -74,6 +76,7 @@ class RobotConfig:
     integrator: str = "euler"
     wrist_stiffness_n_m_per_rad: float = 150.0
     hand_offset_m: float = 0.0
+    catch_tangential: bool = True
 
     def __post_init__(self) -> None:
         for name in ("mass_kg", "upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad", "timestep_s", "v_x_m_s"):
@@ -264,7 +267,7 @@ def _contact_state(cfg: RobotConfig, model: mujoco.MjModel, ids: dict[str, int],
         cols = [ids[f"shoulder_{side}_dof"], ids[f"elbow_{side}_dof"], ids[f"wrist_{side}_dof"]]
         # with wrist rate = -(q1' + q2'), the tip moves like the wrist: use columns q1 - q3, q2 - q3
         a = np.column_stack((jac[:2, cols[0]] - jac[:2, cols[2]], jac[:2, cols[1]] - jac[:2, cols[2]]))
-        target = np.array([-cfg.v_x_m_s, 0.0])
+        target = np.array([-cfg.v_x_m_s, -cfg.v_y_m_s if cfg.catch_tangential else 0.0])
         qd = np.linalg.solve(a, target)
         qvel[cols[0]], qvel[cols[1]], qvel[cols[2]] = qd[0], qd[1], -(qd[0] + qd[1])
     return qpos, qvel

@@ -201,9 +201,17 @@ def case_checks(row: dict[str, object]) -> dict[str, bool]:
         a, b = r[key], e[key]
         return math.inf if a is None or b is None else abs(a / b - 1.0)
 
-    return {
+    checks = {
         "parked": True,
         "peak force within 3 %": rel("peak_force_n") <= 0.03,
         "t_d within 5 %": rel("stabilization_time_s") <= 0.05,
         "s within 5 %": rel("parking_distance_m") <= 0.05,
     }
+    if row.get("v_y_m_s"):  # B.4's extra bar
+        checks.update({
+            "|v_y| at rest < 0.01 m/s": abs(float(row["final_vy_m_s"] or math.inf)) < 0.01,
+            "|yaw| < 2 deg": abs(float(row["final_yaw_deg"] or math.inf)) < 2.0,
+            "both hands on the wall": float(row["final_gap_m"] or math.inf) <= 5e-4,
+            "left hand pushes harder (Fig. 24)": float(row["mean_normal_force_left_n"]) > float(row["mean_normal_force_right_n"]),
+        })
+    return checks
