@@ -199,3 +199,14 @@ def test_sweep_cli_bad_spec_is_one_line(tmp_path, capsys):
         main(["sweep", str(p), "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err
     assert exc.value.code == 2 and err.count("\n") == 1 and "unknown parameter 'foo'" in err
+
+
+def test_results_of_different_code_are_not_mixed(tmp_path, monkeypatch):
+    import astropark.sweep as sw
+
+    spec = load_spec(_spec(tmp_path, samples=1, duration=0.05))
+    run_sweep(spec, tmp_path / "o")
+    monkeypatch.setattr(sw, "code_fingerprint", lambda: "changed-code")
+    with pytest.raises(SweepSpecError, match="different code"):
+        run_sweep(spec, tmp_path / "o")
+    assert run_sweep(spec, tmp_path / "o", restart=True) == (0, 1)

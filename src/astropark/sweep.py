@@ -310,23 +310,43 @@ def read_results(out: str | Path) -> pd.DataFrame:
     return pd.DataFrame.from_records([rec for f in files for rec in pd.read_parquet(f).to_dict("records")])
 
 
+def code_fingerprint() -> str:
+    """Hash of the package's code, assets and data: results of different code are not mixed."""
+    import mujoco
+
+    from importlib import resources
+
+    h = hashlib.sha256(mujoco.__version__.encode())
+    root = resources.files("astropark")
+    with resources.as_file(root) as base:
+        for f in sorted(Path(base).rglob("*")):
+            if f.is_file() and f.suffix in {".py", ".xml", ".toml", ".csv", ".j2"}:
+                h.update(str(f.relative_to(base)).encode())
+                h.update(f.read_bytes())
+    return h.hexdigest()[:20]
+
+
 def prepare_output(spec: SweepSpec, out: Path, *, restart: bool) -> None:
-    """Create or check ``out``'s manifest; refuse a different spec unless ``restart``."""
+    """Create or check ``out``'s manifest; refuse a different spec, or results of different
+    code, unless ``restart`` (which discards the stored runs)."""
     out.mkdir(parents=True, exist_ok=True)
     manifest = out / "manifest.json"
+    code = code_fingerprint()
     if manifest.exists():
         old = json.loads(manifest.read_text())
+        problem = None
         if old.get("fingerprint") != spec.fingerprint:
+            problem = f"a different sweep (fingerprint {old.get('fingerprint')}, this spec {spec.fingerprint})"
+        elif old.get("code") != code:
+            problem = f"results of different code (code {old.get('code')}, now {code})"
+        if problem is not None:
             if not restart:
-                raise SweepSpecError(
-                    f"{out} holds a different sweep (fingerprint {old.get('fingerprint')}, this spec "
-                    f"{spec.fingerprint}); use --restart to discard it or choose another --out"
-                )
+                raise SweepSpecError(f"{out} holds {problem}; use --restart to discard them or choose another --out")
             for f in _parts_dir(out).glob("*.parquet"):
                 f.unlink()
     tmp = out / ".manifest.json.tmp"
     tmp.write_text(json.dumps({"name": spec.name, "fingerprint": spec.fingerprint, "seed": spec.seed,
-                               "runs": len(spec.runs())}, indent=2))
+                               "runs": len(spec.runs()), "code": code}, indent=2))
     os.replace(tmp, manifest)
 
 
