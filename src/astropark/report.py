@@ -62,13 +62,24 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
      "travel-limited). See the convergence table for dt against dt/5."),
     ("Damping law c(t) v in the damping phase",
      "It equals the model's force when the robot follows the model, keeps braking a lagging robot, and is zero at rest."),
-    ("Velocity mapping with the paper's gains, positional form, output clamped, started at t_s",
+    ("Velocity mapping with the paper's gains, positional form, output clamped",
      "No wind-up. A soft touchdown leaves the robot 8 % short of the point mass's momentum; a loop from "
-     "contact would cut the peak by 5 %."),
+     "contact would cut the peak force by 5-10 %."),
     ("Task-space hand hold (4000 N/m, 60 N s/m)",
      "It supplies the folding arm's inertial forces. Without it the hands are pulled off the wall."),
     ("Tangential k_f = v_y/v_x, capped by mu and by the yaw-moment budget d_y/d_x; attitude feedforward",
-     "v_y and v_x then stop together (eq. 16). The budget is the physical origin of the paper's '30 % of v_x'."),
+     "v_y and v_x then stop together (eq. 16). The budget is the physical origin of the paper's '30 % of v_x'; "
+     "a 200-run sweep puts the limit at v_y/v_x = 0.25-0.30."),
+    ("Tangential force per hand in proportion to its normal load; each hand keeps at least 2 % of the load",
+     "With an even split the lightly loaded hand exceeded its friction and slid. An unloaded hand lifts off and "
+     "re-touches with an impact."),
+    ("Catch along the wall too, and a tangential hand hold that is a damper, not a spring",
+     "A spring to the first contact point pushed the wall the wrong way once a hand had crept a few mm "
+     "(B.4: v_y stuck at 0.22 m/s)."),
+    ("Velocity mapping started at the expected model's force peak, against the model's velocity profile scaled "
+     "to the robot's speed there",
+     "The peak force stays the model's at every speed; the scaled profile reaches zero with the model, so a "
+     "robot that lags is still braked."),
 )
 
 PAPER_ISSUES: tuple[tuple[str, str], ...] = (
