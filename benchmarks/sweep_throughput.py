@@ -46,30 +46,7 @@ def _warm(d: str, workers: int) -> Path:
     return p
 
 
-def _spin(n: int) -> float:
-    s = 0.0
-    for i in range(n):
-        s += i * 0.5
-    return s
-
-
-def machine_ceiling() -> float:
-    """Speed-up of 2 joblib workers over 1 on pure-Python CPU work: what this machine allows."""
-    from joblib import Parallel, delayed
-
-    n = 3_000_000
-    t0 = time.perf_counter()
-    for _ in range(8):
-        _spin(n)
-    serial = time.perf_counter() - t0
-    Parallel(n_jobs=2)(delayed(_spin)(10) for _ in range(2))
-    t0 = time.perf_counter()
-    Parallel(n_jobs=2)(delayed(_spin)(n) for _ in range(8))
-    return serial / (time.perf_counter() - t0)
-
-
 def main(n: int = 48) -> None:
-    print(json.dumps({"machine_ceiling_ratio_2_workers": machine_ceiling()}))
     r1 = rate(1, n)
     r2 = rate(2, n)
     print(json.dumps({"runs_per_s_1": r1, "runs_per_s_2": r2, "ratio": r2 / r1}))
