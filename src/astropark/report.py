@@ -30,6 +30,7 @@ from .parking import ParkingResult, Scenario, reference_human, run_parking  # no
 from .plotting import write_figures  # noqa: E402
 from .scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m  # noqa: E402
 from .studies import builtin_studies, case_checks, run_case_full  # noqa: E402
+from .sweep import code_fingerprint  # noqa: E402
 
 ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     ("Synthetic reference human (arm model with reflex hand-over from a stiffening spring to growing damping "
@@ -121,12 +122,14 @@ class CaseRun:
 def _run_case(study: str, case, scaling: str, cache: Path, reuse: bool) -> CaseRun:  # type: ignore[no-untyped-def]
     stem = f"{study}_{case.name}_{scaling}".replace("/", "_")
     tp, rp = cache / f"{stem}.parquet", cache / f"{stem}.json"
+    code = code_fingerprint()
     if reuse and tp.is_file() and rp.is_file():
         row = json.loads(rp.read_text())
-        if row.get("astropark_version") == __version__:
+        if row.get("code") == code:  # only results of this very code are reused
             return CaseRun(row, pd.read_parquet(tp))
     row, res = run_case_full(case, scaling)  # the same code and numbers as `astropark study`
     row["astropark_version"] = __version__
+    row["code"] = code
     cache.mkdir(parents=True, exist_ok=True)
     traj = res.trajectory.to_dataframe() if res is not None else pd.DataFrame()
     traj.to_parquet(tp)
