@@ -49,3 +49,23 @@ def require_non_negative(name: str, value: float) -> None:
 
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value < 0:
         raise ParameterError(f"{name} must be a finite number >= 0, got {value!r}")
+
+
+def require_whole_multiple(name: str, period: float, step: float, step_name: str = "the physics step") -> int:
+    """The whole number of ``step`` in ``period``; :class:`ParameterError` if it is not whole."""
+    ratio = period / step
+    n = round(ratio)
+    if n < 1 or abs(ratio - n) > 1e-6 * ratio:
+        raise ParameterError(f"{name}={period!r} is not a whole multiple of {step_name} {step!r} s")
+    return int(n)
+
+
+def checked_replace(obj, label: str, **changes):  # type: ignore[no-untyped-def]
+    """``dataclasses.replace`` that names unknown fields in a :class:`ParameterError` (the
+    dataclass's own ``__post_init__`` validates the new values)."""
+    import dataclasses
+
+    unknown = set(changes) - {f.name for f in dataclasses.fields(obj)}
+    if unknown:
+        raise ParameterError(f"unknown {label} parameter(s): {', '.join(sorted(unknown))}")
+    return dataclasses.replace(obj, **changes)

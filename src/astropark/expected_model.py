@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import special
 
-from .errors import ParameterError, require_non_negative, require_positive
+from .errors import ParameterError, checked_replace, require_non_negative, require_positive
 from .features import Features, StopThresholds, extract_features
 from .record import ParkingRecord
 
@@ -89,12 +89,7 @@ class ExpectedModelParams:
 
     def replace(self, **changes: float) -> "ExpectedModelParams":
         """A copy with some fields changed (validated again)."""
-        d = asdict(self)
-        unknown = set(changes) - set(d)
-        if unknown:
-            raise ParameterError(f"unknown expected-model parameter(s): {', '.join(sorted(unknown))}")
-        d.update(changes)
-        return ExpectedModelParams(**d)
+        return checked_replace(self, "expected-model", **changes)
 
 
 def _damping_integral(tau: np.ndarray, a: float, b: float) -> np.ndarray:

@@ -24,7 +24,7 @@ from .controller import (
     VelocityMapping,
 )
 from .contact import ContactParams
-from .errors import require_positive
+from .errors import require_positive, require_whole_multiple
 from .expected_model import ExpectedModelParams, simulate
 from .features import Features, extract_features
 from .identification import fit_expected_model
@@ -67,11 +67,7 @@ class Scenario:
             require_positive(name, getattr(self, name))
         if self.scaling not in SCALING_NAMES:
             raise ParameterError(f"scaling must be one of {', '.join(SCALING_NAMES)}, got {self.scaling!r}")
-        ratio = self.control_period_s / self.timestep_s
-        if abs(ratio - round(ratio)) > 1e-6 * ratio or round(ratio) < 1:
-            raise ParameterError(
-                f"control_period_s={self.control_period_s!r} is not a whole multiple of timestep_s={self.timestep_s!r}"
-            )
+        require_whole_multiple("control_period_s", self.control_period_s, self.timestep_s, "timestep_s")
 
 
 @dataclass(frozen=True)

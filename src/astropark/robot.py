@@ -26,14 +26,14 @@ Without it the hands hit the wall at the robot's speed: a 40 kN, 0.2 ms spike an
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 
 import mujoco
 import numpy as np
 
-from .errors import ParameterError, require_non_negative, require_positive
+from .errors import ParameterError, checked_replace, require_non_negative, require_positive
 
 ASSET = "robot_astronaut.xml"
 ARMS = ("left", "right")
@@ -97,13 +97,9 @@ class RobotConfig:
         if self.integrator not in INTEGRATORS:
             raise ParameterError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {self.integrator!r}")
 
-    def replace(self, **changes: float | str) -> "RobotConfig":
-        d = asdict(self)
-        unknown = set(changes) - set(d)
-        if unknown:
-            raise ParameterError(f"unknown robot parameter(s): {', '.join(sorted(unknown))}")
-        d.update(changes)
-        return RobotConfig(**d)
+    def replace(self, **changes: float | str | bool) -> "RobotConfig":
+        """A copy with some fields changed (validated again)."""
+        return checked_replace(self, "robot", **changes)
 
 
 def _reach(l1: float, l2: float, flexion: float) -> float:

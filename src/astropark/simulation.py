@@ -22,7 +22,7 @@ import pandas as pd
 
 from .contact import ContactParams, make_hand_force
 from .controller import ARMS, ControlOutput, ParkingController, SensorReadings
-from .errors import ParameterError, PhysicsError, require_positive
+from .errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from .record import ParkingRecord
 from .robot import Robot
 
@@ -148,17 +148,13 @@ class Simulator:
     ) -> None:
         require_positive("control_period_s", control_period_s)
         dt = float(robot.model.opt.timestep)
-        ratio = control_period_s / dt
-        if abs(ratio - round(ratio)) > 1e-6 * ratio or round(ratio) < 1:
-            raise ParameterError(
-                f"control_period_s={control_period_s!r} is not a whole multiple of the physics step {dt!r} s"
-            )
+        substeps = require_whole_multiple("control_period_s", control_period_s, dt)
         if robot.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
             raise ParameterError("integrator rk4 cannot be split into mj_step1/mj_step2; use euler or implicitfast")
         self.robot = robot
         self.controller = controller
         self.contact = contact or ContactParams()
-        self.substeps = int(round(ratio))
+        self.substeps = substeps
         self.control_period_s = control_period_s
         self.sensor_noise = sensor_noise if sensor_noise is not None and sensor_noise.active else None
 
