@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -13,7 +12,6 @@ from hypothesis import strategies as st
 from astropark.constants import ETA, TABLE_IV
 from astropark.expected_model import ExpectedModelParams, simulate
 from astropark.features import Features, extract_features
-from astropark.record import ParkingRecord
 from astropark.score import gamma_t, score, score_features
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 
 import pytest
 from hypothesis import given, settings
@@ -10,7 +9,7 @@ from hypothesis import strategies as st
 
 from astropark.errors import ParameterError
 from astropark.expected_model import model_features
-from astropark.scaling import compress_time, limit_travel, paper_table_params, scale_paper, scale_travel_limited, travel_m
+from astropark.scaling import compress_time, paper_table_params, scale_paper, scale_travel_limited, travel_m
 from astropark.studies import StudyFormatError, builtin_studies, case_checks, load_study, resolve_studies, run_case
 
 

@@ -21,7 +21,7 @@ from typing import Literal
 import numpy as np
 from scipy import integrate, optimize
 
-from .constants import ALPHA, BETA, ETA, GAMMA_S_WEIGHT, PAPER_S_MAX_M
+from .constants import ALPHA, BETA, ETA, GAMMA_S_WEIGHT
 from .errors import FitError, ParameterError
 from .expected_model import ExpectedModelParams, model_state, simulate
 from .features import Features, extract_features
@@ -188,4 +188,4 @@ def fit_expected_model(
     return FitResult("refined", best, feats, sc, c_ts_data, paper, nfev)
 
 
-__all__ = ["FitResult", "METHODS", "fit_expected_model", "PAPER_S_MAX_M"]
+__all__ = ["FitResult", "METHODS", "fit_expected_model"]

@@ -33,7 +33,7 @@ from .record import ParkingRecord
 from .reference import reference_trial
 from .robot import RobotConfig, build_robot
 from .errors import ParameterError
-from .scaling import TRAVEL_TARGET_FRACTION, limit_travel, paper_table_params, scale_paper, travel_m
+from .scaling import TRAVEL_TARGET_FRACTION, limit_travel, paper_table_params, scale_paper
 from .score import ParkingScore, score
 from .simulation import SensorNoise, Simulator, Trajectory
 

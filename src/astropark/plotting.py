@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
 from .parking import ParkingResult  # noqa: E402
 
@@ -61,10 +62,8 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     return paths
 
 
-def write_sweep_maps(df: "pd.DataFrame", out_dir: str | Path) -> list[Path]:
+def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     """Gamma over v0 x mass, and the failure map over v_x x v_y, for a sweep's results."""
-    import pandas as pd  # noqa: F401  (type only)
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     failed = df["failed"].astype(bool).to_numpy()

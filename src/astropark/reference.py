@@ -31,7 +31,6 @@ paper's human (Table IV): v0 = 1.0716 m/s, f_max = 247.0 N, t_d = 0.785 s, s = 0
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, replace
 from functools import lru_cache
 from importlib import resources
@@ -219,11 +218,3 @@ def reference_trial() -> Trial:
     with resources.as_file(ref) as path:
         trial = read_trial_csv(path)
     return replace(trial, source="reference (synthetic)")
-
-
-def paper_human_features_error(features: Features) -> dict[str, float]:
-    """Relative error of ``features`` vs the paper's human, per Table IV feature."""
-    out = {k: getattr(features, k) / v - 1.0 for k, v in TARGETS.items()}
-    out["v0_m_s"] = features.v0_m_s / PAPER_HUMAN_V0_M_S - 1.0
-    out["velocity_fluctuation_m_s2"] = features.velocity_fluctuation_m_s2 / TABLE_IV["velocity_fluctuation_m_s2"][0] - 1.0
-    return {k: float(v) for k, v in out.items() if math.isfinite(v)}

@@ -26,7 +26,7 @@ import pandas as pd  # noqa: E402
 from . import __version__  # noqa: E402
 from .constants import PAPER_SCALING_TABLE, TABLE_IV  # noqa: E402
 from .expected_model import ExpectedModelParams, simulate  # noqa: E402
-from .parking import ParkingResult, Scenario, reference_human, run_parking  # noqa: E402
+from .parking import Scenario, reference_human, run_parking  # noqa: E402
 from .plotting import write_figures  # noqa: E402
 from .scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m  # noqa: E402
 from .studies import builtin_studies, case_checks, run_case_full  # noqa: E402
@@ -160,33 +160,31 @@ def _force_position_figs(runs: list[CaseRun], label_key: str, title: str) -> tup
     return _png(f1), _png(f2)
 
 
+def _lines(t: pd.Series, series: dict[str, pd.Series], ylabel: str, title: str) -> str:
+    """One time-series figure as a data URI."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for label, y in series.items():
+        ax.plot(t, y, label=label)
+    ax.set(xlabel="time (s)", ylabel=ylabel, title=title)
+    if len(series) > 1:
+        ax.legend(fontsize=7)
+    return _png(fig)
+
+
 def _b4_figs(cr: CaseRun) -> dict[str, str]:
     d = cr.traj
     t = d["time_s"]
-    out = {}
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    for c in ("tau_shoulder_left_n_m", "tau_elbow_left_n_m", "tau_shoulder_right_n_m", "tau_elbow_right_n_m"):
-        ax.plot(t, d[c], label=c.replace("tau_", "").replace("_n_m", ""))
-    ax.set(xlabel="time (s)", ylabel="torque (N m)", title="Fig. 23: joint torques, left and right")
-    ax.legend(fontsize=7)
-    out["fig23"] = _png(fig)
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    ax.plot(t, d["fn_left_n"], label="left")
-    ax.plot(t, d["fn_right_n"], label="right")
-    ax.set(xlabel="time (s)", ylabel="normal force (N)", title="Fig. 24: left vs right arm normal force")
-    ax.legend()
-    out["fig24"] = _png(fig)
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    ax.plot(t, d["torso_vx_m_s"], label="v_x")
-    ax.plot(t, d["torso_vy_m_s"], label="v_y")
-    ax.set(xlabel="time (s)", ylabel="torso velocity (m/s)", title="Fig. 25: torso velocity, X and Y")
-    ax.legend()
-    out["fig25"] = _png(fig)
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    ax.plot(t, np.degrees(d["torso_yaw_rad"]))
-    ax.set(xlabel="time (s)", ylabel="torso yaw (deg)", title="Fig. 26: torso orientation")
-    out["fig26"] = _png(fig)
-    return out
+    torques = {c.replace("tau_", "").replace("_n_m", ""): d[c] for c in (
+        "tau_shoulder_left_n_m", "tau_elbow_left_n_m", "tau_shoulder_right_n_m", "tau_elbow_right_n_m")}
+    return {
+        "fig23": _lines(t, torques, "torque (N m)", "Fig. 23: joint torques, left and right"),
+        "fig24": _lines(t, {"left": d["fn_left_n"], "right": d["fn_right_n"]}, "normal force (N)",
+                        "Fig. 24: left vs right arm normal force"),
+        "fig25": _lines(t, {"v_x": d["torso_vx_m_s"], "v_y": d["torso_vy_m_s"]}, "torso velocity (m/s)",
+                        "Fig. 25: torso velocity, X and Y"),
+        "fig26": _lines(t, {"yaw": np.degrees(d["torso_yaw_rad"])}, "torso yaw (deg)",
+                        "Fig. 26: torso orientation"),
+    }
 
 
 def _fmt(x: object, digits: int = 4) -> str:

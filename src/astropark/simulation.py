@@ -197,7 +197,6 @@ class Simulator:
         front = ids["torso_front"]
         wall = robot.wall_x_m
         cp = self.contact
-        dt = float(model.opt.timestep)
         n_ctrl = int(math.floor(duration_s / self.control_period_s + 1e-9))
         jac6 = np.zeros((6, model.nv))  # both hands' (x, y, z) Jacobian rows, stacked
         jac_rows = (jac6[0:3], jac6[3:6])
