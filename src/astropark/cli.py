@@ -206,6 +206,8 @@ def run_cmd(
     v0: Annotated[float, typer.Option("--v0", help="Normal torso speed at contact, m/s.")] = 1.0716,
     vy: Annotated[float, typer.Option("--vy", help="Tangential torso speed at contact, m/s.")] = 0.0,
     duration_s: Annotated[float, typer.Option("--duration-s", help="Simulated time after contact, s.")] = 1.2,
+    scaling: Annotated[str, typer.Option(help="Expected model away from the human's mass and speed: "
+                                         "paper | travel-limited.")] = "paper",
     out_dir: Annotated[Optional[Path], typer.Option("--out", help="Output folder (default runs/<timestamp>).")] = None,
     json_out: JsonOpt = False,
 ) -> None:
@@ -217,7 +219,7 @@ def run_cmd(
     from .parking import Scenario, run_parking
     from .plotting import write_figures
 
-    scenario = Scenario(mass_kg=mass_kg, v0_m_s=v0, v_y_m_s=vy, duration_s=duration_s)
+    scenario = Scenario(mass_kg=mass_kg, v0_m_s=v0, v_y_m_s=vy, duration_s=duration_s, scaling=scaling)
     folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
     err = Console(stderr=True)
     with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
