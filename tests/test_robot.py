@@ -32,6 +32,13 @@ def test_mass_scaling_and_link_lengths_through_mjspec():
         assert d.site_xpos[r.ids[f"hand_tip_{a}"], 0] == pytest.approx(r.wall_x_m, abs=1e-9)
 
 
+def test_contact_state_is_a_named_keyframe():
+    r = build_robot(RobotConfig(v_y_m_s=0.1, yaw_rad=0.05))
+    key = r.model.key("contact")
+    np.testing.assert_array_equal(key.qpos, r.qpos0)
+    np.testing.assert_array_equal(key.qvel, r.qvel0)
+
+
 def test_catch_initial_state_has_hands_at_rest_on_wall():
     r = build_robot(RobotConfig(v_y_m_s=0.2))
     d = mujoco.MjData(r.model)

@@ -108,6 +108,8 @@ def _reach(l1: float, l2: float, flexion: float) -> float:
 
 
 SHOULDER_Y_M = 0.2
+#: Name of the keyframe holding the state at first contact.
+CONTACT_KEY = "contact"
 
 
 def _normal_reach(cfg: RobotConfig, flexion: float) -> float:
@@ -236,6 +238,10 @@ def build_robot(cfg: RobotConfig | None = None) -> Robot:
         ids[f"{j}_qpos"] = int(model.jnt_qposadr[jid])
         ids[f"{j}_dof"] = int(model.jnt_dofadr[jid])
     qpos0, qvel0 = _contact_state(cfg, model, ids, wall_x)
+    # the contact state becomes part of the model, as the keyframe "contact"
+    spec.add_key(name=CONTACT_KEY, qpos=qpos0.tolist(), qvel=qvel0.tolist())
+    model = spec.compile()
+    ids["contact_key"] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, CONTACT_KEY)
     return Robot(cfg, model, wall_x, travel_limit_m(cfg), qpos0, qvel0, ids)
 
 

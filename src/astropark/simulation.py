@@ -189,8 +189,7 @@ class Simulator:
         require_positive("duration_s", duration_s)
         robot, model = self.robot, self.robot.model
         data = mujoco.MjData(model)
-        data.qpos[:] = robot.qpos0
-        data.qvel[:] = robot.qvel0
+        mujoco.mj_resetDataKeyframe(model, data, robot.ids["contact_key"])
         mujoco.mj_forward(model, data)
         ids = robot.ids
         tips = [ids[f"hand_tip_{a}"] for a in ARMS]
