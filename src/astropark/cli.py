@@ -6,6 +6,7 @@ stderr naming the problem and exit status 2, never a traceback.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
@@ -277,7 +278,7 @@ def study(
     require_positive("jobs", jobs)
     studies = resolve_studies(name)
     err = Console(stderr=True)
-    with err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots") if not json_out else _null():
+    with err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots") if not json_out else contextlib.nullcontext():
         rows = run_studies(studies, n_jobs=jobs)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -303,14 +304,6 @@ def study(
                       _fmt(row["final_vy_m_s"]) if row["final_vy_m_s"] is not None else "-", verdict,
                       str(row["reason"] or ""))
     out.print(table)
-
-
-class _null:
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, *exc: object) -> None:
-        return None
 
 
 @app.command()

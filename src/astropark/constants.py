@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from typing import Final
 
+#: The robot's arms, in the order used for every per-arm array.
+ARMS: Final = ("left", "right")
+
 #: Weights of the parking score (eq. 24-28): force, time, distance, velocity.
 ALPHA: Final = 0.40
 BETA: Final = 0.20

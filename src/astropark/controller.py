@@ -36,10 +36,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .constants import ARMS
 from .errors import ParameterError, require_non_negative, require_positive
 from .expected_model import ExpectedModelParams, model_state, model_state_at
 
-ARMS = ("left", "right")
 
 
 @dataclass(frozen=True)

@@ -91,8 +91,9 @@ def _paper_params(prepared: PreparedTrial) -> tuple[ExpectedModelParams, float]:
 def _evaluate(params: ExpectedModelParams, prepared: PreparedTrial) -> tuple[Features, ParkingScore]:
     duration = max(prepared.record.duration_s, 1.5 * prepared.features.stabilization_time_s)
     rec = simulate(params, duration_s=duration, rate_hz=5000.0)
-    sc = score(rec, prepared.record, human_features=prepared.features, s_max_m=math.inf)
-    return extract_features(rec, prepared.thresholds), sc
+    feats = extract_features(rec, prepared.thresholds)
+    sc = score(rec, prepared.record, human_features=prepared.features, robot_features=feats, s_max_m=math.inf)
+    return feats, sc
 
 
 def _curve_errors(params: ExpectedModelParams, prepared: PreparedTrial) -> tuple[float, float]:

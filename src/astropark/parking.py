@@ -23,6 +23,7 @@ from .controller import (
     TangentialControl,
     VelocityMapping,
 )
+from .constants import PAPER_HUMAN_MASS_KG, PAPER_HUMAN_V0_M_S
 from .contact import ContactParams
 from .errors import require_positive, require_whole_multiple
 from .expected_model import ExpectedModelParams, simulate
@@ -53,12 +54,12 @@ class Scenario:
         scaling: ``paper`` or ``travel-limited`` (see :func:`expected_for`).
     """
 
-    mass_kg: float = 80.0
-    v0_m_s: float = 1.0716
+    mass_kg: float = PAPER_HUMAN_MASS_KG
+    v0_m_s: float = PAPER_HUMAN_V0_M_S
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
     duration_s: float = 1.2
-    timestep_s: float = 1e-5
+    timestep_s: float = RobotConfig.timestep_s
     control_period_s: float = 1e-3
     scaling: str = "paper"
 
@@ -72,23 +73,24 @@ class Scenario:
 
 @dataclass(frozen=True)
 class ControllerSettings:
-    """The controller's tunable gains (defaults: the paper's where it gives them).
+    """The controller's tunable gains, flattened for sweeps.
 
-    Every value is validated by the controller piece it configures.
+    The defaults are the controller pieces' own (the paper's where it gives them); every value
+    is validated by the piece it configures.
     """
 
-    velocity_kp_s_per_m: float = 20.0
-    velocity_kd_s_per_m: float = 0.01
-    lambda_max: float = 3.0
-    attitude_kn_n_per_rad: float = 2000.0
-    attitude_kd_n_s_per_rad: float = 200.0
-    k_f_max: float = 0.5
-    yaw_budget: float = 0.9
-    attitude_min_share: float = 0.02
-    hold_k_n_per_m: float = 4000.0
-    hold_d_n_s_per_m: float = 60.0
-    hold_k_tangential_n_per_m: float = 0.0
-    hold_d_tangential_n_s_per_m: float = 60.0
+    velocity_kp_s_per_m: float = VelocityMapping.k_p_s_per_m
+    velocity_kd_s_per_m: float = VelocityMapping.k_d_s_per_m
+    lambda_max: float = VelocityMapping.lambda_max
+    attitude_kn_n_per_rad: float = AttitudeControl.k_n_n_per_rad
+    attitude_kd_n_s_per_rad: float = AttitudeControl.k_d_n_s_per_rad
+    k_f_max: float = TangentialControl.k_f_max
+    yaw_budget: float = ParkingController.yaw_budget
+    attitude_min_share: float = AttitudeControl.min_share
+    hold_k_n_per_m: float = HandHold.k_n_per_m
+    hold_d_n_s_per_m: float = HandHold.d_n_s_per_m
+    hold_k_tangential_n_per_m: float = HandHold.k_tangential_n_per_m
+    hold_d_tangential_n_s_per_m: float = HandHold.d_tangential_n_s_per_m
 
     def build(self, expected: ExpectedModelParams, kinematics: ArmKinematics) -> ParkingController:
         return ParkingController(

@@ -33,10 +33,10 @@ from importlib import resources
 import mujoco
 import numpy as np
 
+from .constants import ARMS, PAPER_HUMAN_V0_M_S
 from .errors import ParameterError, checked_replace, require_non_negative, require_positive
 
 ASSET = "robot_astronaut.xml"
-ARMS = ("left", "right")
 #: Mass of the paper's robot as built in the asset, kg.
 NOMINAL_MASS_KG = 80.0
 NOMINAL_LINKS_M = (0.34, 0.33, 0.08)
@@ -69,7 +69,7 @@ class RobotConfig:
     hand_m: float = NOMINAL_LINKS_M[2]
     initial_elbow_flexion_rad: float = 0.8766502
     elbow_limit_rad: float = 2.618
-    v_x_m_s: float = 1.0716
+    v_x_m_s: float = PAPER_HUMAN_V0_M_S
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
     timestep_s: float = 1e-5

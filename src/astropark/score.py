@@ -134,6 +134,7 @@ def score(
     *,
     thresholds: StopThresholds | None = None,
     human_features: Features | None = None,
+    robot_features: Features | None = None,
     s_max_m: float = PAPER_S_MAX_M,
 ) -> ParkingScore:
     """Score ``robot`` (robot, model or another trial) against ``human``.
@@ -145,6 +146,7 @@ def score(
             stabilization times are measured by the same rule), or the spec's.
         human_features: the human's features if already computed (e.g. with noise-adapted
             thresholds by :func:`astropark.preprocess.prepare_trial`).
+        robot_features: the run's features if already computed with ``thresholds``.
         s_max_m: the robot's travel limit, m.
     """
     hf = human_features or extract_features(human, thresholds)
@@ -153,7 +155,7 @@ def score(
         return ParkingScore(math.inf, math.inf, math.inf, math.inf, math.inf, True, robot.failure)
     if not np.all(np.isfinite(robot.velocity_m_s)) or not np.all(np.isfinite(robot.force_n)):
         return ParkingScore(math.inf, math.inf, math.inf, math.inf, math.inf, True, "diverged: non-finite signals")
-    rf = extract_features(robot, th)
+    rf = robot_features or extract_features(robot, th)
     gv = math.inf
     if rf.stopped:
         gv = gamma_v_from_ratios(*velocity_ratios(robot, rf, human, hf))

@@ -21,8 +21,9 @@ import numpy as np
 import pandas as pd
 
 from .contact import ContactParams, make_hand_force
-from .controller import ARMS, ControlOutput, ParkingController, SensorReadings
-from .errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
+from .constants import ARMS
+from .controller import ControlOutput, ParkingController, SensorReadings
+from .errors import ParameterError, PhysicsError, require_non_negative, require_positive, require_whole_multiple
 from .record import ParkingRecord
 from .robot import Robot
 
@@ -101,9 +102,7 @@ class SensorNoise:
 
     def __post_init__(self) -> None:
         for name in ("velocity_m_s", "position_m", "angle_rad", "angular_rate_rad_s"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
-                raise ParameterError(f"sensor noise {name} must be a finite number >= 0, got {v!r}")
+            require_non_negative(f"sensor noise {name}", getattr(self, name))
 
     @property
     def active(self) -> bool:

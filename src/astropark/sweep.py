@@ -43,6 +43,7 @@ import time
 import tomllib
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, fields
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -310,6 +311,7 @@ def read_results(out: str | Path) -> pd.DataFrame:
     return pd.DataFrame.from_records([rec for f in files for rec in pd.read_parquet(f).to_dict("records")])
 
 
+@lru_cache(maxsize=1)
 def code_fingerprint() -> str:
     """Hash of the package's code, assets and data: results of different code are not mixed."""
     import mujoco
