@@ -1,8 +1,21 @@
 """astropark: humanoid parking of a robot astronaut.
 
 Implements "Stable Parking Control of a Robot Astronaut in a Space Station Based on Human
-Dynamics": human trials, the two-phase spring-damper expected model, the parking score, and
-(next) the MuJoCo robot and its controller. SI units throughout.
+Dynamics": human trials, the two-phase spring-damper expected model, the MuJoCo robot with the
+paper's contact law, the humanoid controller, the parking score, the paper's studies and
+parameter sweeps. SI units throughout.
+
+The package follows the data flow, one subpackage per stage:
+
+- :mod:`astropark.config`: the run configuration tree (:class:`ParkingConfig`).
+- :mod:`astropark.trials`: human trials, cleaning, features, the synthetic reference human.
+- :mod:`astropark.metrics`: the score Gamma, typed failures, the run summary, the quality bar.
+- :mod:`astropark.expected`: the expected model, its fit, scaling and provenance.
+- :mod:`astropark.control`: the controller (no MuJoCo).
+- :mod:`astropark.simulation`: the MuJoCo robot, contact law and loop.
+- :mod:`astropark.experiments`: one parking, the studies, sweeps.
+- :mod:`astropark.reporting`: figures, the HTML report, animations.
+- :mod:`astropark.cli`: the ``astropark`` command.
 """
 
 from __future__ import annotations
@@ -14,8 +27,9 @@ import os as _os
 # Mesa (llvmpipe); set MUJOCO_GL=osmesa to use OSMesa instead.
 _os.environ.setdefault("MUJOCO_GL", "egl")
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
+from .config import ContactParams, ParkingConfig  # noqa: E402
 from .errors import (  # noqa: E402
     AstroparkError,
     FeatureError,
@@ -24,20 +38,31 @@ from .errors import (  # noqa: E402
     PhysicsError,
     TrialFormatError,
 )
-from .expected_model import ExpectedModelParams, model_features, simulate  # noqa: E402
-from .features import Features, StopThresholds, extract_features  # noqa: E402
-from .identification import FitResult, fit_expected_model  # noqa: E402
-from .preprocess import PreparedTrial, PreprocessOptions, prepare_trial  # noqa: E402
-from .record import ParkingRecord  # noqa: E402
-from .reference import reference_trial  # noqa: E402
-from .scaling import SCALINGS, scale, scale_paper  # noqa: E402
-from .score import ParkingScore, score, score_features  # noqa: E402
-from .trial import Trial, read_trial, read_trial_c3d, read_trial_csv, write_trial_csv  # noqa: E402
+from .expected import ExpectedModelParams, FitResult, fit_expected_model, model_features, scale_paper, simulate  # noqa: E402
+from .metrics import Failure, FailureKind, ParkingScore, RunSummary, quality_checks, score, score_features  # noqa: E402
+from .simulation.contact import friction_coefficient  # noqa: E402
+from .trials import (  # noqa: E402
+    Features,
+    ParkingRecord,
+    PreparedTrial,
+    PreprocessOptions,
+    StopThresholds,
+    Trial,
+    extract_features,
+    prepare_trial,
+    read_trial,
+    read_trial_c3d,
+    read_trial_csv,
+    reference_trial,
+    write_trial_csv,
+)
 
 __all__ = [
-    "AstroparkError", "ExpectedModelParams", "FeatureError", "Features", "FitError", "FitResult",
-    "ParameterError", "ParkingRecord", "ParkingScore", "PhysicsError", "PreparedTrial", "PreprocessOptions",
-    "SCALINGS", "StopThresholds", "Trial", "TrialFormatError", "extract_features", "fit_expected_model",
-    "model_features", "prepare_trial", "read_trial", "read_trial_c3d", "read_trial_csv", "reference_trial",
-    "scale", "scale_paper", "score", "score_features", "simulate", "write_trial_csv",
+    "AstroparkError", "ContactParams", "ExpectedModelParams", "Failure", "FailureKind", "FeatureError", "Features",
+    "FitError", "FitResult", "ParameterError", "ParkingConfig", "ParkingRecord", "ParkingResult", "ParkingScore",
+    "PhysicsError", "PreparedTrial", "PreprocessOptions", "RunSummary", "StopThresholds", "Study", "SweepSpec",
+    "Trial", "TrialFormatError", "builtin_studies", "extract_features", "fit_expected_model", "friction_coefficient",
+    "load_spec", "load_study", "model_features", "prepare_trial", "quality_checks", "read_results", "read_trial",
+    "read_trial_c3d", "read_trial_csv", "reference_trial", "run_parking", "run_studies", "run_sweep", "scale_paper",
+    "score", "score_features", "simulate", "summarize", "write_trial_csv",
 ]

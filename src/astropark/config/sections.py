@@ -1,0 +1,337 @@
+"""The sections of a run's configuration: one frozen, validated dataclass each, SI units.
+
+Every section validates its own fields in ``__post_init__``; an error names the dotted key
+(``scenario.mass_kg``), the rule broken and the value. The defaults are the package's defaults,
+written here once: the controller pieces, the robot builder and the expected-model provenance
+read them from these classes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..constants import (
+    CONTACT_C_N_S_PER_M,
+    CONTACT_DEPTH_M,
+    CONTACT_EXPONENT,
+    CONTACT_K_N_PER_M_E,
+    FRICTION_MU_K,
+    FRICTION_MU_S,
+    PAPER_HUMAN_MASS_KG,
+    PAPER_HUMAN_V0_M_S,
+    V_STOP_M_S,
+)
+from ..errors import ParameterError
+
+
+def _number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+class _Section:
+    """Validation helpers shared by the sections (errors name ``section.field``)."""
+
+    SECTION: ClassVar[str] = ""
+
+    def _key(self, name: str) -> str:
+        return f"{self.SECTION}.{name}" if self.SECTION else name
+
+    def _fail(self, name: str, rule: str) -> None:
+        raise ParameterError(f"{self._key(name)} must be {rule}, got {getattr(self, name)!r}")
+
+    def _positive(self, *names: str) -> None:
+        for n in names:
+            v = getattr(self, n)
+            if not _number(v) or not math.isfinite(v) or v <= 0:
+                self._fail(n, "a finite number > 0")
+
+    def _non_negative(self, *names: str) -> None:
+        for n in names:
+            v = getattr(self, n)
+            if not _number(v) or not math.isfinite(v) or v < 0:
+                self._fail(n, "a finite number >= 0")
+
+    def _finite(self, *names: str) -> None:
+        for n in names:
+            v = getattr(self, n)
+            if not _number(v) or not math.isfinite(v):
+                self._fail(n, "a finite number")
+
+    def _optional_positive(self, *names: str) -> None:
+        for n in names:
+            if getattr(self, n) is not None:
+                self._positive(n)
+
+    def _flag(self, *names: str) -> None:
+        for n in names:
+            if not isinstance(getattr(self, n), bool):
+                self._fail(n, "true or false")
+
+    def _choice(self, name: str, choices: tuple[str, ...]) -> None:
+        if getattr(self, name) not in choices:
+            self._fail(name, "one of " + ", ".join(choices))
+
+
+@dataclass(frozen=True)
+class ScenarioConfig(_Section):
+    """The parking to simulate.
+
+    Attributes:
+        mass_kg: robot total mass, kg (every body of the robot is scaled in proportion).
+        v_x_m_s: torso speed toward the wall at contact, m/s.
+        v_y_m_s: torso speed along the wall at contact, m/s.
+        yaw_rad: torso yaw at contact, rad (counter-clockwise positive).
+        duration_s: simulated time after contact, s.
+    """
+
+    SECTION: ClassVar[str] = "scenario"
+    mass_kg: float = PAPER_HUMAN_MASS_KG
+    v_x_m_s: float = PAPER_HUMAN_V0_M_S
+    v_y_m_s: float = 0.0
+    yaw_rad: float = 0.0
+    duration_s: float = 1.2
+
+    def __post_init__(self) -> None:
+        self._positive("mass_kg", "v_x_m_s", "duration_s")
+        self._finite("v_y_m_s", "yaw_rad")
+        if abs(self.yaw_rad) > 0.5:
+            self._fail("yaw_rad", "within +-0.5 rad for the hands to reach the wall")
+
+
+#: The built-in robot's asset, as ``robot.mjcf`` names it.
+BUILTIN_ROBOT = "builtin"
+
+
+@dataclass(frozen=True)
+class RobotConfig(_Section):
+    """The robot: an MJCF file, its contact pose, and optional changes to it.
+
+    Attributes:
+        mjcf: ``builtin`` (the package's robot astronaut) or the path of your own MJCF file
+            (see the README for the names it must have).
+        initial_elbow_flexion_rad: elbow bend in the contact pose, rad (0 = straight arm). The
+            default gives the built-in robot the paper's s_max = 0.433 m.
+        hand_offset_m: how far outside the shoulder line each hand touches the wall, m.
+        catch_tangential: the touchdown catch also stops the hands along the wall.
+        upper_arm_m, forearm_m, hand_m: link lengths, m; unset (``None``): as in the MJCF. A
+            set length rewrites that link as a uniform rod of its mass.
+        elbow_limit_rad: elbow flexion limit, rad; unset: the MJCF's joint range.
+        wrist_stiffness_n_m_per_rad: passive wrist spring, N m/rad; unset: the MJCF's.
+    """
+
+    SECTION: ClassVar[str] = "robot"
+    mjcf: str = BUILTIN_ROBOT
+    initial_elbow_flexion_rad: float = 0.8766502
+    hand_offset_m: float = 0.0
+    catch_tangential: bool = True
+    upper_arm_m: float | None = None
+    forearm_m: float | None = None
+    hand_m: float | None = None
+    elbow_limit_rad: float | None = None
+    wrist_stiffness_n_m_per_rad: float | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.mjcf, str) or not self.mjcf:
+            self._fail("mjcf", f"'{BUILTIN_ROBOT}' or the path of an MJCF file")
+        self._optional_positive("upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad")
+        if self.wrist_stiffness_n_m_per_rad is not None:
+            self._non_negative("wrist_stiffness_n_m_per_rad")
+        self._non_negative("hand_offset_m")
+        self._flag("catch_tangential")
+        self._finite("initial_elbow_flexion_rad")
+        limit = math.pi if self.elbow_limit_rad is None else self.elbow_limit_rad
+        if not 0 < self.initial_elbow_flexion_rad < limit:
+            self._fail("initial_elbow_flexion_rad", f"in (0, {limit:.4g}) rad (the elbow limit)")
+        if self.elbow_limit_rad is not None and self.elbow_limit_rad >= math.pi:
+            self._fail("elbow_limit_rad", "below pi rad")
+
+
+@dataclass(frozen=True)
+class ContactParams(_Section):
+    """Hand-wall contact: ADAMS IMPACT constants (Table II) and friction (Section V.B.4), SI.
+
+    Attributes:
+        k_n_per_m_e: stiffness k_a, N/m^e.
+        exponent: e_a.
+        c_max_n_s_per_m: maximum damping c_a, N s/m.
+        depth_m: penetration d at which the damping is full, m.
+        mu_s, mu_k: static and kinetic friction coefficients.
+        v_stiction_m_s: stiction transition speed v_s, m/s.
+        v_friction_m_s: friction transition speed v_d, m/s.
+    """
+
+    SECTION: ClassVar[str] = "contact"
+    k_n_per_m_e: float = CONTACT_K_N_PER_M_E
+    exponent: float = CONTACT_EXPONENT
+    c_max_n_s_per_m: float = CONTACT_C_N_S_PER_M
+    depth_m: float = CONTACT_DEPTH_M
+    mu_s: float = FRICTION_MU_S
+    mu_k: float = FRICTION_MU_K
+    v_stiction_m_s: float = 2e-2
+    v_friction_m_s: float = 5e-2
+
+    def __post_init__(self) -> None:
+        self._positive("k_n_per_m_e", "exponent", "depth_m", "v_stiction_m_s", "v_friction_m_s")
+        self._non_negative("c_max_n_s_per_m", "mu_s", "mu_k")
+        if self.mu_k > self.mu_s:
+            self._fail("mu_k", f"<= contact.mu_s = {self.mu_s!r}")
+        if self.v_friction_m_s <= self.v_stiction_m_s:
+            self._fail("v_friction_m_s", f"> contact.v_stiction_m_s = {self.v_stiction_m_s!r}")
+
+
+@dataclass(frozen=True)
+class ControllerConfig(_Section):
+    """The humanoid parking controller's settings (defaults: the paper's gains where it gives them).
+
+    Attributes:
+        control_period_s: controller period, s (a whole multiple of ``physics.timestep_s``).
+        velocity_kp_s_per_m, velocity_kd_s_per_m: velocity-mapping PD gains on the speed error.
+        lambda_min, lambda_max: clamp of the compensation factor lambda.
+        mapping_from_peak: start velocity mapping at the expected model's force peak (else at
+            contact).
+        damping_law: in the damping phase, apply the model's damping law c(t) v to the measured
+            velocity (else the model's force trajectory).
+        attitude_kn_n_per_rad, attitude_kd_n_s_per_rad: yaw PD of the differential normal force.
+        attitude_min_share: smallest share of the normal load each hand keeps.
+        k_f_max: cap of the tangential-to-normal force ratio k_f.
+        tangential_v_min_m_s: floor of v_x in k_f = v_y / v_x, m/s.
+        yaw_budget: fraction of the differential-force yaw capacity the tangential force may use.
+        hold_k_n_per_m, hold_d_n_s_per_m: hand hold along the wall normal.
+        hold_k_tangential_n_per_m, hold_d_tangential_n_s_per_m: hand hold along the wall.
+        v_stop_m_s: torso speed below which the parking is over, m/s.
+        rest_ramp_s: time over which the push is ramped out at rest, s.
+        rest_damping_n_s_per_m: damping force held at rest, N s/m.
+    """
+
+    SECTION: ClassVar[str] = "controller"
+    control_period_s: float = 1e-3
+    velocity_kp_s_per_m: float = 20.0
+    velocity_kd_s_per_m: float = 0.01
+    lambda_min: float = 0.0
+    lambda_max: float = 3.0
+    mapping_from_peak: bool = True
+    damping_law: bool = True
+    attitude_kn_n_per_rad: float = 2000.0
+    attitude_kd_n_s_per_rad: float = 200.0
+    attitude_min_share: float = 0.02
+    k_f_max: float = 0.5
+    tangential_v_min_m_s: float = 0.05
+    yaw_budget: float = 0.9
+    hold_k_n_per_m: float = 4000.0
+    hold_d_n_s_per_m: float = 60.0
+    hold_k_tangential_n_per_m: float = 0.0
+    hold_d_tangential_n_s_per_m: float = 60.0
+    v_stop_m_s: float = V_STOP_M_S
+    rest_ramp_s: float = 0.05
+    rest_damping_n_s_per_m: float = 300.0
+
+    def __post_init__(self) -> None:
+        self._positive("control_period_s", "tangential_v_min_m_s", "v_stop_m_s", "rest_ramp_s")
+        self._non_negative(
+            "velocity_kp_s_per_m", "velocity_kd_s_per_m", "lambda_min", "attitude_kn_n_per_rad",
+            "attitude_kd_n_s_per_rad", "k_f_max", "yaw_budget", "hold_k_n_per_m", "hold_d_n_s_per_m",
+            "hold_k_tangential_n_per_m", "hold_d_tangential_n_s_per_m", "rest_damping_n_s_per_m",
+        )
+        self._finite("lambda_max")
+        if not self.lambda_max > max(1.0, self.lambda_min):
+            self._fail("lambda_max", "> 1 and > controller.lambda_min")
+        if not 0.0 <= self.attitude_min_share < 0.5:
+            self._fail("attitude_min_share", "in [0, 0.5)")
+        self._flag("mapping_from_peak", "damping_law")
+
+
+@dataclass(frozen=True)
+class SensingConfig(_Section):
+    """White Gaussian noise on the controller's sensor readings (standard deviations, SI).
+
+    Attributes:
+        velocity_noise_m_s: torso linear velocity.
+        position_noise_m: torso position.
+        angle_noise_rad: joint angles and torso yaw.
+        angular_rate_noise_rad_s: joint rates and torso yaw rate.
+        seed: noise seed (same seed, same run).
+    """
+
+    SECTION: ClassVar[str] = "sensing"
+    velocity_noise_m_s: float = 0.0
+    position_noise_m: float = 0.0
+    angle_noise_rad: float = 0.0
+    angular_rate_noise_rad_s: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        self._non_negative("velocity_noise_m_s", "position_noise_m", "angle_noise_rad", "angular_rate_noise_rad_s")
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
+            self._fail("seed", "an integer >= 0")
+
+    @property
+    def active(self) -> bool:
+        """True if any reading is noisy."""
+        return any((self.velocity_noise_m_s, self.position_noise_m, self.angle_noise_rad,
+                    self.angular_rate_noise_rad_s))
+
+
+#: The embedded synthetic reference human, as ``expected.human_trial`` names it.
+REFERENCE_HUMAN = "reference"
+IDENTIFICATIONS = ("refined", "paper")
+SCALINGS = ("paper", "travel-limited")
+
+
+@dataclass(frozen=True)
+class ExpectedConfig(_Section):
+    """Where the robot's expected model comes from.
+
+    Attributes:
+        human_trial: ``reference`` (the embedded synthetic human) or a trial CSV file.
+        human_mass_kg: the human's total moving mass, kg; unset: the file's ``# mass_kg:``.
+        identification: ``refined`` or ``paper`` (eqs. 9-11) fit of the human.
+        scaling: ``paper`` or ``travel-limited``: the model away from the human's own mass and
+            speed. The scaling carries the fitted human's damping growth.
+        travel_target_fraction: the travel-limited model's travel, as a fraction of s_max.
+    """
+
+    SECTION: ClassVar[str] = "expected"
+    human_trial: str = REFERENCE_HUMAN
+    human_mass_kg: float | None = None
+    identification: str = "refined"
+    scaling: str = "paper"
+    travel_target_fraction: float = 0.9
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.human_trial, str) or not self.human_trial:
+            self._fail("human_trial", f"'{REFERENCE_HUMAN}' or the path of a trial CSV file")
+        if self.human_trial.lower().endswith(".c3d"):
+            self._fail("human_trial", "a CSV trial (read a C3D trial with astropark.read_trial and save it with "
+                                      "astropark.write_trial_csv)")
+        self._optional_positive("human_mass_kg")
+        self._choice("identification", IDENTIFICATIONS)
+        self._choice("scaling", SCALINGS)
+        self._positive("travel_target_fraction")
+        if self.travel_target_fraction > 1.0:
+            self._fail("travel_target_fraction", "<= 1")
+
+
+INTEGRATORS = ("euler", "implicitfast")
+
+
+@dataclass(frozen=True)
+class PhysicsConfig(_Section):
+    """The physics step.
+
+    Attributes:
+        timestep_s: physics step, s.
+        integrator: ``euler`` (MuJoCo's semi-implicit Euler) or ``implicitfast``. RK4 cannot be
+            split into ``mj_step1``/``mj_step2``, where the contact law is applied.
+    """
+
+    SECTION: ClassVar[str] = "physics"
+    timestep_s: float = 1e-5
+    integrator: str = "euler"
+
+    def __post_init__(self) -> None:
+        self._positive("timestep_s")
+        if self.integrator == "rk4":
+            self._fail("integrator", "euler or implicitfast (rk4 cannot be split into mj_step1/mj_step2)")
+        self._choice("integrator", INTEGRATORS)

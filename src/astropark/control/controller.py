@@ -1,0 +1,180 @@
+"""The humanoid parking controller (spec section 6, eqs. 12-23), from sensor readings only.
+
+Four pieces, one module each, behind one small interface (:class:`ParkingController`):
+
+1. :class:`NormalForceMap`: the expected model, started at contact, gives the desired total
+   normal force f_x(t) and the expected torso velocity v_d(t); per arm tau = J^T F (eq. 13).
+2. :class:`TangentialControl`: f_y = k_f f_x, pushed along the torso's tangential velocity so
+   the wall's reaction opposes it (eqs. 14-16); smoothed through zero speed with tanh.
+3. :class:`AttitudeControl`: delta_f = k_n theta + k_d omega. A counter-clockwise yaw (theta
+   > 0) is reduced by pushing harder with the *right* hand (y < 0):
+   f_left = f/2 - delta_f, f_right = f/2 + delta_f (checked in the tests).
+4. :class:`VelocityMapping`: tau_out = lambda tau with the incremental PD law of eq. 22 on
+   e = v - v_d (robot faster than expected -> lambda grows), the paper's gains. It starts at
+   the expected model's force peak (engineering choice, ``mapping_from_peak``; the peak is at
+   or after t_s): up to the peak the force is mapped open loop (lambda = 1). A soft touchdown stops the hands and forearms, so the robot carries
+   8 % less momentum than the expected model's 80 kg point mass (73.3 kg x v0); a velocity
+   loop running from contact cuts the force by that much to follow the model's velocity, and
+   the human-like peak force is lost (B.1: -5 % with the mapping from contact, +0.2 % from the
+   peak; B.2 at 2 m/s travel-limited: -10 % from t_s, -0.9 % from the peak). **Wind-up**: the incremental law
+   has no integral action, so it is implemented in its exactly equivalent positional form
+   lambda_k = 1 + k_p e_k + k_d (e_k - e_{k-1}) and only the output is clamped to
+   [lambda_min, lambda_max]; clamping the increment's state instead (the literal reading)
+   leaves a permanent offset after every saturation.
+
+**Rest** (engineering choice): a parking is over when the robot has stopped after the force
+peak (torso speed below v_stop). The controller then
+ramps the mapped force down to zero over ``rest_ramp_s`` and holds only a damping force
+b max(v_x, 0) that soaks up residual approach speed; it never keeps pushing a body at rest
+(which would push it off the wall).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config import ControllerConfig
+from ..constants import ARMS
+from ..expected.model import ExpectedModelParams
+from .attitude import AttitudeControl
+from .force_map import NormalForceMap
+from .hand_hold import HandHold
+from .kinematics import ArmKinematics
+from .tangential import TangentialControl
+from .velocity_mapping import VelocityMapping
+
+_DEFAULTS = ControllerConfig()
+
+
+@dataclass(frozen=True)
+class SensorReadings:
+    """What the controller may see at one control tick (SI units).
+
+    Attributes:
+        time_s: time since contact, s.
+        torso_yaw_rad, torso_omega_rad_s: torso attitude and rate.
+        torso_position_m: torso centre (x, y) in the world frame.
+        torso_velocity_m_s: torso (v_x, v_y) in the world frame.
+        q_rad, qd_rad_s: per arm (shoulder, elbow, wrist) angles and rates, keys "left"/"right".
+    """
+
+    time_s: float
+    torso_yaw_rad: float
+    torso_omega_rad_s: float
+    torso_position_m: tuple[float, float]
+    torso_velocity_m_s: tuple[float, float]
+    q_rad: dict[str, tuple[float, float, float]]
+    qd_rad_s: dict[str, tuple[float, float, float]]
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """Joint torques (shoulder, elbow per arm, N m) and the controller's internals, as logged.
+
+    Attributes:
+        torque_n_m: per arm (shoulder, elbow) torque, N m.
+        expected_force_n: the force mapping's desired total normal force, N.
+        expected_velocity_m_s: the expected model's torso velocity, m/s.
+        lam: the velocity mapping's compensation factor lambda.
+    """
+
+    torque_n_m: dict[str, tuple[float, float]]
+    expected_force_n: float
+    expected_velocity_m_s: float
+    lam: float
+
+
+@dataclass
+class ParkingController:
+    """Normal force mapping + tangential + attitude control + velocity mapping, with rest."""
+
+    expected: NormalForceMap
+    kinematics: ArmKinematics
+    tangential: TangentialControl = field(default_factory=TangentialControl)
+    attitude: AttitudeControl = field(default_factory=AttitudeControl)
+    velocity: VelocityMapping = field(default_factory=VelocityMapping)
+    hold: HandHold = field(default_factory=HandHold)
+    v_stop_m_s: float = _DEFAULTS.v_stop_m_s
+    rest_ramp_s: float = _DEFAULTS.rest_ramp_s
+    rest_damping_n_s_per_m: float = _DEFAULTS.rest_damping_n_s_per_m
+    mapping_from_peak: bool = _DEFAULTS.mapping_from_peak
+    yaw_budget: float = _DEFAULTS.yaw_budget
+    _rest_since: float | None = field(default=None, init=False)
+    _elastic_phase_over: bool = field(default=False, init=False)
+    _anchors: dict[str, np.ndarray] = field(default_factory=dict, init=False)
+    _mapping_start_s: float | None = field(default=None, init=False)
+
+    def reset(self) -> None:
+        self.velocity.reset()
+        self._rest_since = None
+        self._elastic_phase_over = False
+        self._anchors = {}
+        self._mapping_start_s = None
+
+    def compute(self, s: SensorReadings) -> ControlOutput:
+        v_x, v_y = s.torso_velocity_m_s
+        f_x, v_d = self.expected.desired(s.time_s, v_x)
+        if s.time_s >= self.expected.params.t_s_s:
+            self._elastic_phase_over = True
+        if self._rest_since is None and self._elastic_phase_over and abs(v_x) < self.v_stop_m_s:
+            self._rest_since = s.time_s
+        if self._mapping_start_s is None:
+            self._mapping_start_s = max(self.expected.params.t_s_s, self.expected.peak_time_s)
+        if self.mapping_from_peak and s.time_s < self._mapping_start_s:
+            self.velocity.start(v_x, v_d)  # elastic phase: open-loop force mapping, lambda = 1
+            lam = 1.0
+        else:
+            lam = self.velocity.update(v_x, v_d)
+        total = lam * f_x
+        if self._rest_since is not None:
+            w = max(0.0, 1.0 - (s.time_s - self._rest_since) / self.rest_ramp_s)
+            total = w * total + (1.0 - w) * self.rest_damping_n_s_per_m * max(v_x, 0.0)
+        kin = self.kinematics
+        tips = {a: kin.tip_world(a, s.torso_position_m, s.torso_yaw_rad, s.q_rad[a]) for a in ARMS}
+        # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
+        d_x = max(0.5 * (tips["left"][0] + tips["right"][0]) - s.torso_position_m[0], 1e-3)
+        d_y = max(0.5 * (tips["left"][1] - tips["right"][1]), 1e-3)
+        f_y_total = self.tangential.force_y(total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x)
+        # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
+        per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s, -d_x * f_y_total, d_y)
+        torques: dict[str, tuple[float, float]] = {}
+        for arm in ARMS:
+            fx = per_arm[arm]
+            # each hand pushes along the wall in proportion to its own normal force (eq. 16 per
+            # arm), so neither exceeds k_f < mu of its own load; the total and its moment about
+            # the torso (both hands d_x ahead) are the same as for an even split
+            fy = f_y_total * (fx / total) if total > 0 else 0.0
+            tip = tips[arm]
+            if arm not in self._anchors:
+                self._anchors[arm] = tip
+            tip_v = kin.tip_velocity(arm, s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad,
+                                     s.torso_omega_rad_s, s.q_rad[arm], s.qd_rad_s[arm])
+            f_hold = self.hold.force(tip, tip_v, self._anchors[arm])
+            jac = kin.tip_jacobian(s.torso_yaw_rad, s.q_rad[arm])
+            tau = jac.T @ (np.array([fx, fy]) + f_hold)
+            torques[arm] = (float(tau[0]), float(tau[1]))
+        return ControlOutput(torques, f_x, v_d, lam)
+
+
+def build_controller(
+    settings: ControllerConfig, expected: ExpectedModelParams, kinematics: ArmKinematics
+) -> ParkingController:
+    """The parking controller for ``settings``, following ``expected`` on arms of ``kinematics``."""
+    s = settings
+    return ParkingController(
+        NormalForceMap(expected, damping_law=s.damping_law),
+        kinematics,
+        tangential=TangentialControl(k_f_max=s.k_f_max, v_min_m_s=s.tangential_v_min_m_s),
+        attitude=AttitudeControl(s.attitude_kn_n_per_rad, s.attitude_kd_n_s_per_rad, s.attitude_min_share),
+        velocity=VelocityMapping(k_p_s_per_m=s.velocity_kp_s_per_m, k_d_s_per_m=s.velocity_kd_s_per_m,
+                                 lambda_min=s.lambda_min, lambda_max=s.lambda_max),
+        hold=HandHold(s.hold_k_n_per_m, s.hold_d_n_s_per_m, s.hold_k_tangential_n_per_m,
+                      s.hold_d_tangential_n_s_per_m),
+        v_stop_m_s=s.v_stop_m_s,
+        rest_ramp_s=s.rest_ramp_s,
+        rest_damping_n_s_per_m=s.rest_damping_n_s_per_m,
+        mapping_from_peak=s.mapping_from_peak,
+        yaw_budget=s.yaw_budget,
+    )

@@ -1,0 +1,80 @@
+"""Why a parking failed: every failure check of the package, with typed outcomes.
+
+A failed parking is a result, not an error. It carries a :class:`FailureKind` (for counting
+and for programs) and a detail sentence with the numbers (for people). The checks here are the
+only place where a run is judged failed; the simulator, the score and the run assembly call them.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+#: A hand tip farther than this from the wall at the end of a run has left it, m.
+HAND_OFF_WALL_GAP_M = 2e-3
+
+
+class FailureKind(enum.Enum):
+    """The kinds of failed parking (the value is the phrase printed in tables)."""
+
+    TORSO_HIT_WALL = "torso touched the wall"
+    HAND_LEFT_WALL = "a hand left the wall"
+    TRAVEL_LIMIT = "travel beyond s_max"
+    REBOUND = "rebound"
+    DID_NOT_STOP = "did not stop"
+    DIVERGED = "diverged"
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A failed parking: its kind and a sentence with the numbers."""
+
+    kind: FailureKind
+    detail: str
+
+    def __str__(self) -> str:
+        return self.detail
+
+    def to_json_dict(self) -> dict[str, str]:
+        return {"kind": self.kind.name, "detail": self.detail}
+
+
+def torso_hit_wall(time_s: float) -> Failure:
+    return Failure(FailureKind.TORSO_HIT_WALL, f"torso touched the wall at t = {time_s:.3f} s")
+
+
+def diverged(message: str) -> Failure:
+    return Failure(FailureKind.DIVERGED, f"diverged: {message}")
+
+
+def hand_left_wall(final_gap_m: float) -> Failure | None:
+    """A failure if a hand tip ends more than :data:`HAND_OFF_WALL_GAP_M` from the wall."""
+    if final_gap_m > HAND_OFF_WALL_GAP_M:
+        return Failure(FailureKind.HAND_LEFT_WALL, f"a hand left the wall (gap {final_gap_m * 1e3:.1f} mm at the end)")
+    return None
+
+
+def did_not_stop() -> Failure:
+    return Failure(FailureKind.DID_NOT_STOP, "did not stop within the record")
+
+
+def travel_limit(distance_m: float, s_max_m: float) -> Failure | None:
+    """A failure if the parking distance reaches the travel limit."""
+    if distance_m >= s_max_m:
+        return Failure(FailureKind.TRAVEL_LIMIT,
+                       f"parking distance {distance_m:.4f} m >= travel limit s_max = {s_max_m:.4f} m")
+    return None
+
+
+def rebound(velocity_after_peak_m_s: np.ndarray, limit_m_s: float) -> Failure | None:
+    """A failure if the body moves back from the wall faster than ``limit_m_s`` after the peak."""
+    if velocity_after_peak_m_s.size and float(velocity_after_peak_m_s.min()) < -limit_m_s:
+        return Failure(FailureKind.REBOUND, f"rebound: torso velocity {float(velocity_after_peak_m_s.min()):.4f} m/s "
+                                            "away from the wall after the peak")
+    return None
+
+
+def non_finite_signals() -> Failure:
+    return diverged("non-finite signals")

@@ -1,0 +1,90 @@
+"""`RunSummary`: the numbers of one robot parking, as every front end reports them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..trials.features import Features
+from .failure import Failure
+
+
+def finite_or_none(x: float) -> float | None:
+    """``x`` as a float, or ``None`` where it is not finite (JSON has no inf)."""
+    return float(x) if math.isfinite(x) else None
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """One robot parking against its human and its expected model (SI units, yaw in degrees).
+
+    Attributes:
+        human, expected, robot: the three parkings' features (same stop thresholds).
+        gamma: the robot's Gamma against the human (+inf if it failed).
+        expected_gamma: the expected model's Gamma against the human.
+        failure: why the parking failed, or ``None``.
+        touchdown_peak_force_n: largest total normal force in the first 50 ms, at the physics step.
+        final_yaw_deg: torso yaw at the end, degrees.
+        final_vx_m_s, final_vy_m_s: torso velocity at the end, m/s.
+        hand_slip_m: largest travel of a hand tip along the wall, m.
+        final_gap_m: largest hand-tip distance from the wall at the end, m.
+        mean_normal_force_left_n, mean_normal_force_right_n: each hand's mean normal force, N.
+        s_max_m: the robot's travel limit, from its geometry, m.
+        expected_travel_m: the expected model's total travel, m.
+        v_y_m_s: the scenario's tangential speed at contact, m/s.
+        at_human_case: the scenario is the human's own mass and speed, so Gamma against the
+            human is a like-for-like comparison.
+    """
+
+    human: Features
+    expected: Features
+    robot: Features
+    gamma: float
+    expected_gamma: float
+    failure: Failure | None
+    touchdown_peak_force_n: float
+    final_yaw_deg: float
+    final_vx_m_s: float
+    final_vy_m_s: float
+    hand_slip_m: float
+    final_gap_m: float
+    mean_normal_force_left_n: float
+    mean_normal_force_right_n: float
+    s_max_m: float
+    expected_travel_m: float
+    v_y_m_s: float
+    at_human_case: bool
+
+    @property
+    def failed(self) -> bool:
+        return self.failure is not None
+
+    def to_json_dict(self) -> dict[str, object]:
+        """Nested JSON-ready dict: ``human``, ``expected``, ``robot`` and the run-level values."""
+        from .quality import quality_checks
+
+        checks = quality_checks(self)
+        robot = self.robot.to_json_dict() | {
+            "gamma": finite_or_none(self.gamma),
+            "failed": self.failed,
+            "reason": None if self.failure is None else self.failure.detail,
+            "failure_kind": None if self.failure is None else self.failure.kind.name,
+            "touchdown_peak_force_n": self.touchdown_peak_force_n,
+            "final_yaw_deg": self.final_yaw_deg,
+            "final_vx_m_s": self.final_vx_m_s,
+            "final_vy_m_s": self.final_vy_m_s,
+            "hand_slip_m": self.hand_slip_m,
+            "final_gap_m": self.final_gap_m,
+            "mean_normal_force_left_n": self.mean_normal_force_left_n,
+            "mean_normal_force_right_n": self.mean_normal_force_right_n,
+        }
+        return {
+            "s_max_m": self.s_max_m,
+            "expected_travel_m": self.expected_travel_m,
+            "at_human_case": self.at_human_case,
+            "human": self.human.to_json_dict() | {"gamma": 1.0},
+            "expected": self.expected.to_json_dict() | {"gamma": finite_or_none(self.expected_gamma)},
+            "robot": robot,
+            "quality_bar": [c.to_json_dict() for c in checks],
+            "bar_passed": all(c.passed for c in checks),
+        }

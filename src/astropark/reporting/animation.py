@@ -1,0 +1,205 @@
+"""Animations of a run folder (``astropark run --out DIR``): MP4 or GIF.
+
+Frames come from MuJoCo's offscreen renderer (``MUJOCO_GL=egl`` or ``osmesa`` on a CPU-only
+machine: Mesa's llvmpipe) looking down on the plane of motion, with the hand contact forces as
+arrows and the expected model's torso as a translucent ghost. Where no GL context can be made,
+a matplotlib drawing of the same scene is used instead (and said so). MP4 is written by
+imageio-ffmpeg's bundled ffmpeg (no system ffmpeg needed), GIF by Pillow.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..errors import AstroparkError, ParameterError, require_positive
+from ..expected.model import ExpectedModelParams, model_state
+
+FORMATS = ("mp4", "gif")
+FORCE_ARROW_M_PER_N = 0.003  # arrow length per newton of normal force, m/N
+
+
+class AnimationError(AstroparkError, RuntimeError):
+    """The run folder cannot be animated."""
+
+
+def _load_run(run_dir: Path) -> tuple[pd.DataFrame, dict]:
+    traj, summ = run_dir / "trajectory.parquet", run_dir / "summary.json"
+    if not traj.is_file() or not summ.is_file():
+        raise AnimationError(f"{run_dir} is not a run folder (needs trajectory.parquet and summary.json)")
+    return pd.read_parquet(traj), json.loads(summ.read_text())
+
+
+def _frames_index(t: np.ndarray, fps: float, slowdown: float) -> np.ndarray:
+    n = max(int(t[-1] * fps * slowdown) + 1, 2)
+    return np.searchsorted(t, np.linspace(0.0, t[-1], n)).clip(0, len(t) - 1)
+
+
+def _robot_for(summary: dict):  # type: ignore[no-untyped-def]
+    from ..simulation.robot import RobotConfig, build_robot
+
+    sc = summary["scenario"]
+    return build_robot(RobotConfig(mass_kg=sc["mass_kg"], v_x_m_s=sc["v0_m_s"], v_y_m_s=sc["v_y_m_s"],
+                                   yaw_rad=sc["yaw_rad"], timestep_s=sc["timestep_s"]))
+
+
+def _expected_x(summary: dict, t: np.ndarray) -> np.ndarray:
+    p = ExpectedModelParams(**summary["expected_parameters"])
+    return model_state(p, t)[1]
+
+
+def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[int, int]) -> list[np.ndarray]:
+    """Frames from MuJoCo's offscreen renderer (raises if no GL context can be made)."""
+    import mujoco
+
+    robot = _robot_for(summary)
+    model = robot.model
+    data = mujoco.MjData(model)
+    ids = robot.ids
+    cols = {
+        "torso_x_qpos": "torso_x_m", "torso_y_qpos": "torso_y_m", "torso_yaw_qpos": "torso_yaw_rad",
+        **{f"{j}_{a}_qpos": f"q_{j}_{a}_rad" for a in ("left", "right") for j in ("shoulder", "elbow", "wrist")},
+    }
+    width, height = size
+    renderer = mujoco.Renderer(model, height, width)
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+    cam.lookat[:] = [robot.wall_x_m - 0.45, 0.0, 0.0]
+    cam.distance, cam.elevation, cam.azimuth = 2.4, -89.9, 90.0
+    t = df["time_s"].to_numpy()
+    x_exp = _expected_x(summary, t) + df["torso_x_m"].iloc[0]
+    frames = []
+    for i in idx:
+        row = df.iloc[int(i)]
+        for adr_key, col in cols.items():
+            data.qpos[ids[adr_key]] = row[col]
+        mujoco.mj_forward(model, data)
+        renderer.update_scene(data, camera=cam)
+        scene = renderer.scene
+        for side in ("left", "right"):
+            f = float(row[f"fn_{side}_n"])
+            if f > 0.5 and scene.ngeom < scene.maxgeom:
+                tip = data.site_xpos[ids[f"hand_tip_{side}"]].copy()
+                tip[2] += 0.35  # above the arm, toward the camera
+                g = scene.geoms[scene.ngeom]
+                mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
+                                    np.array([1.0, 0.15, 0.1, 1.0], dtype=np.float32))
+                mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_ARROW, 0.025, tip,
+                                     tip - np.array([FORCE_ARROW_M_PER_N * f, 0.0, 0.0]))
+                scene.ngeom += 1
+        if scene.ngeom < scene.maxgeom:  # the expected model's torso as a ghost
+            g = scene.geoms[scene.ngeom]
+            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_BOX, np.array([0.12, 0.18, 0.3]),
+                                np.array([x_exp[int(i)], float(row["torso_y_m"]), 0.31]), np.eye(3).ravel(),
+                                np.array([0.2, 0.5, 1.0, 0.25], dtype=np.float32))
+            scene.ngeom += 1
+        frames.append(renderer.render().copy())
+    renderer.close()
+    return frames
+
+
+def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[int, int]) -> list[np.ndarray]:
+    """The same scene drawn with matplotlib (no GL needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..simulation.robot import NOMINAL_LINKS_M, SHOULDER_Y_M
+
+    l1, l2, l3 = NOMINAL_LINKS_M
+    wall = float(summary.get("wall_x_m", 0.0)) or (df["torso_x_m"].iloc[0] + 0.69)
+    t = df["time_s"].to_numpy()
+    x_exp = _expected_x(summary, t) + df["torso_x_m"].iloc[0]
+    w, h = size
+    fig, ax = plt.subplots(figsize=(w / 100, h / 100), dpi=100)
+    frames = []
+    for i in idx:
+        row = df.iloc[int(i)]
+        ax.clear()
+        ax.set_xlim(wall - 1.1, wall + 0.15)
+        ax.set_ylim(-0.6, 0.6)
+        ax.set_aspect("equal")
+        ax.axvline(wall, color="0.4", lw=4)
+        x, y, yaw = row["torso_x_m"], row["torso_y_m"], row["torso_yaw_rad"]
+        c, s = math.cos(yaw), math.sin(yaw)
+        box = np.array([[-0.12, -0.18], [0.12, -0.18], [0.12, 0.18], [-0.12, 0.18], [-0.12, -0.18]])
+        ax.plot(x + box[:, 0] * c - box[:, 1] * s, y + box[:, 0] * s + box[:, 1] * c, "k-")
+        ax.plot(x_exp[int(i)] + box[:, 0], y + box[:, 1], color="tab:blue", alpha=0.35, lw=2)
+        for side, sy in (("left", SHOULDER_Y_M), ("right", -SHOULDER_Y_M)):
+            p = np.array([x - sy * s, y + sy * c])
+            pts = [p.copy()]
+            a = yaw
+            for length, j in ((l1, "shoulder"), (l2, "elbow"), (l3, "wrist")):
+                a += row[f"q_{j}_{side}_rad"]
+                p = p + length * np.array([math.cos(a), math.sin(a)])
+                pts.append(p.copy())
+            pts_a = np.array(pts)
+            ax.plot(pts_a[:, 0], pts_a[:, 1], "o-", color="tab:gray", lw=3, ms=4)
+            f = float(row[f"fn_{side}_n"])
+            if f > 0.5:
+                ax.annotate("", xy=(p[0] - FORCE_ARROW_M_PER_N * f, p[1]), xytext=(p[0], p[1]),
+                            arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 2})
+        ax.set_title(f"t = {row['time_s']:.3f} s   f = {row['fn_left_n'] + row['fn_right_n']:.0f} N")
+        fig.canvas.draw()
+        frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
+    plt.close(fig)
+    return frames
+
+
+def animate(
+    run_dir: str | Path,
+    *,
+    fmt: str = "mp4",
+    out: str | Path | None = None,
+    fps: float = 30.0,
+    slowdown: float = 2.0,
+    size: tuple[int, int] = (640, 480),
+    renderer: str = "auto",
+) -> tuple[Path, str]:
+    """Write an animation of ``run_dir``; returns (path, renderer used: ``mujoco`` or ``matplotlib``).
+
+    Args:
+        run_dir: a folder written by ``astropark run``.
+        fmt: ``mp4`` or ``gif``.
+        out: output file (default ``run_dir/animation.<fmt>``).
+        fps: frames per second of the video.
+        slowdown: video seconds per simulated second.
+        size: (width, height) in pixels.
+        renderer: ``auto`` (MuJoCo, else matplotlib), ``mujoco`` or ``matplotlib``.
+    """
+    import imageio.v2 as imageio
+
+    if fmt not in FORMATS:
+        raise ParameterError(f"format must be one of {', '.join(FORMATS)}, got {fmt!r}")
+    if renderer not in ("auto", "mujoco", "matplotlib"):
+        raise ParameterError(f"renderer must be auto, mujoco or matplotlib, got {renderer!r}")
+    require_positive("fps", fps)
+    require_positive("slowdown", slowdown)
+    rd = Path(run_dir)
+    df, summary = _load_run(rd)
+    idx = _frames_index(df["time_s"].to_numpy(), fps, slowdown)
+    used = "matplotlib"
+    frames: list[np.ndarray] | None = None
+    if renderer in ("auto", "mujoco"):
+        try:
+            frames = render_mujoco(df, summary, idx, size)
+            used = "mujoco"
+        except Exception as exc:  # no GL context on this machine
+            if renderer == "mujoco":
+                raise AnimationError(f"MuJoCo offscreen rendering failed ({type(exc).__name__}: {exc})") from None
+            frames = None
+    if frames is None:
+        frames = render_matplotlib(df, summary, idx, size)
+    path = Path(out) if out is not None else rd / f"animation.{fmt}"
+    if fmt == "mp4":
+        with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
+            for fr in frames:
+                writer.append_data(fr)
+    else:
+        imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)
+    return path, used

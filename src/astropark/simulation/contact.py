@@ -1,0 +1,104 @@
+"""The hand-wall contact law (spec section 5, eq. 30, Table II): ADAMS IMPACT plus friction.
+
+Pure mathematics on floats (no MuJoCo); :mod:`astropark.simulation.hand_contact` applies it
+to the robot. The constants are :class:`astropark.config.ContactParams`.
+
+Normal force on the hand, from the penetration delta = x_tip - x_wall (> 0 inside the wall)
+and its rate:
+
+    f_n = max(0, k delta^e + STEP(delta, 0, 0, d, c_max) * d(delta)/dt),  0 if delta <= 0
+
+with ADAMS's cubic STEP(x, x0, h0, x1, h1) = h0 + (h1 - h0) u^2 (3 - 2u),
+u = clip((x - x0)/(x1 - x0), 0, 1).
+
+Tangential force (eqs. 14-15) with ADAMS's regularised stiction on the slip speed |v_t|:
+below the stiction transition speed v_s the coefficient ramps from 0 to mu_s with STEP
+(a stiff viscous-like region that holds a stuck hand), between v_s and the friction
+transition speed v_d it steps from mu_s to mu_k, above v_d it is mu_k; the force opposes the
+slip. Transition speeds (engineering choice): v_s = 0.02 m/s, v_d = 0.05 m/s. The stiction
+ramp acts like a tangential damper of mu_s f_n / v_s at the tip; with ADAMS's usual 1e-3 m/s
+that is 1.6e5 N s/m at 200 N, which explicit integration of a 0.5 kg hand at a 5e-5 s step
+cannot hold (stable only below 2 m / c = 6e-6 s): the hands chattered in stick-slip at the
+control rate. At 0.02 m/s the damper is 8e3 N s/m (stable below 1.2e-4 s) and a stuck hand
+creeps at F_t / (mu_s f_n / v_s), a few mm/s at most.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..config import ContactParams
+
+
+def step(x: float, x0: float, h0: float, x1: float, h1: float) -> float:
+    """ADAMS STEP: cubic from (x0, h0) to (x1, h1), flat outside, C1-smooth."""
+    if x <= x0:
+        return h0
+    if x >= x1:
+        return h1
+    u = (x - x0) / (x1 - x0)
+    return h0 + (h1 - h0) * u * u * (3.0 - 2.0 * u)
+
+
+def normal_force(delta_m: float, delta_rate_m_s: float, p: ContactParams) -> float:
+    """IMPACT normal force, N (>= 0): zero without penetration."""
+    if delta_m <= 0.0:
+        return 0.0
+    f = p.k_n_per_m_e * delta_m**p.exponent + step(delta_m, 0.0, 0.0, p.depth_m, p.c_max_n_s_per_m) * delta_rate_m_s
+    return f if f > 0.0 else 0.0
+
+
+def friction_coefficient(slip_speed_m_s: float, p: ContactParams) -> float:
+    """ADAMS regularised friction coefficient for a slip speed >= 0."""
+    v = abs(slip_speed_m_s)
+    if v < p.v_stiction_m_s:
+        return step(v, 0.0, 0.0, p.v_stiction_m_s, p.mu_s)
+    if v < p.v_friction_m_s:
+        return step(v, p.v_stiction_m_s, p.mu_s, p.v_friction_m_s, p.mu_k)
+    return p.mu_k
+
+
+def tangential_force(slip_m_s: float, f_n: float, p: ContactParams) -> float:
+    """Friction force along the wall on the hand, N: opposes the slip velocity ``slip_m_s``."""
+    if f_n <= 0.0 or slip_m_s == 0.0:
+        return 0.0
+    mu = friction_coefficient(slip_m_s, p)
+    return -math.copysign(mu * f_n, slip_m_s)
+
+
+def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
+    """A fast, closure-compiled version of the law: ``f(delta, delta_rate, slip) -> (f_n, f_t)``.
+
+    Same mathematics as :func:`normal_force` and :func:`tangential_force` (the tests check them
+    equal on a grid); the constants are bound once because the simulator calls this twice per
+    physics step.
+    """
+    k, e, c_max, d = p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m
+    sqrt = math.sqrt
+    mu_s, mu_k, v_s, v_d = p.mu_s, p.mu_k, p.v_stiction_m_s, p.v_friction_m_s
+
+    def hand_force(delta: float, delta_rate: float, slip: float) -> tuple[float, float]:
+        if delta <= 0.0:
+            return 0.0, 0.0
+        if delta >= d:
+            c = c_max
+        else:
+            u = delta / d
+            c = c_max * u * u * (3.0 - 2.0 * u)
+        f_n = k * (delta * sqrt(delta) if e == 1.5 else delta**e) + c * delta_rate
+        if f_n <= 0.0:
+            return 0.0, 0.0
+        v = slip if slip >= 0.0 else -slip
+        if v == 0.0:
+            return f_n, 0.0
+        if v < v_s:
+            u = v / v_s
+            mu = mu_s * u * u * (3.0 - 2.0 * u)
+        elif v < v_d:
+            u = (v - v_s) / (v_d - v_s)
+            mu = mu_s + (mu_k - mu_s) * u * u * (3.0 - 2.0 * u)
+        else:
+            mu = mu_k
+        return f_n, (-mu * f_n if slip > 0.0 else mu * f_n)
+
+    return hand_force

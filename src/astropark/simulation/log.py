@@ -1,0 +1,88 @@
+"""The trajectory log: one row per control tick, written by column name."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..constants import ARMS
+from ..metrics.failure import Failure
+from ..trials.record import ParkingRecord
+
+_J = ("shoulder", "elbow", "wrist")
+#: The columns of a trajectory, SI units in the names.
+LOG_COLUMNS: tuple[str, ...] = (
+    "time_s", "torso_x_m", "torso_y_m", "torso_yaw_rad", "torso_vx_m_s", "torso_vy_m_s", "torso_omega_rad_s",
+    *(f"q_{j}_{a}_rad" for a in ARMS for j in _J),
+    *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in _J),
+    *(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow")),
+    "fn_left_n", "fn_right_n", "ft_left_n", "ft_right_n", "gap_left_m", "gap_right_m",
+    "tip_y_left_m", "tip_y_right_m", "fn_max_in_period_n",
+    "expected_force_n", "expected_velocity_m_s", "lambda",
+)
+
+
+class TrajectoryLog:
+    """A preallocated table; rows are filled by column name (or by a named group of columns)."""
+
+    def __init__(self, n_rows: int, columns: tuple[str, ...] = LOG_COLUMNS) -> None:
+        self.columns = columns
+        self.data = np.zeros((n_rows, len(columns)))
+        self._index = {c: i for i, c in enumerate(columns)}
+
+    def group(self, names: Iterable[str]) -> np.ndarray:
+        """Column indices of ``names``, for :meth:`put` (unknown names raise ``KeyError``)."""
+        return np.array([self._index[n] for n in names], dtype=int)
+
+    def put(self, row: int, group: np.ndarray, values: Iterable[float] | np.ndarray) -> None:
+        """Write ``values`` into the columns of ``group`` in ``row``."""
+        self.data[row, group] = values
+
+    def set(self, row: int, name: str, value: float) -> None:
+        """Write one value by column name."""
+        self.data[row, self._index[name]] = value
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A simulated parking, one row per control tick (columns in :data:`LOG_COLUMNS`).
+
+    ``gap_*_m`` is the hand tip's distance from the wall (negative = penetration).
+    ``failure`` is set when the run ended as a failed parking (e.g. torso-wall contact).
+    """
+
+    data: np.ndarray
+    mass_kg: float
+    s_max_m: float
+    failure: Failure | None = None
+    meta: dict[str, float | str] = field(default_factory=dict)
+
+    def column(self, name: str) -> np.ndarray:
+        return self.data[:, LOG_COLUMNS.index(name)]
+
+    def to_dataframe(self) -> pd.DataFrame:
+        return pd.DataFrame(self.data, columns=list(LOG_COLUMNS))
+
+    def to_parquet(self, path: str | Path) -> Path:
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        self.to_dataframe().to_parquet(p, index=False)
+        return p
+
+    def to_record(self, label: str = "robot") -> ParkingRecord:
+        """The robot's parking as a :class:`ParkingRecord` (total normal force, torso x)."""
+        t = self.column("time_s")
+        v = self.column("torso_vx_m_s")
+        return ParkingRecord(
+            time_s=t,
+            force_n=self.column("fn_left_n") + self.column("fn_right_n"),
+            position_m=self.column("torso_x_m") - self.column("torso_x_m")[0],
+            velocity_m_s=v,
+            acceleration_m_s2=np.gradient(v, t),
+            mass_kg=self.mass_kg,
+            label=label,
+        )

@@ -1,0 +1,384 @@
+"""The robot astronaut: an MJCF file, checked for the names it must have, varied through
+``mujoco.MjSpec``, with its contact pose stored as the keyframe ``contact``.
+
+Any planar dual-arm robot can be used (``robot.mjcf``). It must have, by these names:
+
+- body ``torso`` on three base joints: slide ``torso_x`` (axis x, toward the wall), slide
+  ``torso_y`` and hinge ``torso_yaw`` (axis z);
+- per arm (``left`` at +y, ``right`` at -y): hinges ``shoulder_{arm}``, ``elbow_{arm}`` and a
+  passive ``wrist_{arm}`` (axis z), each link lying along its body's x axis, the elbow with a
+  range (left flexes to negative angles, right to positive);
+- sites ``hand_tip_{arm}`` (on the hand's x axis) and ``torso_front`` (the point that must not
+  reach the wall);
+- motors ``shoulder_{arm}_motor`` and ``elbow_{arm}_motor``.
+
+The sensors the controller reads, the ``torso_center`` site and the wall are added where the
+file does not have them. Link lengths, the shoulder spacing, the elbow limit and the masses
+are read from the file; the configuration may override the lengths, the elbow limit and the
+wrist stiffness, and scales every mass to ``scenario.mass_kg``.
+
+Built-in robot (``assets/robot_astronaut.xml``; spec section 4): upper arm 0.34 m, forearm
+0.33 m, hand 0.08 m (a tall adult's proportions), shoulders 0.20 m either side, elbow limit
+150 deg. With the elbows bent 50.2 deg at contact, the travel limit computed from this
+geometry is the paper's s_max = 0.433 m. Shorter, average-adult arms (0.31 / 0.29 m) would
+have to start 21.5 deg from straight and fold at 19 rad/s at contact; these fold at 7.5 rad/s.
+
+Wrist (engineering choice): a passive spring of 150 N m/rad, relaxed in the contact pose. The
+hand is a 0.08 m strut pushed end-on against the wall, which buckles at k / L = 375 N per hand
+with 30 N m/rad; 150 N m/rad moves that to 1.9 kN.
+
+Touchdown (engineering choice): the robot "catches" the wall like a human. The simulation
+starts at the instant the hand tips meet the wall at zero normal speed, the torso moving at
+v0, with arm joint rates that keep the hand tips at rest along the wall normal
+(J qdot = -v_base). Without it the hands hit the wall at the robot's speed: a 40 kN, 0.2 ms
+spike and chatter.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..config import BUILTIN_ROBOT, ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
+from ..constants import ARMS
+from ..errors import ParameterError
+
+ASSET = "robot_astronaut.xml"
+#: Name of the keyframe holding the state at first contact.
+CONTACT_KEY = "contact"
+JOINTS = ("shoulder", "elbow", "wrist")
+#: Radii of the uniform-rod model used where a link length is overridden, m.
+LINK_RADIUS_M = {"upper_arm": 0.04, "forearm": 0.035, "hand": 0.02}
+INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
+
+_OBJ = mujoco.mjtObj
+REQUIRED_NAMES: dict[str, tuple[str, ...]] = {
+    "body": ("torso",),
+    "joint": ("torso_x", "torso_y", "torso_yaw", *(f"{j}_{a}" for a in ARMS for j in JOINTS)),
+    "site": ("torso_front", *(f"hand_tip_{a}" for a in ARMS)),
+    "actuator": tuple(f"{j}_{a}_motor" for a in ARMS for j in ("shoulder", "elbow")),
+}
+_OBJ_TYPES = {"body": _OBJ.mjOBJ_BODY, "joint": _OBJ.mjOBJ_JOINT, "site": _OBJ.mjOBJ_SITE,
+              "actuator": _OBJ.mjOBJ_ACTUATOR}
+
+#: Sensors the controller reads: name -> (type, object type, object name).
+SENSORS: dict[str, tuple[mujoco.mjtSensor, mujoco.mjtObj, str]] = {
+    "torso_pos": (mujoco.mjtSensor.mjSENS_FRAMEPOS, _OBJ.mjOBJ_SITE, "torso_center"),
+    "torso_linvel": (mujoco.mjtSensor.mjSENS_FRAMELINVEL, _OBJ.mjOBJ_SITE, "torso_center"),
+    "torso_angvel": (mujoco.mjtSensor.mjSENS_FRAMEANGVEL, _OBJ.mjOBJ_SITE, "torso_center"),
+    "torso_yaw_pos": (mujoco.mjtSensor.mjSENS_JOINTPOS, _OBJ.mjOBJ_JOINT, "torso_yaw"),
+    **{f"{j}_{a}_pos": (mujoco.mjtSensor.mjSENS_JOINTPOS, _OBJ.mjOBJ_JOINT, f"{j}_{a}") for a in ARMS for j in JOINTS},
+    **{f"{j}_{a}_vel": (mujoco.mjtSensor.mjSENS_JOINTVEL, _OBJ.mjOBJ_JOINT, f"{j}_{a}") for a in ARMS for j in JOINTS},
+}
+
+
+class RobotModelError(ParameterError):
+    """An MJCF file is not a usable astropark robot; the message names what is missing or wrong."""
+
+
+@dataclass(frozen=True)
+class ArmGeometry:
+    """The arms as built (symmetric), SI units.
+
+    Attributes:
+        upper_arm_m, forearm_m, hand_m: link lengths, m.
+        shoulder_y_m: lateral distance of each shoulder from the torso centre, m.
+        elbow_limit_rad: elbow flexion limit, rad.
+    """
+
+    upper_arm_m: float
+    forearm_m: float
+    hand_m: float
+    shoulder_y_m: float
+    elbow_limit_rad: float
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """A compiled robot: the MuJoCo model, its geometry and the ids the simulator needs, by name."""
+
+    config: RobotConfig
+    scenario: ScenarioConfig
+    model: mujoco.MjModel
+    geometry: ArmGeometry
+    wall_x_m: float
+    s_max_m: float
+    qpos0: np.ndarray
+    qvel0: np.ndarray
+    ids: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def total_mass_kg(self) -> float:
+        return float(np.sum(self.model.body_mass[self.ids["torso"]:]))
+
+
+def mjcf_path(robot: RobotConfig) -> Path:
+    """The MJCF file of ``robot.mjcf`` (the package's asset for ``builtin``)."""
+    if robot.mjcf == BUILTIN_ROBOT:
+        with resources.as_file(resources.files("astropark.simulation") / "assets" / ASSET) as p:
+            return Path(p)
+    p = Path(robot.mjcf).expanduser()
+    if not p.is_file():
+        raise RobotModelError(f"robot.mjcf: file not found: {p}")
+    return p
+
+
+def _reach(l1: float, l2: float, flexion: float) -> float:
+    """Shoulder-to-wrist distance of a 2-link arm with the elbow flexed by ``flexion``."""
+    return math.sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * math.cos(flexion))
+
+
+def _normal_reach(g: ArmGeometry, hand_offset_m: float, flexion: float) -> float:
+    """Shoulder-to-wrist distance along the wall normal, the wrist ``hand_offset_m`` outside."""
+    r = _reach(g.upper_arm_m, g.forearm_m, flexion)
+    if r <= hand_offset_m:
+        return 0.0
+    return math.sqrt(r * r - hand_offset_m**2)
+
+
+def travel_limit_m(g: ArmGeometry, robot: RobotConfig) -> float:
+    """Geometric travel limit s_max: torso travel until the elbow reaches its flexion limit.
+
+    The hand stays square to the wall at its contact point, so the wrist is fixed
+    ``hand_offset_m`` outside the shoulder line; the torso advances by the loss of the
+    shoulder-wrist reach along the normal.
+    """
+    return (_normal_reach(g, robot.hand_offset_m, robot.initial_elbow_flexion_rad)
+            - _normal_reach(g, robot.hand_offset_m, g.elbow_limit_rad))
+
+
+def _rod_inertia(mass: float, length: float, radius: float) -> list[float]:
+    axial = 0.5 * mass * radius * radius
+    transverse = mass * (3 * radius * radius + length * length) / 12.0
+    return [axial, transverse, transverse]
+
+
+def arm_ik(g: ArmGeometry, hand_offset_m: float, side: str, shoulder_xy: np.ndarray, wall_x: float,
+           yaw: float) -> tuple[float, float, float]:
+    """Joint angles (shoulder, elbow, wrist) putting the hand square on the wall, ``hand_offset_m``
+    outside the shoulder."""
+    l1, l2, l3 = g.upper_arm_m, g.forearm_m, g.hand_m
+    out = hand_offset_m if side == "left" else -hand_offset_m
+    wrist = np.array([wall_x - l3, shoulder_xy[1] + out])
+    d = wrist - shoulder_xy
+    r = float(np.hypot(*d))
+    c = (r * r - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if not -1 < c < 1:
+        raise ParameterError(f"the {side} hand cannot reach the wall (reach {r:.3f} m)")
+    flex = math.acos(c)
+    sgn = 1.0 if side == "left" else -1.0  # elbows bend outward
+    base = math.atan2(d[1], d[0])
+    inner = math.atan2(l2 * math.sin(flex), l1 + l2 * math.cos(flex))
+    phi1 = base + sgn * inner  # absolute upper-arm angle
+    q1 = phi1 - yaw
+    q2 = -sgn * flex
+    q3 = -(yaw + q1 + q2)  # hand absolute angle 0: square to the wall
+    return q1, q2, q3
+
+
+def _check_names(model: mujoco.MjModel, source: str) -> None:
+    missing = [f"{kind} {name}" for kind, names in REQUIRED_NAMES.items() for name in names
+               if mujoco.mj_name2id(model, _OBJ_TYPES[kind], name) < 0]
+    if missing:
+        raise RobotModelError(f"{source}: not an astropark robot, missing: {', '.join(missing)}")
+    want = {"torso_x": (mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)), "torso_y": (mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
+            "torso_yaw": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)),
+            **{f"{j}_{a}": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)) for a in ARMS for j in JOINTS}}
+    for name, (jtype, axis) in want.items():
+        jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, name)
+        if model.jnt_type[jid] != jtype or not np.allclose(model.jnt_axis[jid], axis):
+            kind = "slide" if jtype == mujoco.mjtJoint.mjJNT_SLIDE else "hinge"
+            raise RobotModelError(f"{source}: joint {name} must be a {kind} with axis {' '.join(map(str, axis))}")
+
+
+def _link_bodies(model: mujoco.MjModel, side: str) -> tuple[int, int, int]:
+    """Body ids of the upper arm, forearm and hand (the bodies of the three arm joints)."""
+    return tuple(int(model.jnt_bodyid[mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"{j}_{side}")])
+                 for j in JOINTS)  # type: ignore[return-value]
+
+
+def _geometry(model: mujoco.MjModel, source: str) -> ArmGeometry:
+    """Read the arms' geometry from a compiled model, checking that it is planar and symmetric."""
+    per_side = []
+    for side in ARMS:
+        upper, fore, hand = _link_bodies(model, side)
+        tip = model.site_pos[mujoco.mj_name2id(model, _OBJ.mjOBJ_SITE, f"hand_tip_{side}")]
+        for what, vec in (("forearm body", model.body_pos[fore]), ("hand body", model.body_pos[hand]),
+                          (f"hand_tip_{side} site", tip)):
+            if abs(vec[1]) > 1e-9 or abs(vec[2]) > 1e-9 or vec[0] <= 0:
+                raise RobotModelError(f"{source}: the {side} {what} must lie on its parent link's +x axis")
+        shoulder = model.body_pos[upper]
+        elbow = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"elbow_{side}")
+        if not model.jnt_limited[elbow]:
+            raise RobotModelError(f"{source}: joint elbow_{side} needs a range (its flexion limit)")
+        lo, hi = model.jnt_range[elbow]
+        limit = -lo if side == "left" else hi
+        if limit <= 0:
+            raise RobotModelError(f"{source}: joint elbow_{side} must flex to {'negative' if side == 'left' else 'positive'}"
+                                  " angles (elbows bend outward)")
+        per_side.append((float(model.body_pos[fore][0]), float(model.body_pos[hand][0]), float(tip[0]),
+                         float(shoulder[1]) if side == "left" else -float(shoulder[1]), float(limit), float(shoulder[0])))
+    (l1, l2, l3, sy, lim, sx), right = per_side
+    if not np.allclose(per_side[0], right, rtol=0, atol=1e-9) or sy <= 0 or abs(sx) > 1e-9:
+        raise RobotModelError(f"{source}: the arms must be mirror images, shoulders at (0, +-y) on the torso")
+    return ArmGeometry(l1, l2, l3, sy, lim)
+
+
+def _apply_overrides(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: RobotConfig, scale: float) -> None:
+    """Mass scaling and the configuration's overrides, applied through the spec."""
+    for b in range(1, model.nbody):
+        body = spec.body(mujoco.mj_id2name(model, _OBJ.mjOBJ_BODY, b))
+        body.mass *= scale
+        body.inertia = [v * scale for v in body.inertia]
+    lengths = {"upper_arm": robot.upper_arm_m, "forearm": robot.forearm_m, "hand": robot.hand_m}
+    for side in ARMS:
+        bodies = dict(zip(("upper_arm", "forearm", "hand"), _link_bodies(model, side)))
+        for part, length in lengths.items():
+            if length is None:
+                continue
+            name = mujoco.mj_id2name(model, _OBJ.mjOBJ_BODY, bodies[part])
+            body = spec.body(name)
+            body.ipos = [length / 2, 0, 0]
+            body.inertia = _rod_inertia(body.mass, length, LINK_RADIUS_M[part])
+            child = {"upper_arm": "forearm", "forearm": "hand"}.get(part)
+            if child is not None:
+                spec.body(mujoco.mj_id2name(model, _OBJ.mjOBJ_BODY, bodies[child])).pos = [length, 0, 0]
+            else:
+                spec.site(f"hand_tip_{side}").pos = [length, 0, 0]
+            geom = spec.geom(f"{name}_geom")  # the built-in robot's visual, if the file has one
+            if geom is not None and part != "hand":
+                geom.fromto = [0, 0, 0, length, 0, 0]
+            elif geom is not None:
+                geom.pos = [length / 2, 0, 0]
+                geom.size = [length / 2, geom.size[1], geom.size[2]]
+        if robot.wrist_stiffness_n_m_per_rad is not None:
+            spec.joint(f"wrist_{side}").stiffness = [robot.wrist_stiffness_n_m_per_rad, 0.0, 0.0]
+        if robot.elbow_limit_rad is not None:
+            lim = robot.elbow_limit_rad
+            spec.joint(f"elbow_{side}").range = [-lim, 0] if side == "left" else [0, lim]
+
+
+def _ensure_sensors_and_wall(spec: mujoco.MjSpec) -> None:
+    if spec.site("torso_center") is None:
+        spec.body("torso").add_site(name="torso_center", pos=[0, 0, 0], size=[0.01, 0, 0])
+    for name, (stype, otype, oname) in SENSORS.items():
+        if spec.sensor(name) is None:
+            spec.add_sensor(name=name, type=stype, objtype=otype, objname=oname)
+    if spec.site("wall_surface") is None:
+        spec.worldbody.add_site(name="wall_surface", pos=[0, 0, 0], size=[0.005, 0, 0])
+    if spec.geom("wall_plate") is None:
+        spec.worldbody.add_geom(name="wall_plate", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 1.0, 0.5],
+                                contype=0, conaffinity=0, rgba=[0.6, 0.6, 0.65, 0.4])
+
+
+def build_robot(
+    robot: RobotConfig | None = None, scenario: ScenarioConfig | None = None, physics: PhysicsConfig | None = None
+) -> Robot:
+    """Load, check and compile the robot for a run, and compute its contact pose."""
+    robot = robot or RobotConfig()
+    scenario = scenario or ScenarioConfig()
+    physics = physics or PhysicsConfig()
+    path = mjcf_path(robot)
+    source = "robot.mjcf" if robot.mjcf == BUILTIN_ROBOT else path.name
+    try:
+        spec = mujoco.MjSpec.from_file(str(path))
+        model = spec.compile()
+    except (ValueError, RuntimeError) as exc:
+        raise RobotModelError(f"{source}: MuJoCo cannot load it ({' '.join(str(exc).split())})") from None
+    _check_names(model, source)
+    if spec.key(CONTACT_KEY) is not None:
+        raise RobotModelError(f"{source}: the keyframe name {CONTACT_KEY!r} is reserved for the contact state")
+    _geometry(model, source)  # the file's own arms must be valid before they are changed
+    scale = scenario.mass_kg / float(np.sum(model.body_mass))
+    spec.option.timestep = physics.timestep_s
+    spec.option.integrator = INTEGRATORS[physics.integrator]
+    _apply_overrides(spec, model, robot, scale)
+    _ensure_sensors_and_wall(spec)
+    model = spec.compile()
+    geom = _geometry(model, source)
+    if not robot.initial_elbow_flexion_rad < geom.elbow_limit_rad:
+        raise ParameterError(f"robot.initial_elbow_flexion_rad must be below the elbow limit "
+                             f"{geom.elbow_limit_rad:.4g} rad, got {robot.initial_elbow_flexion_rad!r}")
+    if not robot.hand_offset_m < 0.5 * geom.upper_arm_m:
+        raise ParameterError(f"robot.hand_offset_m must be below half the upper arm ({0.5 * geom.upper_arm_m:g} m), "
+                             f"got {robot.hand_offset_m!r}")
+    # Contact pose with the torso at the origin: the wall where the hand tips are. The passive
+    # wrist is relaxed in the contact pose (hand square to the wall): a spring preloaded at
+    # contact would push the tip along the wall from the first instant.
+    wall_x = _normal_reach(geom, robot.hand_offset_m, robot.initial_elbow_flexion_rad) + geom.hand_m
+    c, s_ = math.cos(scenario.yaw_rad), math.sin(scenario.yaw_rad)
+    for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
+        q_contact = arm_ik(geom, robot.hand_offset_m, side, np.array([-s_ * y, c * y]), wall_x, scenario.yaw_rad)
+        spec.joint(f"wrist_{side}").springref = q_contact[2]
+    spec.site("wall_surface").pos = [wall_x, 0, 0]
+    spec.geom("wall_plate").pos = [wall_x + 0.01, 0, 0]
+    model = spec.compile()
+    ids = _ids(model)
+    qpos0, qvel0 = _contact_state(robot, scenario, geom, model, ids, wall_x)
+    # the contact state becomes part of the model, as the keyframe "contact"
+    spec.add_key(name=CONTACT_KEY, qpos=qpos0.tolist(), qvel=qvel0.tolist())
+    model = spec.compile()
+    ids["contact_key"] = mujoco.mj_name2id(model, _OBJ.mjOBJ_KEY, CONTACT_KEY)
+    return Robot(robot, scenario, model, geom, wall_x, travel_limit_m(geom, robot), qpos0, qvel0, ids)
+
+
+def build_robot_for(config: ParkingConfig) -> Robot:
+    """:func:`build_robot` for the sections of a run's configuration."""
+    return build_robot(config.robot, config.scenario, config.physics)
+
+
+def _ids(model: mujoco.MjModel) -> dict[str, int]:
+    ids = {
+        "torso": mujoco.mj_name2id(model, _OBJ.mjOBJ_BODY, "torso"),
+        "torso_front": mujoco.mj_name2id(model, _OBJ.mjOBJ_SITE, "torso_front"),
+    }
+    for side in ARMS:
+        ids[f"hand_tip_{side}"] = mujoco.mj_name2id(model, _OBJ.mjOBJ_SITE, f"hand_tip_{side}")
+        ids[f"hand_{side}"] = _link_bodies(model, side)[2]
+        for j in JOINTS:
+            jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"{j}_{side}")
+            ids[f"{j}_{side}_qpos"] = int(model.jnt_qposadr[jid])
+            ids[f"{j}_{side}_dof"] = int(model.jnt_dofadr[jid])
+        for j in ("shoulder", "elbow"):
+            ids[f"{j}_{side}_motor"] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, f"{j}_{side}_motor")
+    for j in ("torso_x", "torso_y", "torso_yaw"):
+        jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, j)
+        ids[f"{j}_qpos"] = int(model.jnt_qposadr[jid])
+        ids[f"{j}_dof"] = int(model.jnt_dofadr[jid])
+    return ids
+
+
+def _contact_state(robot: RobotConfig, scenario: ScenarioConfig, geom: ArmGeometry, model: mujoco.MjModel,
+                   ids: dict[str, int], wall_x: float) -> tuple[np.ndarray, np.ndarray]:
+    qpos = np.zeros(model.nq)
+    qvel = np.zeros(model.nv)
+    qpos[ids["torso_yaw_qpos"]] = scenario.yaw_rad
+    c, s = math.cos(scenario.yaw_rad), math.sin(scenario.yaw_rad)
+    for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
+        shoulder = np.array([-s * y, c * y])
+        q = arm_ik(geom, robot.hand_offset_m, side, shoulder, wall_x, scenario.yaw_rad)
+        for j, val in zip(JOINTS, q):
+            qpos[ids[f"{j}_{side}_qpos"]] = val
+    qvel[ids["torso_x_dof"]] = scenario.v_x_m_s
+    qvel[ids["torso_y_dof"]] = scenario.v_y_m_s
+    # Catch: joint rates that hold each hand tip still along the wall normal, and keep the
+    # hand square to the wall (wrist rate cancels the others), while it moves along y with the torso.
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    jac = np.zeros((3, model.nv))
+    for side in ARMS:
+        mujoco.mj_jacSite(model, data, jac, None, ids[f"hand_tip_{side}"])
+        cols = [ids[f"shoulder_{side}_dof"], ids[f"elbow_{side}_dof"], ids[f"wrist_{side}_dof"]]
+        # with wrist rate = -(q1' + q2'), the tip moves like the wrist: use columns q1 - q3, q2 - q3
+        a = np.column_stack((jac[:2, cols[0]] - jac[:2, cols[2]], jac[:2, cols[1]] - jac[:2, cols[2]]))
+        target = np.array([-scenario.v_x_m_s, -scenario.v_y_m_s if robot.catch_tangential else 0.0])
+        qd = np.linalg.solve(a, target)
+        qvel[cols[0]], qvel[cols[1]], qvel[cols[2]] = qd[0], qd[1], -(qd[0] + qd[1])
+    return qpos, qvel

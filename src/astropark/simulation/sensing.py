@@ -1,0 +1,66 @@
+"""What the controller reads: MuJoCo sensors turned into :class:`SensorReadings`, plus noise.
+
+Readings are taken from ``sensordata`` as of the last ``mj_step1``, so they are one physics
+step old. White Gaussian noise (``sensing.*``) is added per reading, from the run's seed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+
+from ..config import SensingConfig
+from ..constants import ARMS
+from ..control.controller import SensorReadings
+
+_J = ("shoulder", "elbow", "wrist")
+
+
+class SensorReader:
+    """Reads the controller's sensors of one model by name, with optional noise."""
+
+    def __init__(self, model: mujoco.MjModel, noise: SensingConfig | None = None) -> None:
+        sl = {}
+        for sid in range(model.nsensor):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SENSOR, sid)
+            sl[name] = slice(int(model.sensor_adr[sid]), int(model.sensor_adr[sid] + model.sensor_dim[sid]))
+        self._sl = sl
+        self.noise = noise if noise is not None and noise.active else None
+        self._rng = np.random.default_rng(noise.seed) if self.noise is not None else None
+
+    def read(self, sensordata: np.ndarray, time_s: float) -> SensorReadings:
+        sd, sl = sensordata, self._sl
+        lin = sd[sl["torso_linvel"]]
+        pos = sd[sl["torso_pos"]]
+        q = {a: tuple(float(sd[sl[f"{j}_{a}_pos"]][0]) for j in _J) for a in ARMS}
+        qd = {a: tuple(float(sd[sl[f"{j}_{a}_vel"]][0]) for j in _J) for a in ARMS}
+        readings = SensorReadings(
+            time_s=time_s,
+            torso_yaw_rad=float(sd[sl["torso_yaw_pos"]][0]),
+            torso_omega_rad_s=float(sd[sl["torso_angvel"]][2]),
+            torso_position_m=(float(pos[0]), float(pos[1])),
+            torso_velocity_m_s=(float(lin[0]), float(lin[1])),
+            q_rad=q,  # type: ignore[arg-type]
+            qd_rad_s=qd,  # type: ignore[arg-type]
+        )
+        if self.noise is None:
+            return readings
+        return _noisy(readings, self.noise, self._rng)  # type: ignore[arg-type]
+
+
+def _noisy(s: SensorReadings, n: SensingConfig, rng: np.random.Generator) -> SensorReadings:
+    g = rng.normal
+    ang, rate = n.angle_noise_rad, n.angular_rate_noise_rad_s
+    return replace(
+        s,
+        torso_yaw_rad=s.torso_yaw_rad + g(0, ang) if ang else s.torso_yaw_rad,
+        torso_omega_rad_s=s.torso_omega_rad_s + g(0, rate) if rate else s.torso_omega_rad_s,
+        torso_position_m=tuple(v + g(0, n.position_noise_m) for v in s.torso_position_m)
+        if n.position_noise_m else s.torso_position_m,
+        torso_velocity_m_s=tuple(v + g(0, n.velocity_noise_m_s) for v in s.torso_velocity_m_s)
+        if n.velocity_noise_m_s else s.torso_velocity_m_s,
+        q_rad={a: tuple(v + g(0, ang) for v in q) for a, q in s.q_rad.items()} if ang else s.q_rad,
+        qd_rad_s={a: tuple(v + g(0, rate) for v in q) for a, q in s.qd_rad_s.items()} if rate else s.qd_rad_s,
+    )

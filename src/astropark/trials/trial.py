@@ -1,0 +1,316 @@
+"""Human parking trials: the raw record as measured, and its readers (CSV and C3D).
+
+A :class:`Trial` is what the instruments gave, on their own clock, before contact detection
+and filtering (those live in :mod:`astropark.preprocess`).
+
+CSV format (see README): a header row with ``time_s``, ``force_n``, ``position_m`` and
+optionally ``velocity_m_s``; lines starting with ``#`` are comments, and ``# key: value``
+comment lines carry metadata (``mass_kg`` is the one the package uses).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..errors import ParameterError, TrialFormatError, require_positive
+
+REQUIRED_COLUMNS = ("time_s", "force_n", "position_m")
+OPTIONAL_COLUMNS = ("velocity_m_s",)
+#: Fewest samples a trial may have (0.5 s at the minimum rate of 100 Hz).
+MIN_SAMPLES = 50
+#: Lowest accepted sampling rate, Hz (issue 2: rate >= 100 Hz).
+MIN_RATE_HZ = 100.0
+
+
+@dataclass(frozen=True, eq=False)
+class Trial:
+    """A measured parking trial, on the instrument clock.
+
+    Attributes:
+        time_s: strictly increasing sample times, s (any origin).
+        force_n: total normal contact force on both hands, N.
+        position_m: torso displacement along the wall normal (toward the wall positive), m.
+        mass_kg: total moving mass (subject + sled), kg.
+        velocity_m_s: measured torso normal velocity, m/s, or ``None``.
+        metadata: the ``# key: value`` comment lines of the file.
+        source: where the trial came from (file name or "reference").
+    """
+
+    time_s: np.ndarray
+    force_n: np.ndarray
+    position_m: np.ndarray
+    mass_kg: float
+    velocity_m_s: np.ndarray | None = None
+    metadata: dict[str, str] = field(default_factory=dict)
+    source: str = "trial"
+
+    def __post_init__(self) -> None:
+        require_positive("mass_kg", self.mass_kg)
+        cols = {"time_s": self.time_s, "force_n": self.force_n, "position_m": self.position_m}
+        if self.velocity_m_s is not None:
+            cols["velocity_m_s"] = self.velocity_m_s
+        n = None
+        for name, values in cols.items():
+            arr = np.array(values, dtype=float)  # a copy: the caller's array stays writable
+            if arr.ndim != 1:
+                raise TrialFormatError(f"{self.source}: column {name} must be 1-D")
+            bad = np.flatnonzero(~np.isfinite(arr))
+            if bad.size:
+                raise TrialFormatError(
+                    f"{self.source}: column {name} has a missing or non-finite value at sample {bad[0]}"
+                )
+            if n is None:
+                n = arr.size
+            elif arr.size != n:
+                raise TrialFormatError(f"{self.source}: column {name} has {arr.size} samples, time_s has {n}")
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        assert n is not None
+        if n < MIN_SAMPLES:
+            raise TrialFormatError(f"{self.source}: too few samples ({n}); at least {MIN_SAMPLES} are needed")
+        dt = np.diff(self.time_s)
+        bad = np.flatnonzero(dt <= 0)
+        if bad.size:
+            raise TrialFormatError(
+                f"{self.source}: time_s is not strictly increasing at sample {bad[0] + 1} "
+                f"({self.time_s[bad[0]]!r} then {self.time_s[bad[0] + 1]!r})"
+            )
+        rate = 1.0 / float(np.median(dt))
+        if rate < MIN_RATE_HZ * 0.999:
+            raise TrialFormatError(f"{self.source}: sampling rate {rate:.1f} Hz is below {MIN_RATE_HZ:.0f} Hz")
+
+    @property
+    def rate_hz(self) -> float:
+        """Median sampling rate, Hz."""
+        return 1.0 / float(np.median(np.diff(self.time_s)))
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The columns of the trial file."""
+        d = {"time_s": self.time_s, "force_n": self.force_n, "position_m": self.position_m}
+        if self.velocity_m_s is not None:
+            d["velocity_m_s"] = self.velocity_m_s
+        return pd.DataFrame(d)
+
+
+def _parse_metadata(lines: list[str]) -> dict[str, str]:
+    meta: dict[str, str] = {}
+    for line in lines:
+        body = line.lstrip("#").strip()
+        if ":" in body:
+            key, value = body.split(":", 1)
+            key = key.strip()
+            if key and " " not in key:
+                meta[key] = value.strip()
+    return meta
+
+
+def _resolve_mass(meta: dict[str, str], mass_kg: float | None, source: str) -> float:
+    if mass_kg is not None:
+        require_positive("mass_kg", mass_kg)
+        return float(mass_kg)
+    if "mass_kg" not in meta:
+        raise TrialFormatError(f"{source}: no mass given: add a '# mass_kg: ...' line or pass --mass-kg")
+    try:
+        m = float(meta["mass_kg"])
+    except ValueError:
+        raise TrialFormatError(f"{source}: metadata mass_kg is not a number: {meta['mass_kg']!r}") from None
+    if not math.isfinite(m) or m <= 0:
+        raise ParameterError(f"mass_kg must be a finite number > 0, got {m!r} (from {source})")
+    return m
+
+
+def read_trial_csv(path: str | Path, *, mass_kg: float | None = None) -> Trial:
+    """Read a trial CSV file (format in the module docstring).
+
+    Args:
+        path: the file.
+        mass_kg: total moving mass, kg; overrides the file's ``# mass_kg:`` metadata.
+
+    Raises:
+        TrialFormatError: the file is missing, malformed or incomplete; the message names the
+            column, line or value at fault.
+        ParameterError: the mass is not positive.
+    """
+    p = Path(path)
+    source = p.name
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise TrialFormatError(f"trial file not found: {p}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TrialFormatError(f"cannot read trial file {p}: {exc}") from None
+    lines = text.splitlines()
+    comments = [ln for ln in lines if ln.lstrip().startswith("#")]
+    body = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
+    if not body:
+        raise TrialFormatError(f"{source}: no header row and no data")
+    header_line, header = body[0]
+    names = [h.strip() for h in header.split(",")]
+    dupes = sorted({n for n in names if names.count(n) > 1})
+    if dupes:
+        raise TrialFormatError(f"{source}: duplicate column(s) {', '.join(dupes)} in the header (line {header_line})")
+    missing = [c for c in REQUIRED_COLUMNS if c not in names]
+    if missing:
+        raise TrialFormatError(
+            f"{source}: missing required column(s) {', '.join(missing)}; header has {', '.join(names)}"
+        )
+    data: dict[str, list[float]] = {n: [] for n in names}
+    for line_no, ln in body[1:]:
+        cells = [c.strip() for c in ln.split(",")]
+        if len(cells) != len(names):
+            raise TrialFormatError(f"{source}: line {line_no} has {len(cells)} fields, the header has {len(names)}")
+        for name, cell in zip(names, cells):
+            if name not in REQUIRED_COLUMNS and name not in OPTIONAL_COLUMNS:
+                continue
+            try:
+                value = float(cell)
+            except ValueError:
+                raise TrialFormatError(f"{source}: line {line_no}, column {name}: not a number: {cell!r}") from None
+            if not math.isfinite(value):
+                raise TrialFormatError(f"{source}: line {line_no}, column {name}: value is {cell!r}")
+            data[name].append(value)
+    meta = _parse_metadata(comments)
+    mass = _resolve_mass(meta, mass_kg, source)
+    return Trial(
+        time_s=np.array(data["time_s"]),
+        force_n=np.array(data["force_n"]),
+        position_m=np.array(data["position_m"]),
+        velocity_m_s=np.array(data["velocity_m_s"]) if "velocity_m_s" in names else None,
+        mass_kg=mass,
+        metadata=meta,
+        source=source,
+    )
+
+
+def write_trial_csv(trial: Trial, path: str | Path, *, comments: list[str] | None = None) -> Path:
+    """Write ``trial`` in the CSV trial format, with its mass and metadata as comments."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    meta = dict(trial.metadata)
+    meta["mass_kg"] = repr(float(trial.mass_kg))
+    head = [f"# {c}" for c in (comments or [])] + [f"# {k}: {v}" for k, v in meta.items()]
+    df = trial.to_dataframe()
+    with p.open("w", encoding="utf-8", newline="\n") as fh:
+        fh.write("\n".join(head) + "\n")
+        df.to_csv(fh, index=False, float_format="%.9g", lineterminator="\n")
+    return p
+
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+_LENGTH_UNITS_M = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
+
+
+def read_trial_c3d(
+    path: str | Path,
+    *,
+    force_channel: str,
+    marker: str,
+    axis: str = "x",
+    mass_kg: float,
+    force_scale_n: float = 1.0,
+    position_units: str | None = None,
+) -> Trial:
+    """Read a trial from a C3D motion-capture file with ezc3d.
+
+    The force is one analog channel (already the normal force of both hands, times
+    ``force_scale_n`` N per unit); the torso displacement is one marker's coordinate along
+    ``axis`` (``x``, ``y``, ``z``, or with a leading ``-`` to flip the sign so that the motion
+    toward the wall is positive). Marker data are linearly resampled onto the analog clock.
+
+    Args:
+        path: the ``.c3d`` file.
+        force_channel: label of the analog channel holding the normal force.
+        marker: label of the torso marker.
+        axis: wall-normal axis of the lab frame, optionally signed (``-y``).
+        mass_kg: total moving mass, kg.
+        force_scale_n: newtons per analog unit.
+        position_units: marker units (``mm``, ``cm``, ``m``); default: the file's POINT:UNITS.
+    """
+    import ezc3d
+
+    p = Path(path)
+    source = p.name
+    require_positive("mass_kg", mass_kg)
+    require_positive("force_scale_n", force_scale_n)
+    sign = -1.0 if axis.startswith("-") else 1.0
+    ax = axis.lstrip("+-").lower()
+    if ax not in _AXES:
+        raise ParameterError(f"axis must be one of x, y, z (optionally signed), got {axis!r}")
+    if not p.is_file():
+        raise TrialFormatError(f"trial file not found: {p}")
+    try:
+        c3d = ezc3d.c3d(str(p))
+    except Exception as exc:  # ezc3d raises plain RuntimeError/IOError on malformed files
+        raise TrialFormatError(f"{source}: not a readable C3D file ({exc})") from None
+    params = c3d["parameters"]
+    point_labels = [s.strip() for s in params["POINT"]["LABELS"]["value"]]
+    analog_labels = [s.strip() for s in params["ANALOG"]["LABELS"]["value"]] if "ANALOG" in params else []
+    if marker not in point_labels:
+        raise TrialFormatError(f"{source}: no marker {marker!r}; markers are {', '.join(point_labels) or 'none'}")
+    if force_channel not in analog_labels:
+        raise TrialFormatError(
+            f"{source}: no analog channel {force_channel!r}; channels are {', '.join(analog_labels) or 'none'}"
+        )
+    units = position_units
+    if units is None:
+        units = str(params["POINT"]["UNITS"]["value"][0]).strip() if "UNITS" in params["POINT"] else "m"
+    if units not in _LENGTH_UNITS_M:
+        raise ParameterError(f"position units must be one of {', '.join(_LENGTH_UNITS_M)}, got {units!r}")
+    point_rate = float(c3d["header"]["points"]["frame_rate"])
+    analog_rate = float(c3d["header"]["analogs"]["frame_rate"])
+    pts = np.asarray(c3d["data"]["points"])
+    pos = sign * pts[_AXES[ax], point_labels.index(marker), :] * _LENGTH_UNITS_M[units]
+    force = np.asarray(c3d["data"]["analogs"])[0, analog_labels.index(force_channel), :] * force_scale_n
+    t_points = np.arange(pos.size) / point_rate
+    t_analog = np.arange(force.size) / analog_rate
+    keep = t_analog <= t_points[-1]
+    if np.any(~np.isfinite(pos)):
+        raise TrialFormatError(f"{source}: marker {marker!r} has gaps (NaN frames); fill them before reading")
+    return Trial(
+        time_s=t_analog[keep],
+        force_n=force[keep],
+        position_m=np.interp(t_analog[keep], t_points, pos),
+        mass_kg=float(mass_kg),
+        metadata={"format": "c3d", "force_channel": force_channel, "marker": marker, "axis": axis},
+        source=source,
+    )
+
+
+def read_trial(
+    path: str | Path,
+    *,
+    mass_kg: float | None = None,
+    force_channel: str | None = None,
+    marker: str | None = None,
+    axis: str = "x",
+    force_scale_n: float = 1.0,
+    position_units: str | None = None,
+) -> Trial:
+    """Read a trial file by its suffix: ``.c3d`` with ezc3d, anything else as CSV.
+
+    For C3D, ``mass_kg``, ``force_channel`` and ``marker`` are required and the remaining
+    arguments are passed to :func:`read_trial_c3d`; for CSV they must stay at their defaults.
+    """
+    p = Path(path)
+    if p.suffix.lower() == ".c3d":
+        if mass_kg is None:
+            raise ParameterError("mass_kg is required for a C3D trial (pass --mass-kg)")
+        if force_channel is None or marker is None:
+            raise ParameterError("a C3D trial needs force_channel and marker (--force-channel, --marker)")
+        return read_trial_c3d(
+            p,
+            force_channel=force_channel,
+            marker=marker,
+            axis=axis,
+            mass_kg=mass_kg,
+            force_scale_n=force_scale_n,
+            position_units=position_units,
+        )
+    if force_channel is not None or marker is not None or position_units is not None:
+        raise ParameterError("force_channel, marker and position_units apply to C3D files only")
+    return read_trial_csv(p, mass_kg=mass_kg)
