@@ -39,6 +39,19 @@ from .errors import (  # noqa: E402
     TrialFormatError,
 )
 from .expected import ExpectedModelParams, FitResult, fit_expected_model, model_features, scale_paper, simulate  # noqa: E402
+from .experiments import (  # noqa: E402
+    ParkingResult,
+    Study,
+    SweepSpec,
+    builtin_studies,
+    load_spec,
+    load_study,
+    read_results,
+    run_parking,
+    run_studies,
+    run_sweep,
+    summarize,
+)
 from .metrics import Failure, FailureKind, ParkingScore, RunSummary, quality_checks, score, score_features  # noqa: E402
 from .simulation.contact import friction_coefficient  # noqa: E402
 from .trials import (  # noqa: E402

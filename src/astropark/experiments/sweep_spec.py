@@ -1,0 +1,193 @@
+"""Sweep specs: grids and seeded Monte Carlo over any key of the run configuration.
+
+A sweep spec (TOML) uses the configuration's dotted keys in every table::
+
+    [sweep]
+    name = "mc-vx-vy-mass"
+    seed = 7                 # master seed: the draws and every run's sensing.seed derive from it
+    samples = 200            # Monte Carlo draws (with no [random] table: 1)
+
+    [fixed]                  # values for every run
+    scenario.duration_s = 1.0
+    expected.scaling = "travel-limited"
+
+    [grid]                   # cartesian product (each draw is run at every grid point)
+    contact.mu_s = [0.6, 0.8]
+
+    [random]                 # distributions, drawn with numpy's default_rng(seed)
+    scenario.v_x_m_s = { uniform = [0.6, 1.6] }
+    scenario.mass_kg = { normal = [80.0, 8.0] }
+
+Every run is resolved to a complete :class:`~astropark.config.ParkingConfig` before anything
+runs (unknown keys and impossible values are rejected, naming the key); its hash is the run's
+key. The flat names of earlier versions (``mu_s``, ``v_x_m_s``) are not accepted: the error
+names the dotted key to use instead.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import ParkingConfig, flatten
+from ..errors import AstroparkError, ParameterError
+
+
+class SweepSpecError(AstroparkError, ValueError):
+    """A sweep spec is malformed or names an unknown or impossible parameter."""
+
+
+DISTRIBUTIONS = ("uniform", "normal", "loguniform", "choice")
+
+#: Flat parameter names of earlier versions -> the dotted key that replaces each.
+FORMER_NAMES = {
+    "mass_kg": "scenario.mass_kg", "v_x_m_s": "scenario.v_x_m_s", "v_y_m_s": "scenario.v_y_m_s",
+    "yaw_rad": "scenario.yaw_rad", "duration_s": "scenario.duration_s", "timestep_s": "physics.timestep_s",
+    "control_period_s": "controller.control_period_s", "scaling": "expected.scaling", "mu_s": "contact.mu_s",
+    "mu_k": "contact.mu_k", "contact_k_n_per_m_e": "contact.k_n_per_m_e", "contact_exponent": "contact.exponent",
+    "contact_c_max_n_s_per_m": "contact.c_max_n_s_per_m", "contact_depth_m": "contact.depth_m",
+    "v_stiction_m_s": "contact.v_stiction_m_s", "v_friction_m_s": "contact.v_friction_m_s",
+    "velocity_noise_m_s": "sensing.velocity_noise_m_s", "position_noise_m": "sensing.position_noise_m",
+    "angle_noise_rad": "sensing.angle_noise_rad", "angular_rate_noise_rad_s": "sensing.angular_rate_noise_rad_s",
+}
+SEED_KEY = "sensing.seed"
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep: its tables by dotted key, and a fingerprint of their content."""
+
+    name: str
+    seed: int
+    samples: int
+    fixed: dict[str, Any]
+    grid: dict[str, list[Any]]
+    random: dict[str, dict[str, list[Any]]]
+    fingerprint: str
+
+    def runs(self, base: ParkingConfig | None = None) -> list[ParkingConfig]:
+        """Every run's configuration, in a fixed order (draw-major, then grid points).
+
+        Each run gets its own ``sensing.seed`` derived from the master seed, unless the spec
+        sets ``sensing.seed`` itself.
+        """
+        root = base or ParkingConfig()
+        rng = np.random.default_rng(self.seed)
+        n_draws = self.samples if self.random else 1
+        draws = [{name: _draw(rng, *next(iter(self.random[name].items()))) for name in sorted(self.random)}
+                 for _ in range(n_draws)]
+        grid_names = sorted(self.grid)
+        points = list(itertools.product(*(self.grid[n] for n in grid_names))) or [()]
+        seeds = np.random.default_rng([self.seed, 1]).integers(0, 2**31 - 1, size=n_draws * len(points))
+        out = []
+        k = 0
+        for d in draws:
+            for pt in points:
+                values = dict(self.fixed) | dict(zip(grid_names, pt)) | d
+                if SEED_KEY not in values:
+                    values[SEED_KEY] = int(seeds[k])
+                out.append(root.replace(values))
+                k += 1
+        return out
+
+
+def _draw(rng: np.random.Generator, kind: str, args: list[Any]) -> Any:
+    if kind == "uniform":
+        return float(rng.uniform(args[0], args[1]))
+    if kind == "normal":
+        return float(rng.normal(args[0], args[1]))
+    if kind == "loguniform":
+        return float(math.exp(rng.uniform(math.log(args[0]), math.log(args[1]))))
+    return args[int(rng.integers(0, len(args)))]
+
+
+def _number(name: str, value: Any, where: str) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise SweepSpecError(f"{where}: {name} needs finite numbers, got {value!r}")
+
+
+def _flat_table(table: str, entries: Any, where: str) -> dict[str, Any]:
+    if not isinstance(entries, dict):
+        raise SweepSpecError(f"{where}: [{table}] must be a table")
+    for key in entries:
+        if key in FORMER_NAMES:
+            raise SweepSpecError(f"{where}: [{table}] {key!r} is a former name; use {FORMER_NAMES[key]!r}")
+    try:
+        flat = flatten(entries)
+        for key in flat:
+            ParkingConfig().get(key)  # names the unknown key and lists its section's keys
+    except ParameterError as exc:
+        raise SweepSpecError(f"{where}: [{table}] {exc}") from None
+    return flat
+
+
+def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
+    """Load and validate a sweep spec; every resolved run is checked before returning."""
+    p = Path(path)
+    try:
+        doc = tomllib.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SweepSpecError(f"sweep spec not found: {p}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepSpecError(f"{p.name}: not valid TOML ({exc})") from None
+    unknown = set(doc) - {"sweep", "fixed", "grid", "random"}
+    if unknown:
+        raise SweepSpecError(f"{p.name}: unknown table(s) {', '.join(sorted(unknown))}")
+    head = doc.get("sweep", {})
+    bad_head = set(head) - {"name", "seed", "samples"}
+    if bad_head:
+        raise SweepSpecError(f"{p.name}: unknown [sweep] key(s) {', '.join(sorted(bad_head))}")
+    seed, samples = head.get("seed", 0), head.get("samples", 1)
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        raise SweepSpecError(f"{p.name}: sweep seed must be an integer >= 0, got {seed!r}")
+    if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
+        raise SweepSpecError(f"{p.name}: sweep samples must be an integer >= 1, got {samples!r}")
+    fixed = _flat_table("fixed", doc.get("fixed", {}), p.name)
+    grid = _flat_table("grid", doc.get("grid", {}), p.name)
+    rand = _flat_table("random", doc.get("random", {}), p.name)
+    seen: dict[str, str] = {}
+    for table, entries in (("fixed", fixed), ("grid", grid), ("random", rand)):
+        for name in entries:
+            if name in seen:
+                raise SweepSpecError(f"{p.name}: {name} is in both [{seen[name]}] and [{table}]")
+            seen[name] = table
+    for name, values in grid.items():
+        if not isinstance(values, list) or not values:
+            raise SweepSpecError(f"{p.name}: [grid] {name} needs a non-empty list")
+    for name, value in rand.items():
+        if not isinstance(value, dict) or len(value) != 1 or next(iter(value)) not in DISTRIBUTIONS:
+            raise SweepSpecError(f"{p.name}: [random] {name} needs one of {', '.join(DISTRIBUTIONS)}, e.g. "
+                                 "{ uniform = [low, high] }")
+        (kind, args), = value.items()
+        where = f"{p.name}: [random] {name}"
+        if not isinstance(args, list) or not args or (kind != "choice" and len(args) != 2):
+            raise SweepSpecError(f"{where}: {kind} needs a list of two numbers" if kind != "choice"
+                                 else f"{where}: choice needs a non-empty list")
+        if kind != "choice":
+            for v in args:
+                _number(name, v, where)
+            if kind in ("uniform", "loguniform") and not args[0] < args[1]:
+                raise SweepSpecError(f"{where}: need low < high, got {args}")
+            if kind == "loguniform" and args[0] <= 0:
+                raise SweepSpecError(f"{where}: loguniform needs low > 0")
+            if kind == "normal" and args[1] < 0:
+                raise SweepSpecError(f"{where}: normal std must be >= 0")
+    spec = SweepSpec(
+        name=str(head.get("name", p.stem)), seed=seed, samples=samples, fixed=fixed, grid=grid, random=rand,
+        fingerprint=hashlib.sha256(json.dumps(
+            {"seed": seed, "samples": samples, "fixed": fixed, "grid": grid, "random": rand}, sort_keys=True
+        ).encode()).hexdigest()[:20],
+    )
+    try:
+        spec.runs(base)  # every resolved run must be a valid configuration
+    except ParameterError as exc:
+        raise SweepSpecError(f"{p.name}: impossible run configuration: {exc}") from None
+    return spec
