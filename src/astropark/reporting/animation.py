@@ -40,11 +40,12 @@ def _frames_index(t: np.ndarray, fps: float, slowdown: float) -> np.ndarray:
 
 
 def _robot_for(summary: dict):  # type: ignore[no-untyped-def]
-    from ..simulation.robot import RobotConfig, build_robot
+    from ..config import ParkingConfig
+    from ..simulation import build_robot_for
 
-    sc = summary["scenario"]
-    return build_robot(RobotConfig(mass_kg=sc["mass_kg"], v_x_m_s=sc["v0_m_s"], v_y_m_s=sc["v_y_m_s"],
-                                   yaw_rad=sc["yaw_rad"], timestep_s=sc["timestep_s"]))
+    if not isinstance(summary.get("config"), dict):
+        raise AnimationError("summary.json has no 'config': the run folder was written by an older astropark")
+    return build_robot_for(ParkingConfig.from_dict(summary["config"]))
 
 
 def _expected_x(summary: dict, t: np.ndarray) -> np.ndarray:
@@ -109,10 +110,10 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..simulation.robot import NOMINAL_LINKS_M, SHOULDER_Y_M
-
-    l1, l2, l3 = NOMINAL_LINKS_M
-    wall = float(summary.get("wall_x_m", 0.0)) or (df["torso_x_m"].iloc[0] + 0.69)
+    robot = _robot_for(summary)
+    g = robot.geometry
+    l1, l2, l3, shoulder_y = g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m
+    wall = robot.wall_x_m
     t = df["time_s"].to_numpy()
     x_exp = _expected_x(summary, t) + df["torso_x_m"].iloc[0]
     w, h = size
@@ -130,7 +131,7 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
         box = np.array([[-0.12, -0.18], [0.12, -0.18], [0.12, 0.18], [-0.12, 0.18], [-0.12, -0.18]])
         ax.plot(x + box[:, 0] * c - box[:, 1] * s, y + box[:, 0] * s + box[:, 1] * c, "k-")
         ax.plot(x_exp[int(i)] + box[:, 0], y + box[:, 1], color="tab:blue", alpha=0.35, lw=2)
-        for side, sy in (("left", SHOULDER_Y_M), ("right", -SHOULDER_Y_M)):
+        for side, sy in (("left", shoulder_y), ("right", -shoulder_y)):
             p = np.array([x - sy * s, y + sy * c])
             pts = [p.copy()]
             a = yaw

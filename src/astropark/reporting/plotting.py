@@ -1,4 +1,4 @@
-"""Figures of a parking (matplotlib, Agg): the paper's Figs. 15-18 for one run."""
+"""Figures (matplotlib, Agg): the paper's Figs. 15-18 for one run, and a sweep's maps."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from ..experiments.parking import ParkingResult  # noqa: E402
+from ..experiments.sweep import outcome  # noqa: E402
 
 
 def _save(fig: plt.Figure, path: Path) -> Path:
@@ -25,7 +26,7 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     """Write fig15_torques.png .. fig18_joint_angles.png into ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    tr = result.trajectory
+    tr = result.simulation
     t = tr.column("time_s")
     h = result.human.record
     e = result.expected
@@ -48,7 +49,7 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     ax.plot(h.time_s, h.position_m, label="human (synthetic reference)", color="k")
     ax.plot(e.time_s, e.position_m, "--", label="expected model")
     ax.plot(t, tr.column("torso_x_m") - tr.column("torso_x_m")[0], label="robot")
-    ax.axhline(result.s_max_m, color="r", lw=0.8, label="s_max")
+    ax.axhline(result.summary.s_max_m, color="r", lw=0.8, label="s_max")
     ax.set(xlabel="time since contact (s)", ylabel="torso displacement (m)", title="Fig. 17: torso position",
            xlim=(0, t[-1]))
     ax.legend()
@@ -68,9 +69,9 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     failed = df["failed"].astype(bool).to_numpy()
     paths = []
-    vx = df["v_x_m_s"].to_numpy(dtype=float) if "v_x_m_s" in df else np.full(len(df), 1.0716)
-    vy = df["v_y_m_s"].to_numpy(dtype=float) if "v_y_m_s" in df else np.zeros(len(df))
-    mass = df["mass_kg"].to_numpy(dtype=float) if "mass_kg" in df else np.full(len(df), 80.0)
+    vx = df["scenario.v_x_m_s"].to_numpy(dtype=float)
+    vy = df["scenario.v_y_m_s"].to_numpy(dtype=float)
+    mass = df["scenario.mass_kg"].to_numpy(dtype=float)
     gamma = pd.to_numeric(df["gamma"], errors="coerce").to_numpy(dtype=float)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     ok = ~failed & np.isfinite(gamma)

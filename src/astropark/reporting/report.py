@@ -26,11 +26,12 @@ import pandas as pd  # noqa: E402
 from .. import __version__  # noqa: E402
 from ..constants import PAPER_SCALING_TABLE, TABLE_IV  # noqa: E402
 from ..expected.model import ExpectedModelParams, simulate  # noqa: E402
-from ..experiments.parking import Scenario, reference_human, run_parking  # noqa: E402
+from ..config import ParkingConfig  # noqa: E402
+from ..experiments.parking import ParkingResult, run_parking  # noqa: E402
 from .plotting import write_figures  # noqa: E402
 from ..expected.scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m  # noqa: E402
-from ..experiments.studies import builtin_studies, case_checks, run_case_full  # noqa: E402
-from ..experiments.sweep import code_fingerprint  # noqa: E402
+from ..experiments.studies import builtin_studies, run_case  # noqa: E402
+from ..experiments.sweep_store import code_fingerprint  # noqa: E402
 
 ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     ("Synthetic reference human (arm model with reflex hand-over from a stiffening spring to growing damping "
@@ -51,9 +52,9 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     ("Travel-limited scaling: time compression of the same model where its travel exceeds 0.9 s_max",
      "It keeps the human-like shape exactly. The cost is a peak force 1/alpha times higher."),
     ("Arm lengths 0.34 / 0.33 / 0.08 m, elbows bent 50 deg at contact, limit 150 deg",
-     "This gives s_max = 0.433 m computed from the geometry. Shorter arms would start 21 deg from straight."),
+     "This gives s_max = {s_max_m:.3f} m computed from the geometry. Shorter arms would start 21 deg from straight."),
     ("Touchdown as a catch: the hand tips start at rest on the wall",
-     "Without it the hands hit at the robot's speed: a 40 kN spike and chatter. Touchdown peak on B.1: 62 N."),
+     "Without it the hands hit at the robot's speed: a 40 kN spike and chatter. Touchdown peak on B.1: {touchdown_n:.1f} N."),
     ("Passive wrist 150 N m/rad, relaxed in the contact pose",
      "At 30 N m/rad the hand strut buckles at 375 N per hand. A preloaded spring made kN spikes."),
     ("Friction transition speeds v_s = 0.02 m/s, v_d = 0.05 m/s",
@@ -83,7 +84,7 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
      "robot that lags is still braked."),
 )
 
-PAPER_ISSUES: tuple[tuple[str, str], ...] = (
+PAPER_NOTES: tuple[tuple[str, str], ...] = (
     ("Eq. 25 (Gamma_t) prints a fraction that shrinks when the robot is slower",
      "We use its reciprocal, the only reading that reproduces Table IV (1.033 and 1.015 against the printed "
      "1.034 and 1.016)."),
@@ -96,7 +97,7 @@ PAPER_ISSUES: tuple[tuple[str, str], ...] = (
     ("The printed c_ts values are continuity at one millisecond before t_s",
      "We use continuity at t_s; the difference is 1-3.6 %."),
     ("The paper's scaling asks for 0.92 m (2.0 m/s) and 1.51 m (3.5 m/s) of travel",
-     "This is beyond the arm's 0.433 m, so those cases fail with the paper's numbers. The travel-limited scaling "
+     "This is beyond the arm's {s_max_m:.3f} m, so those cases fail with the paper's numbers. The travel-limited scaling "
      "is our answer."),
 )
 
@@ -127,17 +128,17 @@ def _run_case(study: str, case, scaling: str, cache: Path, reuse: bool) -> CaseR
         row = json.loads(rp.read_text())
         if row.get("code") == code:  # only results of this very code are reused
             return CaseRun(row, pd.read_parquet(tp))
-    row, res = run_case_full(case, scaling)  # the same code and numbers as `astropark study`
+    row, res = run_case(case, scaling)  # the same code and numbers as `astropark study`
     row["astropark_version"] = __version__
     row["code"] = code
     cache.mkdir(parents=True, exist_ok=True)
-    traj = res.trajectory.to_dataframe() if res is not None else pd.DataFrame()
+    traj = res.trajectory if res is not None else pd.DataFrame()
     traj.to_parquet(tp)
     rp.write_text(json.dumps(row))
     return CaseRun(row, traj)
 
 
-def _force_position_figs(runs: list[CaseRun], label_key: str, title: str) -> tuple[str, str]:
+def _force_position_figs(runs: list[CaseRun], label_key: str, title: str, s_max_m: float) -> tuple[str, str]:
     f1, a1 = plt.subplots(figsize=(6.4, 3.6))
     f2, a2 = plt.subplots(figsize=(6.4, 3.6))
     for k, cr in enumerate(runs):
@@ -153,7 +154,7 @@ def _force_position_figs(runs: list[CaseRun], label_key: str, title: str) -> tup
         a2.plot(e.time_s, e.position_m, "--", color=color)
         a2.plot(t, cr.traj["torso_x_m"] - cr.traj["torso_x_m"].iloc[0], color=color, label=f"robot {lab}")
     a1.set(xlabel="time since contact (s)", ylabel="normal contact force (N)", title=f"{title}: contact force")
-    a2.axhline(0.433, color="r", lw=0.8, label="s_max")
+    a2.axhline(s_max_m, color="r", lw=0.8, label="s_max")
     a2.set(xlabel="time since contact (s)", ylabel="torso displacement (m)", title=f"{title}: torso position")
     a1.legend(fontsize=7)
     a2.legend(fontsize=7)
@@ -195,6 +196,13 @@ def _fmt(x: object, digits: int = 4) -> str:
     return str(x)
 
 
+def write_run_folder(result: ParkingResult, folder: Path) -> None:
+    """A run folder as ``astropark run`` writes it: trajectory, summary and trial-format CSV."""
+    from .run_folder import write_run
+
+    write_run(result, folder, figures=False)
+
+
 def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True) -> Path:
     """Run (or reuse) everything and write ``out/report.html``; returns its path."""
     from jinja2 import Environment, PackageLoader, select_autoescape
@@ -203,10 +211,8 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
     out_p.mkdir(parents=True, exist_ok=True)
     cache = out_p / "cache"
     b1_dir = out_p / "b1"
-    b1 = run_parking(Scenario())
-    b1_dir.mkdir(exist_ok=True)
-    b1.trajectory.to_parquet(b1_dir / "trajectory.parquet")
-    (b1_dir / "summary.json").write_text(json.dumps(b1.summary(), indent=2))
+    b1 = run_parking(ParkingConfig())
+    write_run_folder(b1, b1_dir)
     figs15_18 = {p.stem.split("_")[0]: _file_uri(p, "image/png") for p in write_figures(b1, b1_dir)}
     studies = builtin_studies()
     runs: dict[tuple[str, str, str], CaseRun] = {}
@@ -216,31 +222,30 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
                 runs[(st.name, case.name, scaling)] = _run_case(st.name, case, scaling, cache, reuse)
     rows = [cr.row for cr in runs.values()]
     for r in rows:
-        checks = case_checks(r)
-        r["bar"] = "pass" if all(checks.values()) else "FAIL: " + ", ".join(k for k, v in checks.items() if not v)
+        failed_checks = [c["check"] for c in r.get("quality_bar", []) if not c["passed"]]
+        r["bar"] = "pass" if r.get("bar_passed") else "FAIL: " + ", ".join(failed_checks or ["diverged"])
     tl = {k: v for k, v in runs.items() if k[2] == "travel-limited"}
-    fig19, fig20 = _force_position_figs([v for k, v in tl.items() if k[0] == "B.2"], "v_x_m_s", "Figs. 19-20 (B.2)")
-    fig21, fig22 = _force_position_figs([v for k, v in tl.items() if k[0] == "B.3"], "mass_kg", "Figs. 21-22 (B.3)")
+    fig19, fig20 = _force_position_figs([v for k, v in tl.items() if k[0] == "B.2"], "v_x_m_s", "Figs. 19-20 (B.2)", b1.summary.s_max_m)
+    fig21, fig22 = _force_position_figs([v for k, v in tl.items() if k[0] == "B.3"], "mass_kg", "Figs. 21-22 (B.3)", b1.summary.s_max_m)
     b4_key = next(k for k in tl if k[0] == "B.4")
     b4 = _b4_figs(tl[b4_key])
     # convergence: B.1 at the default step and a fifth of it
     conv = []
-    dt0 = Scenario().timestep_s
-    for name, sc in (("B.1", Scenario()), ("B.2 3.5 m/s travel-limited",
-                                           Scenario(v0_m_s=3.5, scaling="travel-limited", duration_s=1.0))):
+    dt0 = ParkingConfig().physics.timestep_s
+    fast = {"scenario.v_x_m_s": 3.5, "expected.scaling": "travel-limited", "scenario.duration_s": 1.0}
+    for name, base in (("B.1", ParkingConfig()), ("B.2 3.5 m/s travel-limited", ParkingConfig().replace(fast))):
         for dt in (dt0, dt0 / 5):
-            r = b1 if (name == "B.1" and dt == dt0) else run_parking(
-                Scenario(**(sc.__dict__ | {"timestep_s": dt})))
-            f = r.robot_features
+            r = b1 if (name == "B.1" and dt == dt0) else run_parking(base.replace({"physics.timestep_s": dt}))
+            f = r.summary.robot
             conv.append({"case": name, "dt": dt, "f": f.peak_force_n, "td": f.stabilization_time_s,
-                         "s": f.parking_distance_m, "touch": r.touchdown_peak_force_n})
+                         "s": f.parking_distance_m, "touch": r.summary.touchdown_peak_force_n})
     conv_rel = [{"case": conv[i]["case"], **{k: abs(conv[i][k] / conv[i + 1][k] - 1) for k in ("f", "td", "s")}}
                 for i in (0, 2)]
     table_iv = []
     for key, label in (("peak_force_n", "Peak contact force (N)"), ("stabilization_time_s", "Stabilization time (s)"),
                        ("velocity_fluctuation_m_s2", "Velocity fluctuation (m/s^2)"),
                        ("parking_distance_m", "Parking distance (m)")):
-        ours = (getattr(b1.human.features, key), getattr(b1.expected_features, key), getattr(b1.robot_features, key))
+        ours = (getattr(b1.summary.human, key), getattr(b1.summary.expected, key), getattr(b1.summary.robot, key))
         table_iv.append({"label": label, "ours": ours, "paper": TABLE_IV[key],
                          "diff": tuple(o / p - 1 for o, p in zip(ours, TABLE_IV[key]))})
     gammas = (1.0, b1.expected_score.gamma, b1.robot_score.gamma)
@@ -262,9 +267,7 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
 
         b4_dir = out_p / "b4"
         b4_dir.mkdir(exist_ok=True)
-        b4_res = run_parking(studies["B.4"].cases[0].scenario("travel-limited"))
-        b4_res.trajectory.to_parquet(b4_dir / "trajectory.parquet")
-        (b4_dir / "summary.json").write_text(json.dumps(b4_res.summary(), indent=2))
+        write_run_folder(run_parking(studies["B.4"].cases[0].config("travel-limited")), b4_dir)
         used = set()
         for name, d in (("B.1", b1_dir), ("B.4", b4_dir)):
             path, u = animate(d, fmt="gif", size=(480, 360), fps=20)
@@ -278,8 +281,11 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
         version=__version__, generated=datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         table_iv=table_iv, b1=b1, b1_checks=b1.quality_checks(), rows=rows, scaling_rows=scaling_rows,
         figs=figs15_18 | {"fig19": fig19, "fig20": fig20, "fig21": fig21, "fig22": fig22} | b4,
-        conv=conv, conv_rel=conv_rel, choices=ENGINEERING_CHOICES, issues=PAPER_ISSUES, anims=anims,
-        anim_note=anim_note, human=reference_human(),
+        conv=conv, conv_rel=conv_rel, anims=anims, anim_note=anim_note, human=b1.human,
+        choices=[(c, why.format(s_max_m=b1.summary.s_max_m, touchdown_n=b1.summary.touchdown_peak_force_n))
+                 for c, why in ENGINEERING_CHOICES],
+        paper_notes=[(c, why.format(s_max_m=b1.summary.s_max_m)) for c, why in PAPER_NOTES],
+        s_max_m=b1.summary.s_max_m,
     )
     path = out_p / "report.html"
     path.write_text(html, encoding="utf-8")

@@ -1,0 +1,134 @@
+"""``astropark run`` (one parking) and ``astropark config show`` (the resolved configuration)."""
+
+from __future__ import annotations
+
+import datetime
+import json
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from ..config import REFERENCE_HUMAN, ConfigError, ParkingConfig
+from ..constants import TABLE_IV
+from .common import EXIT_PARKING_FAILED, FEATURE_ROWS, JsonOpt, _fmt, app, out
+
+config_app = typer.Typer(help="The run configuration: every key, its default and its unit.", no_args_is_help=True)
+app.add_typer(config_app, name="config")
+
+ConfigOpt = Annotated[Optional[Path], typer.Option(
+    "--config", help="A configuration TOML file, or a run's summary.json to reproduce that run.")]
+SetOpt = Annotated[Optional[list[str]], typer.Option(
+    "--set", help="KEY=VALUE with a dotted key, e.g. --set contact.mu_s=0.6 (repeatable).")]
+
+#: Shortcut options of ``run`` -> the dotted key each sets.
+SHORTCUTS = {"--mass-kg": "scenario.mass_kg", "--v0": "scenario.v_x_m_s", "--vy": "scenario.v_y_m_s",
+             "--duration-s": "scenario.duration_s", "--scaling": "expected.scaling"}
+
+
+def resolve_config(config: Path | None, sets: list[str] | None, shortcuts: dict[str, Any] | None = None) -> ParkingConfig:
+    """The configuration from a file (or defaults), then the shortcut options, then ``--set``."""
+    cfg = ParkingConfig.from_file(config) if config is not None else ParkingConfig()
+    changes: dict[str, Any] = {}
+    origin: dict[str, str] = {}
+    for option, value in (shortcuts or {}).items():
+        if value is not None:
+            changes[SHORTCUTS[option]] = value
+            origin[SHORTCUTS[option]] = option
+    for item in sets or []:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ConfigError(f"--set needs KEY=VALUE with a dotted key, got {item!r}")
+        if key in origin:
+            raise ConfigError(f"{key} is set twice: by {origin[key]} and by --set")
+        changes[key] = value
+        origin[key] = "--set"
+    return cfg.replace(changes) if changes else cfg
+
+
+@config_app.command("show")
+def config_show(config: ConfigOpt = None, sets: SetOpt = None) -> None:
+    """Print the fully resolved configuration as TOML (every key, SI units in the names)."""
+    typer.echo(resolve_config(config, sets).to_toml(), nl=False)
+
+
+@app.command("run")
+def run_cmd(
+    config: ConfigOpt = None,
+    sets: SetOpt = None,
+    mass_kg: Annotated[Optional[float], typer.Option("--mass-kg", help="Shortcut: scenario.mass_kg (kg).")] = None,
+    v0: Annotated[Optional[float], typer.Option("--v0", help="Shortcut: scenario.v_x_m_s (m/s).")] = None,
+    vy: Annotated[Optional[float], typer.Option("--vy", help="Shortcut: scenario.v_y_m_s (m/s).")] = None,
+    duration_s: Annotated[Optional[float], typer.Option("--duration-s", help="Shortcut: scenario.duration_s (s).")] = None,
+    scaling: Annotated[Optional[str], typer.Option("--scaling", help="Shortcut: expected.scaling "
+                                                   "(paper | travel-limited).")] = None,
+    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Output folder (default runs/run-<time>).")] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Simulate one robot parking (study B.1 by default) and score it.
+
+    Exit status: 0 parked, 1 the parking failed (the reason is printed), 2 bad input.
+    """
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from ..experiments.parking import run_parking
+    from ..reporting.run_folder import write_run
+
+    cfg = resolve_config(config, sets, {"--mass-kg": mass_kg, "--v0": v0, "--vy": vy, "--duration-s": duration_s,
+                                        "--scaling": scaling})
+    folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"--out {folder} exists and is not a folder")
+    err = Console(stderr=True)
+    with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
+                  TimeElapsedColumn(), console=err, disable=json_out, transient=True) as prog:
+        task = prog.add_task("sim", total=cfg.scenario.duration_s)
+        result = run_parking(cfg, progress=lambda t: prog.update(task, completed=t))
+    write_run(result, folder)
+    doc = result.to_json_dict()
+    if json_out:
+        typer.echo(json.dumps(doc, indent=2))
+    else:
+        _print_run(result, doc, folder)
+    if result.summary.failed:
+        raise typer.Exit(EXIT_PARKING_FAILED)
+
+
+def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
+    s, cfg = result.summary, result.config
+    sc = cfg.scenario
+    paper = s.at_human_case and cfg.expected.human_trial == REFERENCE_HUMAN and cfg.expected.identification == "refined"
+    human = "the SYNTHETIC reference human" if cfg.expected.human_trial == REFERENCE_HUMAN else cfg.expected.human_trial
+    title = (f"m = {sc.mass_kg:g} kg, v_x = {sc.v_x_m_s:g} m/s, v_y = {sc.v_y_m_s:g} m/s; human: {human}")
+    table = Table(title=("Table IV comparison, " if paper else "") + title)
+    cols = ["feature", "human", "expected", "robot"] + (["paper human", "paper expected", "paper robot"] if paper else [])
+    for c in cols:
+        table.add_column(c, justify="right")
+    for key, label, paper_key in FEATURE_ROWS:
+        if paper_key is None:
+            continue
+        row = [label, *(_fmt(getattr(f, key)) for f in (s.human, s.expected, s.robot))]
+        if paper:
+            row += [_fmt(v) for v in TABLE_IV[paper_key]]
+        table.add_row(*row)
+    row = ["Gamma", "1", _fmt(s.expected_gamma), _fmt(s.gamma)]
+    table.add_row(*(row + ([_fmt(v) for v in TABLE_IV["gamma"]] if paper else [])))
+    out.print(table)
+    if not s.at_human_case:
+        out.print("Gamma compares the robot with the human at the human's own mass and speed; "
+                  "away from them, compare the robot with its expected model.")
+    out.print(f"touchdown peak (first 50 ms, physics-step resolution): {s.touchdown_peak_force_n:.1f} N; hand slip "
+              f"{s.hand_slip_m * 1e3:.2f} mm; final yaw {s.final_yaw_deg:.3f} deg; s_max {s.s_max_m:.3f} m")
+    if s.failed:
+        out.print(f"[red]robot parking FAILED ({s.failure.kind.value}): {s.failure.detail}[/red]")
+    qt = Table(title="quality bar")
+    for c, justify in (("check", "left"), ("value", "right"), ("limit", "left"), ("", "center")):
+        qt.add_column(c, justify=justify)  # type: ignore[arg-type]
+    for c in result.quality_checks():
+        qt.add_row(c.name, _fmt(c.value), c.limit, "[green]pass[/green]" if c.passed else "[red]FAIL[/red]")
+    out.print(qt)
+    out.print(f"wrote {folder}/: trajectory.parquet, summary.json (configuration {doc['config_hash']}), "
+              "robot_trial.csv and fig15-18 PNGs")

@@ -1,0 +1,135 @@
+"""Commands on human trials: ``fit``, ``evaluate`` and ``make-reference``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+from rich.table import Table
+
+from ..constants import PAPER_S_MAX_M
+from ..expected.identification import METHODS, fit_expected_model
+from ..metrics.score import score
+from ..trials.preprocess import prepare_trial
+from ..trials.reference import DEFAULT_SEED, write_reference
+from .common import (
+    AxisOpt,
+    ForceChannelOpt,
+    ForceScaleOpt,
+    JsonOpt,
+    MarkerOpt,
+    MassOpt,
+    UnitsOpt,
+    _features_table,
+    _fmt,
+    _load,
+    _thresholds_line,
+    app,
+    out,
+)
+
+
+@app.command()
+def fit(
+    trial: Annotated[Optional[Path], typer.Argument(help="Trial file (.csv or .c3d); default: the reference trial.")] = None,
+    mass_kg: MassOpt = None,
+    method: Annotated[str, typer.Option(help="Identification method: paper | refined.")] = "refined",
+    json_out: JsonOpt = False,
+    force_channel: ForceChannelOpt = None,
+    marker: MarkerOpt = None,
+    axis: AxisOpt = "x",
+    force_scale_n: ForceScaleOpt = 1.0,
+    position_units: UnitsOpt = None,
+) -> None:
+    """Fit the expected model to a trial and compare the model with it."""
+    if method not in METHODS:
+        raise typer.BadParameter(f"must be one of {', '.join(METHODS)}, got {method!r}", param_hint="--method")
+    tr = _load(trial, mass_kg, force_channel, marker, axis, force_scale_n, position_units)
+    prepared = prepare_trial(tr)
+    paper = fit_expected_model(prepared, method="paper")
+    result = paper if method == "paper" else fit_expected_model(prepared, method="refined")
+    synthetic = tr.metadata.get("synthetic", "").lower() == "true"
+    if json_out:
+        p = result.params
+        doc: dict[str, Any] = {
+            "method": result.method,
+            "source": tr.source,
+            "synthetic": synthetic,
+            "parameters": {
+                "k_n_per_m": p.k_n_per_m,
+                "t_s_s": p.t_s_s,
+                "c_ts_n_s_per_m": p.c_ts_n_s_per_m,
+                "s_c_n_s_per_m2": p.s_c_n_s_per_m2,
+                "mass_kg": p.mass_kg,
+                "v0_m_s": p.v0_m_s,
+            },
+            "trial": prepared.features.to_json_dict(),
+            "model": result.features.to_json_dict(),
+            "gamma": result.score.to_json_dict()["gamma"],
+            "thresholds": {"f_stop_n": prepared.thresholds.f_stop_n, "v_stop_m_s": prepared.thresholds.v_stop_m_s},
+        }
+        typer.echo(json.dumps(doc, indent=2))
+        return
+    label = f"{tr.source}" + (" [SYNTHETIC]" if synthetic else "")
+    out.print(f"[bold]astropark fit[/bold] {label}: mass {tr.mass_kg:g} kg, {tr.rate_hz:.0f} Hz, {tr.time_s.size} samples")
+    out.print(_thresholds_line(prepared))
+    ptab = Table(title="expected-model parameters")
+    ptab.add_column("parameter")
+    ptab.add_column("paper (eqs. 9-11)", justify="right")
+    if result.method == "refined":
+        ptab.add_column("refined", justify="right")
+    for key, label_ in (
+        ("k_n_per_m", "k_e (N/m)"), ("t_s_s", "t_s (s)"), ("c_ts_n_s_per_m", "c_ts (N s/m)"),
+        ("s_c_n_s_per_m2", "s_c (N s/m^2)"),
+    ):
+        row = [label_, _fmt(getattr(paper.params, key), 5)]
+        if result.method == "refined":
+            row.append(_fmt(getattr(result.params, key), 5))
+        ptab.add_row(*row)
+    out.print(ptab)
+    out.print(f"c_ts from the trial's own x(t_s), v(t_s): {_fmt(result.c_ts_data_n_s_per_m, 5)} N s/m")
+    cols = {"trial": prepared.features, "model (paper)": paper.features}
+    if result.method == "refined":
+        cols["model (refined)"] = result.features
+    out.print(_features_table("features", cols, paper_col=0))
+    gt = Table(title="Gamma of the model vs the trial (1 = identical)")
+    for c in ("method", "Gamma", "Gamma_f", "Gamma_t", "Gamma_s", "Gamma_v"):
+        gt.add_column(c, justify="right")
+    for r in ([paper] if result.method == "paper" else [paper, result]):
+        s = r.score
+        gt.add_row(r.method, *(_fmt(x) for x in (s.gamma, s.gamma_f, s.gamma_t, s.gamma_s, s.gamma_v)))
+    out.print(gt)
+
+
+@app.command()
+def evaluate(
+    run: Annotated[Path, typer.Argument(help="The run to score, in trial format (.csv or .c3d).")],
+    human: Annotated[Path, typer.Option("--human", help="The human trial to score against.")],
+    mass_kg: MassOpt = None,
+    s_max_m: Annotated[float, typer.Option(help="Travel limit s_max, m.")] = PAPER_S_MAX_M,
+    json_out: JsonOpt = False,
+) -> None:
+    """Score one trial-format file against a human trial with Gamma (eqs. 24-28)."""
+    h = prepare_trial(_load(human, mass_kg))
+    r = prepare_trial(_load(run, mass_kg))
+    sc = score(r.record, h.record, human_features=h.features, s_max_m=s_max_m)
+    if json_out:
+        typer.echo(json.dumps(sc.to_json_dict(), indent=2))
+        return
+    out.print(_features_table("features", {"run": r.features, "human": h.features}))
+    out.print(
+        f"Gamma = {_fmt(sc.gamma)} (f {_fmt(sc.gamma_f)}, t {_fmt(sc.gamma_t)}, s {_fmt(sc.gamma_s)}, "
+        f"v {_fmt(sc.gamma_v)})" + (f"  FAILED: {sc.reason}" if sc.failed else "")
+    )
+
+
+@app.command("make-reference")
+def make_reference(
+    out_path: Annotated[Path, typer.Option("--out", help="Where to write the CSV.")],
+    seed: Annotated[int, typer.Option(help="Noise seed.")] = DEFAULT_SEED,
+) -> None:
+    """Regenerate the synthetic reference human trial (the embedded one uses the default seed)."""
+    write_reference(str(out_path), seed=seed)
+    out.print(f"wrote SYNTHETIC reference trial to {out_path} (seed {seed})")
