@@ -2,9 +2,9 @@ from __future__ import annotations
 
 import pytest
 
-from astropark.identification import fit_expected_model
-from astropark.preprocess import prepare_trial
-from astropark.reference import reference_trial
+from astropark.expected.identification import fit_expected_model
+from astropark.trials.preprocess import prepare_trial
+from astropark.trials.reference import reference_trial
 
 
 @pytest.fixture(scope="session")

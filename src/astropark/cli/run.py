@@ -74,14 +74,18 @@ def run_cmd(
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from ..expected.provenance import load_human
     from ..experiments.parking import run_parking
     from ..reporting.run_folder import write_run
+    from ..simulation.robot import mjcf_path
 
     cfg = resolve_config(config, sets, {"--mass-kg": mass_kg, "--v0": v0, "--vy": vy, "--duration-s": duration_s,
                                         "--scaling": scaling})
     folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
     if folder.exists() and not folder.is_dir():
         raise ConfigError(f"--out {folder} exists and is not a folder")
+    mjcf_path(cfg.robot)  # inputs are checked before any work
+    load_human(cfg.expected)
     err = Console(stderr=True)
     with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
                   TimeElapsedColumn(), console=err, disable=json_out, transient=True) as prog:

@@ -8,30 +8,33 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from astropark.errors import ParameterError
-from astropark.expected_model import model_features
-from astropark.scaling import compress_time, paper_table_params, scale_paper, scale_travel_limited, travel_m
-from astropark.studies import StudyFormatError, builtin_studies, case_checks, load_study, resolve_studies, run_case
+from astropark.expected.model import model_features
+from astropark.expected.scaling import compress_time, paper_table_params, scale_paper, scale_travel_limited, travel_m
+from astropark.experiments.studies import StudyFormatError, builtin_studies, load_study, resolve_studies, run_case
 
 
 def test_builtin_studies_match_table_iii():
     st_ = builtin_studies()
     assert set(st_) == {"B.1", "B.2", "B.3", "B.4"}
-    assert [c.v_x_m_s for c in st_["B.2"].cases] == [0.8, 2.0, 3.5]
-    assert [c.mass_kg for c in st_["B.3"].cases] == [60.0, 80.0, 100.0]
-    b4 = st_["B.4"].cases[0]
-    assert (b4.mass_kg, b4.v_x_m_s, b4.v_y_m_s) == (67.0, 1.0716, 0.3)
+    assert [c.config("paper").scenario.v_x_m_s for c in st_["B.2"].cases] == [0.8, 2.0, 3.5]
+    assert [c.config("paper").scenario.mass_kg for c in st_["B.3"].cases] == [60.0, 80.0, 100.0]
+    b4 = st_["B.4"].cases[0].config("travel-limited")
+    assert (b4.scenario.mass_kg, b4.scenario.v_x_m_s, b4.scenario.v_y_m_s) == (67.0, 1.0716, 0.3)
+    assert b4.expected.scaling == "travel-limited"
 
 
 @pytest.mark.parametrize(
     "text,match",
     [
         ("not toml [[[", "not valid TOML"),
-        ("[[case]]\nname='a'\nmass_kg=80.0\nv_x_m_s=1.0\n", "needs a \\[study\\] table"),
+        ("[[case]]\nname='a'\nscenario.mass_kg=80.0\n", "needs a \\[study\\] table"),
         ("[study]\nname='X'\n", "at least one"),
-        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=80.0\n", "missing key.*v_x_m_s"),
-        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=80.0\nv_x_m_s=1.0\nspeed=3\n", "unknown key.*speed"),
-        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg='heavy'\nv_x_m_s=1.0\n", "mass_kg must be a float"),
-        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=-80.0\nv_x_m_s=1.0\n", "mass_kg must be a finite number > 0"),
+        ("[study]\nname='X'\n[[case]]\nscenario.mass_kg=80.0\n", "needs a string 'name'"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nscenario.speed=3\n", "unknown configuration key 'scenario.speed'"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=80.0\n", "unknown configuration key 'mass_kg'"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nscenario.mass_kg='heavy'\n", "scenario.mass_kg must be a number"),
+        ("[study]\nname='X'\n[[case]]\nname='a'\nscenario.mass_kg=-80.0\n",
+         "scenario.mass_kg must be a finite number > 0"),
     ],
 )
 def test_bad_study_files(tmp_path, text, match):
@@ -43,8 +46,10 @@ def test_bad_study_files(tmp_path, text, match):
 
 def test_user_study_file_and_unknown_name(tmp_path):
     p = tmp_path / "mine.toml"
-    p.write_text("[study]\nname='mine'\n[[case]]\nname='a'\nmass_kg=70\nv_x_m_s=0.9\n")
-    assert resolve_studies(str(p))[0].cases[0].mass_kg == 70.0
+    p.write_text("[study]\nname='mine'\n[[case]]\nname='a'\nscenario.mass_kg=70\nscenario.v_x_m_s=0.9\n"
+                 "contact.mu_s=0.9\n")
+    cfg = resolve_studies(str(p))[0].cases[0].config("paper")
+    assert (cfg.scenario.mass_kg, cfg.scenario.v_x_m_s, cfg.contact.mu_s) == (70.0, 0.9, 0.9)
     with pytest.raises(ParameterError, match="unknown study"):
         resolve_studies("B.9")
 
@@ -82,16 +87,15 @@ def test_travel_limited_bound_holds(m, v0, s_max):
 @pytest.mark.slow
 def test_paper_scaling_failure_is_reported_not_hidden():
     case = builtin_studies()["B.2"].cases[2]  # 3.5 m/s
-    row = run_case(case, "paper")
-    assert row["failed"] is True
+    row, _ = run_case(case, "paper")
+    assert row["failed"] is True and row["failure_kind"] == "HAND_LEFT_WALL"
     assert "travel" in row["reason"] and "s_max" in row["reason"]
-    assert case_checks(row) == {"parked": False}
+    assert row["bar_passed"] is False and not row["quality_bar"][0]["passed"]
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("study,case_index", [("B.2", 2), ("B.4", 0)], ids=["B.2-3.5m_s", "B.4"])
 def test_travel_limited_cases_meet_the_bar(study, case_index):
     case = builtin_studies()[study].cases[case_index]
-    row = run_case(case, "travel-limited")
-    checks = case_checks(row)
-    assert all(checks.values()), checks
+    row, _ = run_case(case, "travel-limited")
+    assert row["bar_passed"], [c for c in row["quality_bar"] if not c["passed"]]

@@ -10,9 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from astropark.constants import ETA, TABLE_IV
-from astropark.expected_model import ExpectedModelParams, simulate
-from astropark.features import Features, extract_features
-from astropark.score import gamma_t, score, score_features
+from astropark.expected.model import ExpectedModelParams, simulate
+from astropark.trials.features import Features, extract_features
+from astropark.metrics.score import gamma_t, score, score_features
 
 
 def _features(col: int) -> Features:
@@ -58,12 +58,14 @@ def test_no_stop_fails():
 def test_producer_failure_and_rebound():
     p = ExpectedModelParams(80.0, 1.0716, 1615.0, 0.13, 241.6, 900.0)
     human = simulate(p)
-    failed = replace(human, failure="torso touched the wall")
-    assert score(failed, human).reason == "torso touched the wall"
+    from astropark.metrics.failure import FailureKind, torso_hit_wall
+
+    s = score(human, human, failure=torso_hit_wall(0.5))
+    assert s.failed and s.failure.kind is FailureKind.TORSO_HIT_WALL and s.reason.startswith("torso touched the wall")
     v = human.velocity_m_s.copy()
     v[-2000:] = -0.1
     rebound = replace(human, velocity_m_s=v)
-    assert "rebound" in score(rebound, human).reason
+    assert score(rebound, human).failure.kind is FailureKind.REBOUND
 
 
 @settings(max_examples=40, deadline=None)
@@ -83,7 +85,7 @@ def test_gamma_v_of_scaled_velocity_is_ratio_driven(factor):
     hf = extract_features(h)
     r = replace(h, velocity_m_s=h.velocity_m_s * factor, acceleration_m_s2=h.acceleration_m_s2 * factor)
     rf = replace(hf, stabilization_time_s=hf.stabilization_time_s)
-    from astropark.score import velocity_ratios
+    from astropark.metrics.score import velocity_ratios
 
     var_ratio, range_ratio = velocity_ratios(r, rf, h, hf)
     assert var_ratio == pytest.approx(factor**2, rel=1e-9)

@@ -12,7 +12,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from astropark.sweep import SweepSpecError, execute_run, load_spec, read_results, run_sweep, stored_keys, summarize
+from astropark.experiments.sweep import SweepSpecError, execute_run, load_spec, read_results, run_sweep, stored_keys, summarize
 
 SMALL = """
 [sweep]
@@ -21,13 +21,13 @@ seed = 5
 samples = {samples}
 
 [fixed]
-duration_s = {duration}
-scaling = "travel-limited"
+scenario.duration_s = {duration}
+expected.scaling = "travel-limited"
 
 [random]
-v_x_m_s = {{ uniform = [0.8, 1.3] }}
-v_y_m_s = {{ uniform = [0.0, 0.1] }}
-mass_kg = {{ uniform = [70.0, 90.0] }}
+scenario.v_x_m_s = {{ uniform = [0.8, 1.3] }}
+scenario.v_y_m_s = {{ uniform = [0.0, 0.1] }}
+scenario.mass_kg = {{ uniform = [70.0, 90.0] }}
 """
 
 
@@ -40,15 +40,17 @@ def _spec(tmp_path: Path, samples: int = 4, duration: float = 0.15, name: str = 
 @pytest.mark.parametrize(
     "body,match",
     [
-        ("[fixed]\nwarp_speed = 9.0\n", "unknown parameter 'warp_speed'"),
-        ("[fixed]\nmass_kg = -80.0\n", "mass_kg"),
-        ("[fixed]\ncontrol_period_s = 0.0010025\n", "whole multiple"),
-        ("[fixed]\nmu_s = 0.5\nmu_k = 0.7\n", "mu_k"),
-        ("[grid]\nmass_kg = []\n", "non-empty list"),
-        ("[random]\nv_x_m_s = { triangle = [1, 2] }\n", "uniform"),
-        ("[random]\nv_x_m_s = { uniform = [2.0, 1.0] }\n", "low < high"),
-        ("[fixed]\nscaling = 'magic'\n", "scaling"),
-        ("[fixed]\nmass_kg = 80.0\n[grid]\nmass_kg = [60.0]\n", "both"),
+        ("[fixed]\nscenario.warp_speed = 9.0\n", "unknown configuration key 'scenario.warp_speed'"),
+        ("[fixed]\nwarp.speed = 9.0\n", "unknown configuration section 'warp'"),
+        ("[fixed]\nmu_s = 0.5\n", "former name; use 'contact.mu_s'"),
+        ("[fixed]\nscenario.mass_kg = -80.0\n", "scenario.mass_kg"),
+        ("[fixed]\ncontroller.control_period_s = 0.0010025\n", "whole multiple"),
+        ("[fixed]\ncontact.mu_s = 0.5\ncontact.mu_k = 0.7\n", "contact.mu_k"),
+        ("[grid]\nscenario.mass_kg = []\n", "non-empty list"),
+        ("[random]\nscenario.v_x_m_s = { triangle = [1, 2] }\n", "uniform"),
+        ("[random]\nscenario.v_x_m_s = { uniform = [2.0, 1.0] }\n", "low < high"),
+        ("[fixed]\nexpected.scaling = 'magic'\n", "expected.scaling"),
+        ("[fixed]\nscenario.mass_kg = 80.0\n[grid]\nscenario.mass_kg = [60.0]\n", "both"),
         ("[sweep]\nsamples = 0\n", "samples"),
         ("[extra]\nx = 1\n", "unknown table"),
     ],
@@ -63,16 +65,16 @@ def test_bad_specs_rejected_before_running(tmp_path, body, match):
 def test_runs_are_deterministic_and_keyed(tmp_path):
     a = load_spec(_spec(tmp_path, samples=6)).runs()
     b = load_spec(_spec(tmp_path, samples=6, name="t2.toml")).runs()
-    assert [r.key for r in a] == [r.key for r in b]
-    assert len({r.key for r in a}) == 6
+    assert [r.hash for r in a] == [r.hash for r in b]
+    assert len({r.hash for r in a}) == 6
 
 
 def test_grid_times_draws(tmp_path):
     p = tmp_path / "g.toml"
-    p.write_text(SMALL.format(samples=3, duration=0.1) + "\n[grid]\nmu_s = [0.8, 0.9]\nangle_noise_rad = [0.0, 0.001]\n")
+    p.write_text(SMALL.format(samples=3, duration=0.1) + "\n[grid]\ncontact.mu_s = [0.8, 0.9]\nsensing.angle_noise_rad = [0.0, 0.001]\n")
     runs = load_spec(p).runs()
     assert len(runs) == 12
-    assert {r.as_dict["mu_s"] for r in runs} == {0.8, 0.9}
+    assert {r.contact.mu_s for r in runs} == {0.8, 0.9}
 
 
 def test_dispersion_reaches_the_simulation(tmp_path):
@@ -80,19 +82,20 @@ def test_dispersion_reaches_the_simulation(tmp_path):
     rows = [execute_run(r) for r in runs]
     for r, row in zip(runs, rows):
         # the sampled contact speed is the robot's measured torso speed at contact
-        assert row["robot_v0_m_s"] == pytest.approx(r.as_dict["v_x_m_s"], rel=1e-9)
+        assert row["robot_v0_m_s"] == pytest.approx(r.scenario.v_x_m_s, rel=1e-9)
+        assert row["key"] == r.hash and row["scenario.mass_kg"] == r.scenario.mass_kg
     # the sampled mass reaches the expected model (its force scales with m v0)
     forces = [row["expected_peak_force_n"] for row in rows]
     assert len(set(round(f, 6) for f in forces)) == 3
 
 
 def test_noise_and_contact_parameters_reach_the_simulation():
-    from astropark.sweep import RunConfig
+    from astropark.config import ParkingConfig
 
-    base = {"duration_s": 0.1, "v_x_m_s": 1.0}
-    quiet = execute_run(RunConfig(tuple(sorted(base.items())), 1))
-    noisy = execute_run(RunConfig(tuple(sorted((base | {"velocity_noise_m_s": 0.05}).items())), 1))
-    stiff = execute_run(RunConfig(tuple(sorted((base | {"contact_k_n_per_m_e": 5e6}).items())), 1))
+    base = ParkingConfig().replace({"scenario.duration_s": 0.1, "scenario.v_x_m_s": 1.0, "sensing.seed": 1})
+    quiet = execute_run(base)
+    noisy = execute_run(base.replace({"sensing.velocity_noise_m_s": 0.05}))
+    stiff = execute_run(base.replace({"contact.k_n_per_m_e": 5e6}))
     assert noisy["robot_peak_force_n"] != quiet["robot_peak_force_n"]
     assert stiff["robot_peak_force_n"] != quiet["robot_peak_force_n"]
 
@@ -103,7 +106,7 @@ def test_resume_skips_finished_and_refuses_changed_spec(tmp_path):
     assert run_sweep(spec, out) == (0, 3)
     assert run_sweep(spec, out) == (3, 0)
     df = read_results(out)
-    assert sorted(df["key"]) == sorted(r.key for r in spec.runs())
+    assert sorted(df["key"]) == sorted(r.hash for r in spec.runs())
     other = load_spec(_spec(tmp_path, samples=4, duration=0.1, name="other.toml"))
     with pytest.raises(SweepSpecError, match="different sweep"):
         run_sweep(other, out)
@@ -123,7 +126,7 @@ def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     partial = stored_keys(out)
-    expected = {r.key for r in load_spec(spec_path).runs()}
+    expected = {r.hash for r in load_spec(spec_path).runs()}
     assert 2 <= len(partial) < len(expected), "the kill should land mid-sweep"
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
@@ -164,15 +167,15 @@ def test_local_ray_gives_identical_results(tmp_path):
 
 
 def test_outcome_classes():
-    from astropark.sweep import outcome
+    from astropark.experiments.sweep import outcome
 
-    base = {"failed": False, "reason": None, "final_vx_m_s": 0.001, "final_vy_m_s": 0.002, "final_yaw_deg": 0.5}
+    base = {"failed": False, "failure_kind": None, "final_vx_m_s": 0.001, "final_vy_m_s": 0.002, "final_yaw_deg": 0.5}
     assert outcome(base) == "parked"
     assert outcome(base | {"final_vy_m_s": 0.05}) == "not at rest"
     assert outcome(base | {"final_yaw_deg": -3.0}) == "not at rest"
-    assert outcome(base | {"failed": True, "reason": "a hand left the wall (gap 3.0 mm at the end)"}) == \
-        "a hand left the wall"
-    assert outcome(base | {"failed": True, "reason": "parking distance 0.5 m >= travel limit"}) == "travel beyond s_max"
+    assert outcome(base | {"final_vy_m_s": None}) == "not at rest"  # missing is not zero
+    assert outcome(base | {"failed": True, "failure_kind": "HAND_LEFT_WALL"}) == "a hand left the wall"
+    assert outcome(base | {"failed": True, "failure_kind": "TRAVEL_LIMIT"}) == "travel beyond s_max"
 
 
 def test_summary_cli(tmp_path, capsys):
@@ -186,6 +189,8 @@ def test_summary_cli(tmp_path, capsys):
         main(["sweep-summary", str(tmp_path / "o"), "--json"])
     assert exc.value.code == 0
     doc = _json.loads(capsys.readouterr().out)
+    assert set(doc) == {"runs", "parked", "not_at_rest", "bar_passed", "failed_by_reason", "gamma_quantiles",
+                        "figures"}
     assert doc["runs"] == 2 and len(doc["figures"]) == 2
     assert all(Path(f).exists() for f in doc["figures"])
 
@@ -194,15 +199,15 @@ def test_sweep_cli_bad_spec_is_one_line(tmp_path, capsys):
     from astropark.cli import main
 
     p = tmp_path / "bad.toml"
-    p.write_text("[fixed]\nfoo = 1\n")
+    p.write_text("[fixed]\nscenario.foo = 1\n")
     with pytest.raises(SystemExit) as exc:
         main(["sweep", str(p), "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err
-    assert exc.value.code == 2 and err.count("\n") == 1 and "unknown parameter 'foo'" in err
+    assert exc.value.code == 2 and err.count("\n") == 1 and "unknown configuration key 'scenario.foo'" in err
 
 
 def test_results_of_different_code_are_not_mixed(tmp_path, monkeypatch):
-    import astropark.sweep as sw
+    import astropark.experiments.sweep_store as sw
 
     spec = load_spec(_spec(tmp_path, samples=1, duration=0.05))
     run_sweep(spec, tmp_path / "o")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from astropark.contact import ContactParams, friction_coefficient, normal_force, step, tangential_force
+from astropark.simulation.contact import ContactParams, friction_coefficient, normal_force, step, tangential_force
 from astropark.errors import ParameterError
 
 P = ContactParams()
@@ -93,7 +93,7 @@ def test_free_body_drop_matches_solve_ivp(v_in):
 
 
 def test_fast_law_equals_reference_law():
-    from astropark.contact import make_hand_force
+    from astropark.simulation.contact import make_hand_force
 
     fast = make_hand_force(P)
     rng = np.random.default_rng(0)

@@ -6,7 +6,7 @@ import pytest
 
 from astropark.constants import PAPER_SCALING_TABLE
 from astropark.errors import ParameterError
-from astropark.scaling import paper_t_s, scale, scale_paper
+from astropark.expected.scaling import paper_t_s, scale_paper
 
 
 @pytest.mark.parametrize("row", PAPER_SCALING_TABLE, ids=lambda r: f"{r[0]:g}kg-{r[1]:g}")
@@ -34,5 +34,7 @@ def test_bad_scaling_inputs(args, match):
 
 
 def test_unknown_scaling():
-    with pytest.raises(ParameterError, match="scaling must be one of"):
-        scale("nonsense", 80.0, 1.0)
+    from astropark.config import ParkingConfig
+
+    with pytest.raises(ParameterError, match="expected.scaling must be one of"):
+        ParkingConfig().replace({"expected.scaling": "nonsense"})

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from scipy import integrate
 
 from astropark.errors import ParameterError
-from astropark.expected_model import ExpectedModelParams, model_state, model_features, simulate, speed_stop_time_s
+from astropark.expected.model import ExpectedModelParams, model_state, model_features, simulate, speed_stop_time_s
 
 P = ExpectedModelParams(80.0, 1.0716, 1615.0, 0.13, 241.6, 900.0)
 
@@ -110,7 +110,7 @@ def test_travel_grows_with_v0(v0, dv):
 
 
 def test_scalar_state_equals_vector_state():
-    from astropark.expected_model import model_state_at
+    from astropark.expected.model import model_state_at
 
     t = np.linspace(0, 1.5, 301)
     f, x, v, a = model_state(P, t)

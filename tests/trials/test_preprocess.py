@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from astropark.errors import FeatureError, ParameterError
-from astropark.preprocess import PreprocessOptions, noise_std, prepare_trial
-from astropark.reference import ArmModelParams, clean_reference_features, generate_trial
-from astropark.trial import Trial
+from astropark.trials.preprocess import PreprocessOptions, noise_std, prepare_trial
+from astropark.trials.reference import ArmModelParams, clean_reference_features, generate_trial
+from astropark.trials.trial import Trial
 
 ARM_VARIANTS = [
     ArmModelParams(),

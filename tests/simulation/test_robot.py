@@ -7,9 +7,21 @@ import mujoco
 import numpy as np
 import pytest
 
-from astropark.controller import ArmKinematics, AttitudeControl, VelocityMapping, TangentialControl
+from astropark.config import ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
+from astropark.constants import ARMS
+from astropark.control import ArmKinematics
 from astropark.errors import ParameterError
-from astropark.robot import ARMS, RobotConfig, build_robot, travel_limit_m
+from astropark.simulation.robot import RobotModelError, build_robot, travel_limit_m
+
+
+def _robot(scenario=None, robot=None, physics=None):
+    return build_robot(RobotConfig(**(robot or {})), ScenarioConfig(**(scenario or {})),
+                       PhysicsConfig(**(physics or {})))
+
+
+def _kin(r):
+    g = r.geometry
+    return ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m)
 
 
 def test_paper_masses_and_travel_limit():
@@ -17,12 +29,15 @@ def test_paper_masses_and_travel_limit():
     assert r.total_mass_kg == pytest.approx(80.0)
     assert r.model.body_mass[r.ids["torso"]] == pytest.approx(67.0)
     assert r.s_max_m == pytest.approx(0.433, abs=5e-4)
-    assert travel_limit_m(RobotConfig(upper_arm_m=0.40)) > r.s_max_m
+    assert _robot(robot={"upper_arm_m": 0.40}).s_max_m > r.s_max_m
+    assert travel_limit_m(r.geometry, RobotConfig()) == r.s_max_m
+    g = r.geometry
+    assert (g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m) == (0.34, 0.33, 0.08, 0.2)
     assert np.allclose(r.model.opt.gravity, 0)
 
 
 def test_mass_scaling_and_link_lengths_through_mjspec():
-    r = build_robot(RobotConfig(mass_kg=100.0, upper_arm_m=0.36))
+    r = _robot({"mass_kg": 100.0}, {"upper_arm_m": 0.36})
     assert r.total_mass_kg == pytest.approx(100.0)
     assert r.model.body_mass[r.ids["torso"]] == pytest.approx(67.0 * 1.25)
     d = mujoco.MjData(r.model)
@@ -33,14 +48,14 @@ def test_mass_scaling_and_link_lengths_through_mjspec():
 
 
 def test_contact_state_is_a_named_keyframe():
-    r = build_robot(RobotConfig(v_y_m_s=0.1, yaw_rad=0.05))
+    r = _robot({"v_y_m_s": 0.1, "yaw_rad": 0.05})
     key = r.model.key("contact")
     np.testing.assert_array_equal(key.qpos, r.qpos0)
     np.testing.assert_array_equal(key.qvel, r.qvel0)
 
 
 def test_catch_initial_state_has_hands_at_rest_on_wall():
-    r = build_robot(RobotConfig(v_y_m_s=0.2))
+    r = _robot({"v_y_m_s": 0.2})
     d = mujoco.MjData(r.model)
     d.qpos[:], d.qvel[:] = r.qpos0, r.qvel0
     mujoco.mj_forward(r.model, d)
@@ -52,13 +67,12 @@ def test_catch_initial_state_has_hands_at_rest_on_wall():
 
 
 def test_analytic_jacobian_matches_mujoco():
-    cfg = RobotConfig(yaw_rad=0.1)
-    r = build_robot(cfg)
+    r = _robot({"yaw_rad": 0.1})
     d = mujoco.MjData(r.model)
     rng = np.random.default_rng(0)
     d.qpos[:] = r.qpos0 + rng.normal(0, 0.1, r.model.nq)
     mujoco.mj_forward(r.model, d)
-    kin = ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m)
+    kin = _kin(r)
     yaw = d.qpos[r.ids["torso_yaw_qpos"]]
     jac = np.zeros((3, r.model.nv))
     for a in ARMS:
@@ -70,64 +84,11 @@ def test_analytic_jacobian_matches_mujoco():
         np.testing.assert_allclose(kin.tip_world(a, xy, yaw, q), d.site_xpos[r.ids[f"hand_tip_{a}"], :2], atol=1e-12)
 
 
-def test_jt_f_hand_computed_case():
-    """Straight arm along x at zero yaw: a force F_x gives no torque, F_y gives lever-arm torques."""
-    kin = ArmKinematics(0.3, 0.3, 0.1)
-    j = kin.tip_jacobian(0.0, (0.0, 0.0, 0.0))
-    tau = j.T @ np.array([100.0, 10.0])
-    np.testing.assert_allclose(tau, [10.0 * 0.7, 10.0 * 0.4], atol=1e-12)
-
-
-def test_attitude_sign_reduces_rotation():
-    """CCW yaw: the right hand (y < 0) pushes harder; the wall's reaction there turns the torso CW."""
-    split = AttitudeControl(1000.0, 0.0).split(200.0, 0.05, 0.0)
-    assert split["right"] > split["left"] and split["left"] + split["right"] == pytest.approx(200.0)
-    # moment about the torso of the wall's reactions (-f x at y = +-0.2): negative = clockwise
-    moment = 0.2 * (-split["left"]) * -1 + (-0.2) * (-split["right"]) * -1
-    assert moment < 0
-
-
-def test_tangential_force_direction_ratio_and_caps():
-    tc = TangentialControl(k_f_max=0.5)
-    assert tc.force_y(100.0, 1.0, 0.2) == pytest.approx(20.0)  # k_f = v_y / v_x
-    assert tc.force_y(100.0, 1.0, -0.2) == pytest.approx(-20.0)  # the reaction opposes v_y
-    assert tc.force_y(100.0, 1.0, 0.9) == pytest.approx(50.0)  # capped below mu_k
-    assert tc.force_y(100.0, 1.0, 0.9, budget=0.25) == pytest.approx(25.0)  # yaw-moment budget
-    assert tc.force_y(100.0, 0.0, 0.0) == 0.0
-
-
-def test_attitude_feedforward_cancels_friction_moment():
-    """Moment of the wall's reactions about the torso centre is zero with the feedforward."""
-    d_x, d_y, f_x, f_y = 0.75, 0.2, 200.0, 40.0
-    split = AttitudeControl(0.0, 0.0).split(f_x, 0.0, 0.0, -d_x * f_y, d_y)
-    moment = d_y * split["left"] - d_y * split["right"] - d_x * f_y
-    assert moment == pytest.approx(0.0, abs=1e-9)
-    assert split["left"] > split["right"]  # moving +y: the left hand pushes harder (Fig. 24)
-
-
-def test_velocity_mapping_sign_and_no_windup():
-    vm = VelocityMapping(k_p_s_per_m=20.0, k_d_s_per_m=0.0, lambda_max=2.0)
-    assert vm.update(1.02, 1.0) == pytest.approx(1.4)  # faster than expected -> lambda grows
-    assert vm.update(0.98, 1.0) == pytest.approx(0.6)  # slower -> shrinks
-    assert vm.update(1.1, 1.0) == pytest.approx(2.0)  # clamped at lambda_max
-    for _ in range(100):
-        vm.update(2.0, 1.0)  # long saturation
-    assert vm.update(1.0, 1.0) == pytest.approx(1.0)  # back on track: no wound-up offset
-
-
-def test_velocity_mapping_defaults_are_the_papers_and_start_resets():
-    vm = VelocityMapping()
-    assert (vm.k_p_s_per_m, vm.k_d_s_per_m) == (20.0, 0.01)
-    vm.start(0.95, 1.0)  # the reference profile is scaled to the velocity at the start
-    assert vm.update(0.95, 1.0) == pytest.approx(1.0)
-    assert vm.update(0.96, 1.0) == pytest.approx(1.0 + 20 * 0.01 + 0.01 * 0.01)
-    vm.start(0.95, 1.0)
-    assert vm.update(0.02, 0.0) == pytest.approx(1.0 + 20 * 0.02 + 0.01 * 0.02)  # lagging at the end: brake
-
-
-def _free_run(cfg: RobotConfig, steps: int, damping_off: bool):
-    r = build_robot(cfg)
+def _free_run(scenario: dict, physics: dict, steps: int, damping_off: bool, rk4: bool = False):
+    r = _robot(scenario, physics=physics)
     m = r.model
+    if rk4:  # free flight with mj_step: RK4 is allowed here (the simulator cannot split it)
+        m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
     if damping_off:
         m.dof_damping[:] = 0.0
     m.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
@@ -148,13 +109,13 @@ def test_linear_momentum_conserved_without_contact():
     The simulator's semi-implicit Euler conserves momentum only to O(h) in generalized
     coordinates (a few 1e-6 relative over 0.05 s); that bound is the next test.
     """
-    r, out = _free_run(RobotConfig(v_y_m_s=0.3, integrator="rk4"), 5000, damping_off=True)
+    r, out = _free_run({"v_y_m_s": 0.3}, {}, 5000, damping_off=True, rk4=True)
     p = np.array([o[0] for o in out]) * r.total_mass_kg
     assert np.max(np.abs(p - p[0])) <= 1e-9 * np.linalg.norm(p[0])
 
 
 def test_implicit_damping_momentum_leak_is_small():
-    r, out = _free_run(RobotConfig(v_y_m_s=0.3), 5000, damping_off=False)
+    r, out = _free_run({"v_y_m_s": 0.3}, {}, 5000, damping_off=False)
     p = np.array([o[0] for o in out]) * r.total_mass_kg
     assert np.max(np.abs(p - p[0])) <= 1e-4 * np.linalg.norm(p[0])
 
@@ -164,29 +125,30 @@ def test_energy_drift_shrinks_with_step(integrator):
     drifts = []
     for dt in (2e-4, 5e-5):
         steps = int(0.2 / dt)
-        _, out = _free_run(RobotConfig(timestep_s=dt, integrator=integrator), steps, damping_off=True)
+        _, out = _free_run({}, {"timestep_s": dt, "integrator": integrator}, steps, damping_off=True)
         e = np.array([o[1] for o in out])
         drifts.append(np.max(np.abs(e - e[0])) / abs(e[0]))
     assert drifts[1] < drifts[0] / 2
     assert drifts[1] < 1e-2
 
 
-@pytest.mark.parametrize("kwargs,match", [({"mass_kg": -80.0}, "mass_kg"), ({"integrator": "leapfrog"}, "integrator"),
-                                          ({"yaw_rad": 1.0}, "yaw_rad"), ({"timestep_s": 0.0}, "timestep_s")])
-def test_bad_robot_config(kwargs, match):
+@pytest.mark.parametrize("changes,match", [({"scenario.mass_kg": -80.0}, "scenario.mass_kg"),
+                                           ({"physics.integrator": "leapfrog"}, "physics.integrator"),
+                                           ({"scenario.yaw_rad": 1.0}, "scenario.yaw_rad"),
+                                           ({"physics.timestep_s": 0.0}, "physics.timestep_s")])
+def test_bad_robot_config(changes, match):
     with pytest.raises(ParameterError, match=match):
-        RobotConfig(**kwargs)
+        ParkingConfig().replace(changes)
 
 
 def test_tip_velocity_matches_mujoco():
-    cfg = RobotConfig(yaw_rad=0.1, v_y_m_s=0.2)
-    r = build_robot(cfg)
+    r = _robot({"yaw_rad": 0.1, "v_y_m_s": 0.2})
     d = mujoco.MjData(r.model)
     rng = np.random.default_rng(1)
     d.qpos[:] = r.qpos0 + rng.normal(0, 0.1, r.model.nq)
     d.qvel[:] = rng.normal(0, 1.0, r.model.nv)
     mujoco.mj_forward(r.model, d)
-    kin = ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m)
+    kin = _kin(r)
     i = r.ids
     jac = np.zeros((3, r.model.nv))
     for a in ARMS:
@@ -197,3 +159,42 @@ def test_tip_velocity_matches_mujoco():
                              (d.qvel[i["torso_x_dof"]], d.qvel[i["torso_y_dof"]]), d.qpos[i["torso_yaw_qpos"]],
                              d.qvel[i["torso_yaw_dof"]], q, qd)
         np.testing.assert_allclose(v, (jac @ d.qvel)[:2], atol=1e-12)
+
+
+def test_missing_names_are_listed(tmp_path):
+    src = (tmp_path / "src.xml")
+    from astropark.simulation.robot import mjcf_path
+
+    text = mjcf_path(RobotConfig()).read_text().replace('name="hand_tip_left"', 'name="tip_l"')
+    text = text.replace('name="elbow_right_motor"', 'name="elbow_r_motor"')
+    src.write_text(text)
+    with pytest.raises(RobotModelError, match="missing: site hand_tip_left, actuator elbow_right_motor"):
+        _robot(robot={"mjcf": str(src)})
+
+
+def test_missing_file_and_unloadable_file(tmp_path):
+    with pytest.raises(RobotModelError, match="file not found"):
+        _robot(robot={"mjcf": str(tmp_path / "none.xml")})
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<mujoco><worldbody><body></mujoco>")
+    with pytest.raises(RobotModelError, match="MuJoCo cannot load it"):
+        _robot(robot={"mjcf": str(bad)})
+
+
+def test_sensors_site_and_wall_are_added_where_missing(tmp_path):
+    import re
+
+    from astropark.simulation.robot import SENSORS, mjcf_path
+
+    text = mjcf_path(RobotConfig()).read_text()
+    text = re.sub(r"<sensor>.*</sensor>", "", text, flags=re.S)
+    text = re.sub(r'<site name="torso_center"[^>]*/>', "", text)
+    text = re.sub(r'<geom name="wall_plate"[^>]*/>', "", text)
+    src = tmp_path / "bare.xml"
+    src.write_text(text)
+    r = _robot(robot={"mjcf": str(src)})
+    names = {mujoco.mj_id2name(r.model, mujoco.mjtObj.mjOBJ_SENSOR, i) for i in range(r.model.nsensor)}
+    assert names == set(SENSORS)
+    ref = _robot()
+    np.testing.assert_array_equal(r.qpos0, ref.qpos0)
+    assert r.s_max_m == ref.s_max_m

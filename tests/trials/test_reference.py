@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from astropark.constants import TABLE_IV
-from astropark.reference import DEFAULT_SEED, ArmModelParams, calibrate, clean_reference_features, generate_trial
-from astropark.reference import reference_trial
+from astropark.trials.reference import DEFAULT_SEED, ArmModelParams, calibrate, clean_reference_features, generate_trial
+from astropark.trials.reference import reference_trial
 
 
 def test_reference_is_labelled_synthetic():
@@ -41,7 +41,7 @@ def test_generator_is_deterministic_per_seed():
 
 
 def test_arm_model_is_not_the_expected_model_and_stops_for_real():
-    rec = __import__("astropark.reference", fromlist=["simulate_arm"]).simulate_arm(ArmModelParams())
+    rec = __import__("astropark.trials.reference", fromlist=["simulate_arm"]).simulate_arm(ArmModelParams())
     # the body comes to a real stop (velocity ~0), not an exponential creep
     assert abs(rec.velocity_m_s[-1]) < 1e-4
     assert rec.force_n[-1] < 1e-2

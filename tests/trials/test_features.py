@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from astropark.errors import FeatureError
-from astropark.features import StopThresholds, extract_features
-from astropark.record import ParkingRecord
+from astropark.trials.features import StopThresholds, extract_features
+from astropark.trials.record import ParkingRecord
 
 
 def _record(t, f, x, v, a=None):

@@ -10,8 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from astropark.animation import AnimationError, animate
-from astropark.parking import Scenario, run_parking
+from astropark.reporting.animation import AnimationError, animate
+from astropark.config import ParkingConfig
+from astropark.experiments.parking import run_parking
+from astropark.reporting.run_folder import write_run
 
 CHROMIUM = next((c for c in ("chromium", "chromium-browser", "google-chrome") if shutil.which(c)), None)
 CHROME_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -21,11 +23,7 @@ CHROME_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("run")
-    res = run_parking(Scenario(duration_s=0.3))
-    res.trajectory.to_parquet(d / "trajectory.parquet")
-    import json
-
-    (d / "summary.json").write_text(json.dumps(res.summary()))
+    write_run(run_parking(ParkingConfig().replace({"scenario.duration_s": 0.3})), d, figures=False)
     return d
 
 
@@ -54,7 +52,7 @@ def test_animation_bad_inputs(tmp_path, short_run):
 
 @pytest.mark.slow
 def test_report_renders_in_headless_chromium(tmp_path):
-    from astropark.report import build_report
+    from astropark.reporting.report import build_report
 
     path = build_report(tmp_path / "report", animations=True)
     html = path.read_text()

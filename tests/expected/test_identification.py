@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from astropark.errors import ParameterError
-from astropark.expected_model import ExpectedModelParams, simulate
-from astropark.identification import fit_expected_model
-from astropark.preprocess import prepare_trial
-from astropark.reference import ArmModelParams, generate_trial
-from astropark.trial import Trial
+from astropark.expected.model import ExpectedModelParams, simulate
+from astropark.expected.identification import fit_expected_model
+from astropark.trials.preprocess import prepare_trial
+from astropark.trials.reference import ArmModelParams, generate_trial
+from astropark.trials.trial import Trial
 
 
 def test_paper_method_follows_eqs_9_to_11(prepared_reference):

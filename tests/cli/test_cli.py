@@ -1,0 +1,153 @@
+"""The command line: JSON contracts and one-line errors with exit status 2."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from astropark.cli import main
+from astropark.trials.reference import generate_trial
+from astropark.trials.trial import write_trial_csv
+
+FEATURE_KEYS = {"v0_m_s", "peak_force_n", "peak_time_s", "stabilization_time_s", "parking_distance_m",
+                "velocity_fluctuation_m_s2"}
+
+
+def run(argv, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    cap = capsys.readouterr()
+    return exc.value.code, cap.out, cap.err
+
+
+def test_fit_json_contract(capsys):
+    code, out, err = run(["fit", "--json", "--method", "paper"], capsys)
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["method"] == "paper"
+    assert set(doc["parameters"]) == {"k_n_per_m", "t_s_s", "c_ts_n_s_per_m", "s_c_n_s_per_m2", "mass_kg", "v0_m_s"}
+    assert set(doc["trial"]) == FEATURE_KEYS and set(doc["model"]) == FEATURE_KEYS
+    assert doc["gamma"] > 1.0
+
+
+def test_fit_table_output(capsys):
+    code, out, _ = run(["fit"], capsys)
+    assert code == 0
+    assert "SYNTHETIC" in out and "refined" in out and "Gamma" in out
+
+
+def test_evaluate_json_contract(tmp_path, capsys):
+    run_file = write_trial_csv(generate_trial(seed=3), tmp_path / "run.csv")
+    human = write_trial_csv(generate_trial(seed=4), tmp_path / "human.csv")
+    code, out, err = run(["evaluate", str(run_file), "--human", str(human), "--json"], capsys)
+    assert code == 0, err
+    doc = json.loads(out)
+    assert set(doc) == {"gamma", "gamma_f", "gamma_t", "gamma_s", "gamma_v", "failed", "reason", "failure_kind"}
+    assert abs(doc["gamma"] - 1.0) < 0.02 and doc["failed"] is False
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["fit", "--method", "magic"], "--method"),
+        (["fit", "--bogus"], "No such option"),
+        (["fit", "/no/such/file.csv"], "not found"),
+        (["fit", "--mass-kg", "-3"], "mass_kg"),
+        (["fit", "--mass-kg", "abc"], "--mass-kg"),
+        (["evaluate"], "Missing argument"),
+        (["frobnicate"], "No such command"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(argv, needle, capsys):
+    code, out, err = run(argv, capsys)
+    assert code == 2
+    assert err.count("\n") == 1 and needle in err
+    assert "Traceback" not in err
+
+
+def test_bad_trial_file_cli(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("# mass_kg: 80\ntime_s,force_n\n0,1\n")
+    code, _, err = run(["fit", str(bad)], capsys)
+    assert code == 2 and "missing required column" in err and err.count("\n") == 1
+
+
+SUMMARY_KEYS = {"config", "config_hash", "s_max_m", "expected_travel_m", "at_human_case", "human", "expected",
+                "robot", "quality_bar", "bar_passed", "expected_parameters", "wall_x_m"}
+ROBOT_KEYS = FEATURE_KEYS | {"gamma", "failed", "reason", "failure_kind", "touchdown_peak_force_n", "final_yaw_deg",
+                             "final_vx_m_s", "final_vy_m_s", "hand_slip_m", "final_gap_m", "mean_normal_force_left_n",
+                             "mean_normal_force_right_n"}
+
+
+def test_run_json_keys_and_reproduction_from_summary(tmp_path, capsys):
+    """`run --json` has its documented keys, and `run --config RUN/summary.json` is bit-identical."""
+    import numpy as np
+    import pandas as pd
+
+    first = tmp_path / "a"
+    code, out, err = run(["run", "--duration-s", "0.3", "--set", "contact.mu_s=0.9", "--out", str(first), "--json"],
+                         capsys)
+    doc = json.loads(out)
+    assert set(doc) == SUMMARY_KEYS and set(doc["robot"]) == ROBOT_KEYS
+    assert set(doc["human"]) == FEATURE_KEYS | {"gamma"} and set(doc["expected"]) == FEATURE_KEYS | {"gamma"}
+    assert {"check", "value", "limit", "passed"} == set(doc["quality_bar"][0])
+    assert doc["config"]["contact"]["mu_s"] == 0.9 and doc["config"]["scenario"]["duration_s"] == 0.3
+    assert code == (1 if doc["robot"]["failed"] else 0), err
+    assert (first / "robot_trial.csv").is_file()
+    second = tmp_path / "b"
+    code2, out2, _ = run(["run", "--config", str(first / "summary.json"), "--out", str(second), "--json"], capsys)
+    assert code2 == code and json.loads(out2)["config_hash"] == doc["config_hash"]
+    a = pd.read_parquet(first / "trajectory.parquet").to_numpy()
+    b = pd.read_parquet(second / "trajectory.parquet").to_numpy()
+    assert np.array_equal(a, b)
+
+
+def test_run_failed_parking_exits_1_with_its_reason(tmp_path, capsys):
+    """Too short a run to stop in: a failed parking is a result (exit 1), not an error (exit 2)."""
+    code, out, err = run(["run", "--duration-s", "0.1", "--out", str(tmp_path / "r")], capsys)
+    assert code == 1 and "FAILED (did not stop)" in out and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_study_json_keys_and_exit_status(capsys):
+    code, out, err = run(["study", "B.1", "--json"], capsys)
+    rows = json.loads(out)
+    assert code == 0, err
+    assert len(rows) == 2 and {r["scaling"] for r in rows} == {"paper", "travel-limited"}
+    for r in rows:
+        assert {"study", "case", "scaling", "config_hash", "overrides", "robot", "expected", "expected_parameters",
+                "expected_travel_m", "s_max_m", "gamma", "failed", "reason", "failure_kind", "final_yaw_deg",
+                "final_vy_m_s", "hand_slip_m", "final_gap_m", "touchdown_peak_force_n", "quality_bar",
+                "bar_passed"} <= set(r)
+        assert r["bar_passed"] and set(r["robot"]) == FEATURE_KEYS
+
+
+def test_config_show_prints_every_key(capsys):
+    from astropark.config import ParkingConfig, keys
+
+    code, out, _ = run(["config", "show", "--set", "scenario.mass_kg=60", "--set", "robot.hand_m=0.09"], capsys)
+    assert code == 0
+    for key in keys():
+        section, name = key.split(".")
+        assert f"{name} = " in out, key
+    back = ParkingConfig.from_toml(out)
+    assert back.scenario.mass_kg == 60.0 and back.robot.hand_m == 0.09 and back.robot.upper_arm_m is None
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["run", "--set", "scenario.mass=3"], "unknown configuration key 'scenario.mass'"),
+        (["run", "--set", "scenario.mass_kg=heavy"], "scenario.mass_kg must be a number"),
+        (["run", "--set", "contact.mu_k=0.9"], "contact.mu_k must be <= contact.mu_s"),
+        (["run", "--set", "novalue"], "KEY=VALUE"),
+        (["run", "--mass-kg", "70", "--set", "scenario.mass_kg=60"], "set twice"),
+        (["run", "--config", "/no/such.toml"], "not found"),
+        (["config", "show", "--set", "physics.integrator=rk4"], "rk4 cannot be split"),
+        (["run", "--set", "robot.mjcf=/no/robot.xml"], "robot.mjcf: file not found"),
+    ],
+)
+def test_bad_configuration_is_one_line_exit_2(argv, needle, capsys):
+    code, _, err = run(argv, capsys)
+    assert code == 2 and err.count("\n") == 1 and needle in err, err

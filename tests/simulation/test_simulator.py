@@ -1,0 +1,110 @@
+"""The simulation loop: control-rate check, divergence, determinism, and B.1 against its bar
+and against the trajectory of the previous release."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from astropark.config import ContactParams, ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
+from astropark.control import ArmKinematics, NormalForceMap, ParkingController
+from astropark.errors import ParameterError, PhysicsError
+from astropark.expected.model import ExpectedModelParams
+from astropark.experiments.parking import run_parking
+from astropark.simulation import LOG_COLUMNS, Simulator, build_robot
+
+PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def _sim(physics=PhysicsConfig(), control_period_s=1e-3, contact=None, noise=None):
+    robot = build_robot(RobotConfig(), ScenarioConfig(), physics)
+    g = robot.geometry
+    ctrl = ParkingController(NormalForceMap(PARAMS), ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m))
+    return Simulator(robot, ctrl, control_period_s=control_period_s, contact=contact, sensing=noise)
+
+
+def test_control_period_must_be_whole_multiple():
+    with pytest.raises(ParameterError, match="whole multiple"):
+        _sim(control_period_s=1.5e-3 + 1e-5 / 3)
+    with pytest.raises(ParameterError, match="controller.control_period_s.*physics.timestep_s"):
+        ParkingConfig().replace({"controller.control_period_s": 1.5e-3 + 1e-5 / 3})
+
+
+def test_rk4_is_refused_with_reason():
+    with pytest.raises(ParameterError, match="rk4 cannot be split"):
+        PhysicsConfig(integrator="rk4")
+
+
+def test_divergence_raises_physics_error():
+    """An absurdly stiff contact at a coarse step blows up: a named error, not garbage."""
+    sim = _sim(PhysicsConfig(timestep_s=5e-4), control_period_s=1e-3,
+               contact=ContactParams(k_n_per_m_e=1e12, c_max_n_s_per_m=1e9))
+    with pytest.raises(PhysicsError):
+        sim.run(0.2)
+
+
+def test_same_inputs_bit_identical():
+    a = _sim().run(0.05).data
+    b = _sim().run(0.05).data
+    assert np.array_equal(a, b)
+
+
+def test_same_noise_seed_same_run_other_seed_other_run():
+    from astropark.config import SensingConfig
+
+    a = _sim(noise=SensingConfig(velocity_noise_m_s=0.01, seed=3)).run(0.05).data
+    b = _sim(noise=SensingConfig(velocity_noise_m_s=0.01, seed=3)).run(0.05).data
+    c = _sim(noise=SensingConfig(velocity_noise_m_s=0.01, seed=4)).run(0.05).data
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+
+
+def test_trajectory_dataframe_and_parquet(tmp_path):
+    tr = _sim().run(0.02)
+    df = tr.to_dataframe()
+    assert list(df.columns) == list(LOG_COLUMNS)
+    assert {"fn_left_n", "tau_elbow_right_n_m", "lambda", "expected_force_n"} <= set(df.columns)
+    back = pd.read_parquet(tr.to_parquet(tmp_path / "t.parquet"))
+    assert back.equals(df)
+
+
+@pytest.fixture(scope="module")
+def b1():
+    return run_parking(ParkingConfig())
+
+
+@pytest.mark.slow
+def test_b1_trajectory_unchanged_from_the_previous_release(b1):
+    """The redesign kept the physics: B.1 is bit for bit the trajectory of astropark 0.1."""
+    before = pd.read_parquet(DATA / "b1_trajectory_v0_1.parquet")
+    assert list(before.columns) == list(b1.trajectory.columns)
+    np.testing.assert_array_equal(before.to_numpy(), b1.trajectory.to_numpy())
+
+
+@pytest.mark.slow
+def test_b4_trajectory_unchanged_from_the_previous_release():
+    from astropark.experiments.studies import builtin_studies
+
+    res = run_parking(builtin_studies()["B.4"].cases[0].config("travel-limited"))
+    before = pd.read_parquet(DATA / "b4_trajectory_v0_1.parquet")
+    np.testing.assert_allclose(res.trajectory.to_numpy(), before.to_numpy(), rtol=0, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_b1_meets_quality_bar(b1):
+    s = b1.summary
+    rf, ef = s.robot, s.expected
+    assert not s.failed, s.failure
+    assert math.isfinite(s.gamma)
+    assert rf.parking_distance_m == pytest.approx(ef.parking_distance_m, rel=0.05)
+    assert rf.peak_force_n == pytest.approx(ef.peak_force_n, rel=0.02)
+    assert rf.stabilization_time_s == pytest.approx(ef.stabilization_time_s, rel=0.03)
+    assert 0.98 <= s.gamma <= 1.05
+    assert s.touchdown_peak_force_n <= 1.5 * ef.peak_force_n
+    assert abs(s.final_yaw_deg) < 1.0 and s.hand_slip_m < 5e-3
+    checks = b1.quality_checks()
+    assert s.at_human_case and len(checks) == 8 and all(c.passed for c in checks)
