@@ -45,6 +45,6 @@ def report(
 @app.command()
 def version() -> None:
     """Print the versions of astropark and MuJoCo."""
-    import mujoco
+    from importlib.metadata import version as _version
 
-    typer.echo(f"astropark {__version__}, mujoco {mujoco.__version__}")
+    typer.echo(f"astropark {__version__}, mujoco {_version('mujoco')}")
