@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 
+import math
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
@@ -198,3 +201,28 @@ def test_sensors_site_and_wall_are_added_where_missing(tmp_path):
     ref = _robot()
     np.testing.assert_array_equal(r.qpos0, ref.qpos0)
     assert r.s_max_m == ref.s_max_m
+
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "robots"
+
+
+def test_second_robot_geometry_and_travel_limit_come_from_its_file():
+    cfg = ParkingConfig.from_file(EXAMPLES / "compact_astronaut.toml")
+    r = _robot(robot={"mjcf": str(EXAMPLES / "compact_astronaut.xml"),
+                      "initial_elbow_flexion_rad": cfg.robot.initial_elbow_flexion_rad})
+    g = r.geometry
+    assert (g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m, g.elbow_limit_rad) == (0.32, 0.30, 0.10, 0.22, 2.7)
+    reach = lambda f: math.sqrt(0.32**2 + 0.30**2 + 2 * 0.32 * 0.30 * math.cos(f))  # noqa: E731
+    assert r.s_max_m == pytest.approx(reach(0.9) - reach(2.7), rel=1e-12)
+    assert r.total_mass_kg == pytest.approx(80.0)
+
+
+@pytest.mark.slow
+def test_second_robot_parks_b1_within_the_bar(monkeypatch):
+    from astropark.experiments.parking import run_parking
+
+    monkeypatch.chdir(EXAMPLES.parents[1])  # the example's mjcf path is relative to the project
+    res = run_parking(ParkingConfig.from_file(EXAMPLES / "compact_astronaut.toml"))
+    failed = [c for c in res.quality_checks() if not c.passed]
+    assert failed == [] and res.summary.at_human_case
+    assert res.summary.s_max_m == pytest.approx(0.4212, abs=1e-3)

@@ -78,19 +78,20 @@ def b1():
 
 
 @pytest.mark.slow
-def test_b1_trajectory_unchanged_from_the_previous_release(b1):
-    """The redesign kept the physics: B.1 is bit for bit the trajectory of astropark 0.1."""
-    before = pd.read_parquet(DATA / "b1_trajectory_v0_1.parquet")
+def test_b1_trajectory_unchanged(b1):
+    """B.1 is bit for bit the recorded trajectory (recorded after the lead-in filtering fix; the
+    configuration redesign before it was checked bit-identical to astropark 0.1)."""
+    before = pd.read_parquet(DATA / "b1_trajectory.parquet")
     assert list(before.columns) == list(b1.trajectory.columns)
     np.testing.assert_array_equal(before.to_numpy(), b1.trajectory.to_numpy())
 
 
 @pytest.mark.slow
-def test_b4_trajectory_unchanged_from_the_previous_release():
+def test_b4_trajectory_unchanged():
     from astropark.experiments.studies import builtin_studies
 
     res = run_parking(builtin_studies()["B.4"].cases[0].config("travel-limited"))
-    before = pd.read_parquet(DATA / "b4_trajectory_v0_1.parquet")
+    before = pd.read_parquet(DATA / "b4_trajectory.parquet")
     np.testing.assert_allclose(res.trajectory.to_numpy(), before.to_numpy(), rtol=0, atol=1e-12)
 
 

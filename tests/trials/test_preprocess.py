@@ -78,3 +78,17 @@ def test_no_contact_found():
 def test_bad_options(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         PreprocessOptions(**kwargs)
+
+
+@pytest.mark.parametrize("lead_in_s", [0.02, 0.03, 0.05])
+@pytest.mark.parametrize("abrupt", [False, True], ids=["smooth-stop", "abrupt-stop"])
+def test_short_lead_in_keeps_features_within_1_percent(lead_in_s, abrupt):
+    """A record that starts 20-50 ms before contact: no filter start-up transient in v0, f_max, s."""
+    from astropark.trials.reference import ArmModelParams, clean_reference_features, generate_trial
+
+    p = ArmModelParams(yield_force_n=3.0 * ArmModelParams().yield_force_n) if abrupt else ArmModelParams()
+    clean = clean_reference_features(p)
+    for seed in (1, 2):
+        f = prepare_trial(generate_trial(p, seed=seed, pre_contact_s=lead_in_s, post_contact_s=1.0)).features
+        for key in ("v0_m_s", "peak_force_n", "parking_distance_m"):
+            assert getattr(f, key) == pytest.approx(getattr(clean, key), rel=0.01), (key, seed)

@@ -143,3 +143,18 @@ def test_c3d_garbage_file(tmp_path):
     p = _write(tmp_path, "not a c3d", name="bad.c3d")
     with pytest.raises(TrialFormatError, match="not a readable C3D"):
         read_trial_c3d(p, force_channel="F", marker="M", mass_kg=80.0)
+
+
+def test_caller_arrays_stay_writable():
+    import numpy as np
+
+    from astropark.trials.record import ParkingRecord
+
+    t = np.arange(100) / 1000.0
+    f, x = np.ones(100), t.copy()
+    tr = Trial(time_s=t, force_n=f, position_m=x, mass_kg=80.0)
+    rec = ParkingRecord(time_s=t, force_n=f, position_m=x, velocity_m_s=x, acceleration_m_s2=x, mass_kg=80.0)
+    assert t.flags.writeable and f.flags.writeable and x.flags.writeable
+    assert not tr.time_s.flags.writeable and not rec.force_n.flags.writeable  # the objects' own copies are frozen
+    f[0] = 5.0
+    assert tr.force_n[0] == 1.0 and rec.force_n[0] == 1.0

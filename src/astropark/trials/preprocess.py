@@ -13,7 +13,9 @@ Steps (spec section 2):
    A constant sensor offset, estimated from the free-flight samples before contact, is
    removed first.
 4. **Velocity and acceleration** by differentiating the filtered position (or by filtering
-   the trial's own ``velocity_m_s`` column when it has one).
+   the trial's own ``velocity_m_s`` column when it has one). The position is filtered
+   extended by straight lines at both ends (the free flight before contact, the motion at the
+   end), so a record that starts only 20 ms before contact gets no filter start-up transient.
 5. The signals are re-sampled on a grid starting exactly at contact (t = 0, x = 0).
 6. **Stop thresholds above the noise**: f_stop and v_stop are raised to
    ``noise_factor`` times the standard deviation of the filtered force and velocity noise
@@ -114,6 +116,27 @@ def _lowpass(y: np.ndarray, cutoff_hz: float, rate_hz: float, order: int) -> np.
     return signal.sosfiltfilt(sos, y)
 
 
+def _extended(t: np.ndarray, y: np.ndarray, t0: float, pad_s: float, end_s: float = 0.05) -> tuple[np.ndarray, slice]:
+    """``y`` extended by ``pad_s`` at both ends along straight lines: before, the free flight
+    fitted over the samples before the contact onset ``t0``; after, the last ``end_s`` of the
+    record. Zero-phase filtering of the extended signal has no start-up transient inside the
+    record, however short the lead-in (odd-reflection padding would mirror the contact's
+    deceleration into the free flight). Returns the extended signal and the record's slice in it.
+    """
+    dt = float(np.median(np.diff(t)))
+    n = int(math.ceil(pad_s / dt))
+    pre = np.flatnonzero(t < t0)
+    pre = pre if pre.size >= 3 else np.arange(min(3, t.size))
+    post = np.flatnonzero(t >= t[-1] - end_s)
+    post = post if post.size >= 3 else np.arange(t.size - 3, t.size)
+    a1, a0 = np.polyfit(t[pre] - t[0], y[pre], 1)
+    b1, b0 = np.polyfit(t[post] - t[-1], y[post], 1)
+    k = np.arange(1, n + 1) * dt
+    head = a0 - a1 * k[::-1]
+    tail = b0 + b1 * k
+    return np.concatenate((head, y, tail)), slice(n, n + y.size)
+
+
 def _filtered_noise_gain(cutoff_hz: float, rate_hz: float, order: int, derivative: bool) -> float:
     """Std dev of (filtfilt [+ d/dt]) output per unit std dev of white input noise."""
     sos = signal.butter(order, cutoff_hz / (0.5 * rate_hz), output="sos")
@@ -191,9 +214,14 @@ def prepare_trial(trial: Trial, *, options: PreprocessOptions | None = None) -> 
     rate = trial.rate_hz
     t0, offset = detect_onset(t, trial.force_n, options=opt)
     f_filt = _lowpass(trial.force_n - offset, opt.force_cutoff_hz, rate, opt.filter_order)
-    x_filt = _lowpass(trial.position_m, opt.position_cutoff_hz, rate, opt.filter_order)
+    # position (and a velocity column) are filtered extended along the free flight before
+    # contact and the motion at the end: a record may start only 20 ms before contact
+    pad_s = 4.0 / opt.position_cutoff_hz
+    x_ext, inner = _extended(t, trial.position_m, t0, pad_s)
+    x_filt = _lowpass(x_ext, opt.position_cutoff_hz, rate, opt.filter_order)[inner]
     if trial.velocity_m_s is not None:
-        v_filt = _lowpass(trial.velocity_m_s, opt.position_cutoff_hz, rate, opt.filter_order)
+        v_ext, inner = _extended(t, trial.velocity_m_s, t0, pad_s)
+        v_filt = _lowpass(v_ext, opt.position_cutoff_hz, rate, opt.filter_order)[inner]
         v_noise = noise_std(trial.velocity_m_s) * _filtered_noise_gain(
             opt.position_cutoff_hz, rate, opt.filter_order, derivative=False
         )
