@@ -10,7 +10,7 @@ import pytest
 from astropark.errors import ParameterError, TrialFormatError
 from astropark.trials.preprocess import prepare_trial
 from astropark.trials.reference import generate_trial
-from astropark.trials.trial import read_trial, read_trial_c3d, read_trial_csv, write_trial_csv
+from astropark.trials.trial import Trial, read_trial, read_trial_c3d, read_trial_csv, write_trial_csv
 
 
 def _write(tmp_path: Path, text: str, name: str = "t.csv") -> Path:
