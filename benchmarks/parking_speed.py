@@ -14,10 +14,9 @@ import time
 
 import mujoco
 
-from astropark.controller import ArmKinematics, NormalForceMap, ParkingController
-from astropark.expected_model import ExpectedModelParams
-from astropark.robot import RobotConfig, build_robot
-from astropark.simulation import Simulator
+from astropark.control import ArmKinematics, NormalForceMap, ParkingController
+from astropark.expected.model import ExpectedModelParams
+from astropark.simulation import Simulator, build_robot
 
 SIM_S = 0.5
 REPEATS = 3  # best of three for both timings (the usual timeit practice on a shared machine)
@@ -25,11 +24,13 @@ PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
 
 
 def main() -> None:
-    cfg = RobotConfig()
-    robot = build_robot(cfg)
+    robot = build_robot()
     model = robot.model
     n = int(round(SIM_S / model.opt.timestep))
-    ctrl = ParkingController(NormalForceMap(PARAMS), ArmKinematics(cfg.upper_arm_m, cfg.forearm_m, cfg.hand_m))
+    g = robot.geometry
+    ctrl = ParkingController(
+        NormalForceMap(PARAMS), ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m)
+    )
     sim = Simulator(robot, ctrl)
     bare = loop = float("inf")
     for _ in range(REPEATS):

@@ -8,20 +8,36 @@ from __future__ import annotations
 import json
 import sys
 
-from astropark.parking import Scenario, run_parking
+from astropark import ParkingConfig, run_parking
 
 
 def main(dt: float = 1e-5) -> None:
     rows = {}
     for step in (dt, dt / 5):
-        res = run_parking(Scenario(timestep_s=step, duration_s=1.2))
-        f = res.robot_features
+        res = run_parking(ParkingConfig().replace({"physics.timestep_s": step, "scenario.duration_s": 1.2}))
+        f = res.summary.robot
         rows[step] = (f.peak_force_n, f.stabilization_time_s, f.parking_distance_m)
-        print(json.dumps({"timestep_s": step, "peak_force_n": rows[step][0], "stabilization_time_s": rows[step][1],
-                          "parking_distance_m": rows[step][2], "touchdown_peak_force_n": res.touchdown_peak_force_n}))
+        print(
+            json.dumps(
+                {
+                    "timestep_s": step,
+                    "peak_force_n": rows[step][0],
+                    "stabilization_time_s": rows[step][1],
+                    "parking_distance_m": rows[step][2],
+                    "touchdown_peak_force_n": res.summary.touchdown_peak_force_n,
+                }
+            )
+        )
     a, b = rows[dt], rows[dt / 5]
-    print(json.dumps({"rel_diff_peak_force": abs(a[0] / b[0] - 1), "rel_diff_t_d": abs(a[1] / b[1] - 1),
-                      "rel_diff_s": abs(a[2] / b[2] - 1)}))
+    print(
+        json.dumps(
+            {
+                "rel_diff_peak_force": abs(a[0] / b[0] - 1),
+                "rel_diff_t_d": abs(a[1] / b[1] - 1),
+                "rel_diff_s": abs(a[2] / b[2] - 1),
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

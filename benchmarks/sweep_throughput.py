@@ -10,7 +10,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from astropark.sweep import load_spec, run_sweep
+from astropark import load_spec, run_sweep
 
 SPEC = """
 [sweep]
@@ -19,12 +19,12 @@ seed = 11
 samples = {n}
 
 [fixed]
-duration_s = 0.6
-scaling = "travel-limited"
+scenario.duration_s = 0.6
+expected.scaling = "travel-limited"
 
 [random]
-v_x_m_s = {{ uniform = [0.8, 1.4] }}
-mass_kg = {{ uniform = [70.0, 90.0] }}
+scenario.v_x_m_s = {{ uniform = [0.8, 1.4] }}
+scenario.mass_kg = {{ uniform = [70.0, 90.0] }}
 """
 
 
@@ -42,7 +42,7 @@ def rate(workers: int, n: int) -> float:
 
 def _warm(d: str, workers: int) -> Path:
     p = Path(d) / "warm.toml"
-    p.write_text(SPEC.format(n=2 * workers).replace("duration_s = 0.6", "duration_s = 0.05"))
+    p.write_text(SPEC.format(n=2 * workers).replace("scenario.duration_s = 0.6", "scenario.duration_s = 0.05"))
     return p
 
 

@@ -48,9 +48,12 @@ def _modules():
 
 
 def test_only_simulation_and_reporting_import_mujoco():
-    offenders = [str(p.relative_to(ROOT)) for p in _modules()
-                 if any(n == "mujoco" or n.startswith("mujoco.") for n in _imports(p))
-                 and p.relative_to(ROOT).parts[0] not in ("simulation", "reporting")]
+    offenders = [
+        str(p.relative_to(ROOT))
+        for p in _modules()
+        if any(n == "mujoco" or n.startswith("mujoco.") for n in _imports(p))
+        and p.relative_to(ROOT).parts[0] not in ("simulation", "reporting")
+    ]
     assert offenders == []
 
 
@@ -60,9 +63,9 @@ def test_stages_import_only_what_their_docstring_allows(stage):
     for p in (ROOT / stage).rglob("*.py"):
         for name in _imports(p):
             parts = name.split(".")
-            if parts[0] == "astropark" and len(parts) > 1 and parts[1] in SUBPACKAGES:
-                if parts[1] != stage and parts[1] not in ALLOWED[stage]:
-                    bad.append(f"{p.relative_to(ROOT)} imports {name}")
+            internal = parts[0] == "astropark" and len(parts) > 1 and parts[1] in SUBPACKAGES
+            if internal and parts[1] != stage and parts[1] not in ALLOWED[stage]:
+                bad.append(f"{p.relative_to(ROOT)} imports {name}")
     assert bad == []
 
 

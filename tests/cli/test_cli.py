@@ -10,8 +10,14 @@ from astropark.cli import main
 from astropark.trials.reference import generate_trial
 from astropark.trials.trial import write_trial_csv
 
-FEATURE_KEYS = {"v0_m_s", "peak_force_n", "peak_time_s", "stabilization_time_s", "parking_distance_m",
-                "velocity_fluctuation_m_s2"}
+FEATURE_KEYS = {
+    "v0_m_s",
+    "peak_force_n",
+    "peak_time_s",
+    "stabilization_time_s",
+    "parking_distance_m",
+    "velocity_fluctuation_m_s2",
+}
 
 
 def run(argv, capsys):
@@ -73,11 +79,34 @@ def test_bad_trial_file_cli(tmp_path, capsys):
     assert code == 2 and "missing required column" in err and err.count("\n") == 1
 
 
-SUMMARY_KEYS = {"config", "config_hash", "s_max_m", "expected_travel_m", "at_human_case", "human", "expected",
-                "robot", "quality_bar", "bar_passed", "expected_parameters", "wall_x_m"}
-ROBOT_KEYS = FEATURE_KEYS | {"gamma", "failed", "reason", "failure_kind", "touchdown_peak_force_n", "final_yaw_deg",
-                             "final_vx_m_s", "final_vy_m_s", "hand_slip_m", "final_gap_m", "mean_normal_force_left_n",
-                             "mean_normal_force_right_n"}
+SUMMARY_KEYS = {
+    "config",
+    "config_hash",
+    "s_max_m",
+    "expected_travel_m",
+    "at_human_case",
+    "human",
+    "expected",
+    "robot",
+    "quality_bar",
+    "bar_passed",
+    "expected_parameters",
+    "wall_x_m",
+}
+ROBOT_KEYS = FEATURE_KEYS | {
+    "gamma",
+    "failed",
+    "reason",
+    "failure_kind",
+    "touchdown_peak_force_n",
+    "final_yaw_deg",
+    "final_vx_m_s",
+    "final_vy_m_s",
+    "hand_slip_m",
+    "final_gap_m",
+    "mean_normal_force_left_n",
+    "mean_normal_force_right_n",
+}
 
 
 def test_run_json_keys_and_reproduction_from_summary(tmp_path, capsys):
@@ -86,8 +115,9 @@ def test_run_json_keys_and_reproduction_from_summary(tmp_path, capsys):
     import pandas as pd
 
     first = tmp_path / "a"
-    code, out, err = run(["run", "--duration-s", "0.3", "--set", "contact.mu_s=0.9", "--out", str(first), "--json"],
-                         capsys)
+    code, out, err = run(
+        ["run", "--duration-s", "0.3", "--set", "contact.mu_s=0.9", "--out", str(first), "--json"], capsys
+    )
     doc = json.loads(out)
     assert set(doc) == SUMMARY_KEYS and set(doc["robot"]) == ROBOT_KEYS
     assert set(doc["human"]) == FEATURE_KEYS | {"gamma"} and set(doc["expected"]) == FEATURE_KEYS | {"gamma"}
@@ -116,10 +146,29 @@ def test_study_json_keys_and_exit_status(capsys):
     assert code == 0, err
     assert len(rows) == 2 and {r["scaling"] for r in rows} == {"paper", "travel-limited"}
     for r in rows:
-        assert {"study", "case", "scaling", "config_hash", "overrides", "robot", "expected", "expected_parameters",
-                "expected_travel_m", "s_max_m", "gamma", "failed", "reason", "failure_kind", "final_yaw_deg",
-                "final_vy_m_s", "hand_slip_m", "final_gap_m", "touchdown_peak_force_n", "quality_bar",
-                "bar_passed"} <= set(r)
+        assert {
+            "study",
+            "case",
+            "scaling",
+            "config_hash",
+            "overrides",
+            "robot",
+            "expected",
+            "expected_parameters",
+            "expected_travel_m",
+            "s_max_m",
+            "gamma",
+            "failed",
+            "reason",
+            "failure_kind",
+            "final_yaw_deg",
+            "final_vy_m_s",
+            "hand_slip_m",
+            "final_gap_m",
+            "touchdown_peak_force_n",
+            "quality_bar",
+            "bar_passed",
+        } <= set(r)
         assert r["bar_passed"] and set(r["robot"]) == FEATURE_KEYS
 
 

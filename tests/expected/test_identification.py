@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from astropark.errors import ParameterError
-from astropark.expected.model import ExpectedModelParams, simulate
 from astropark.expected.identification import fit_expected_model
+from astropark.expected.model import ExpectedModelParams, simulate
 from astropark.trials.preprocess import prepare_trial
 from astropark.trials.reference import ArmModelParams, generate_trial
 from astropark.trials.trial import Trial
@@ -26,8 +26,9 @@ def test_paper_method_follows_eqs_9_to_11(prepared_reference):
     rec = prepared_reference.record
     sel = (rec.time_s >= p.t_s_s) & (rec.time_s <= f.stabilization_time_s)
     t, v = rec.time_s[sel], rec.velocity_m_s[sel]
-    s_c = (rec.mass_kg * np.interp(p.t_s_s, rec.time_s, rec.velocity_m_s) - p.c_ts_n_s_per_m * np.trapezoid(v, t)) / \
-        np.trapezoid((t - p.t_s_s) * v, t)
+    s_c = (
+        rec.mass_kg * np.interp(p.t_s_s, rec.time_s, rec.velocity_m_s) - p.c_ts_n_s_per_m * np.trapezoid(v, t)
+    ) / np.trapezoid((t - p.t_s_s) * v, t)
     assert p.s_c_n_s_per_m2 == pytest.approx(s_c, rel=0.01)
     assert math.isfinite(fit.c_ts_data_n_s_per_m)
 
@@ -39,8 +40,11 @@ def test_refined_fit_scores_close_to_one_on_reference(refined_reference):
 
 @pytest.mark.parametrize(
     "arm,seed",
-    [(ArmModelParams(mass_kg=70.0, v0_m_s=0.85), 11), (ArmModelParams(mass_kg=90.0, v0_m_s=1.25), 12),
-     (ArmModelParams(k_n_per_m=900.0, c0_n_s_per_m=160.0), 13)],
+    [
+        (ArmModelParams(mass_kg=70.0, v0_m_s=0.85), 11),
+        (ArmModelParams(mass_kg=90.0, v0_m_s=1.25), 12),
+        (ArmModelParams(k_n_per_m=900.0, c0_n_s_per_m=160.0), 13),
+    ],
     ids=["70kg-0.85", "90kg-1.25", "stiffer"],
 )
 def test_refined_fit_on_other_human_like_trials(arm, seed):

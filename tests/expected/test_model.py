@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from scipy import integrate
 
 from astropark.errors import ParameterError
-from astropark.expected.model import ExpectedModelParams, model_state, model_features, simulate, speed_stop_time_s
+from astropark.expected.model import ExpectedModelParams, model_features, model_state, simulate, speed_stop_time_s
 
 P = ExpectedModelParams(80.0, 1.0716, 1615.0, 0.13, 241.6, 900.0)
 
@@ -30,10 +30,7 @@ def test_elastic_phase_matches_harmonic_oscillator_closed_form():
 
 def test_whole_model_matches_solve_ivp():
     def rhs(t, y):
-        if t < P.t_s_s:
-            force = P.k_n_per_m * y[0]
-        else:
-            force = (P.c_ts_n_s_per_m + P.s_c_n_s_per_m2 * (t - P.t_s_s)) * y[1]
+        force = P.k_n_per_m * y[0] if t < P.t_s_s else (P.c_ts_n_s_per_m + P.s_c_n_s_per_m2 * (t - P.t_s_s)) * y[1]
         return [y[1], -force / P.mass_kg]
 
     t_eval = np.linspace(0, 1.2, 601)
@@ -85,8 +82,17 @@ def test_sampling_converges():
 
 @pytest.mark.parametrize(
     "field,value",
-    [("mass_kg", -1.0), ("mass_kg", 0.0), ("v0_m_s", -0.5), ("k_n_per_m", 0.0), ("t_s_s", -0.1),
-     ("c_ts_n_s_per_m", -1.0), ("s_c_n_s_per_m2", -2.0), ("t_s_s", 5.0), ("mass_kg", float("nan"))],
+    [
+        ("mass_kg", -1.0),
+        ("mass_kg", 0.0),
+        ("v0_m_s", -0.5),
+        ("k_n_per_m", 0.0),
+        ("t_s_s", -0.1),
+        ("c_ts_n_s_per_m", -1.0),
+        ("s_c_n_s_per_m2", -2.0),
+        ("t_s_s", 5.0),
+        ("mass_kg", float("nan")),
+    ],
 )
 def test_invalid_parameters_are_named(field, value):
     with pytest.raises(ParameterError, match=field):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -33,8 +32,10 @@ def test_builtin_studies_match_table_iii():
         ("[study]\nname='X'\n[[case]]\nname='a'\nscenario.speed=3\n", "unknown configuration key 'scenario.speed'"),
         ("[study]\nname='X'\n[[case]]\nname='a'\nmass_kg=80.0\n", "unknown configuration key 'mass_kg'"),
         ("[study]\nname='X'\n[[case]]\nname='a'\nscenario.mass_kg='heavy'\n", "scenario.mass_kg must be a number"),
-        ("[study]\nname='X'\n[[case]]\nname='a'\nscenario.mass_kg=-80.0\n",
-         "scenario.mass_kg must be a finite number > 0"),
+        (
+            "[study]\nname='X'\n[[case]]\nname='a'\nscenario.mass_kg=-80.0\n",
+            "scenario.mass_kg must be a finite number > 0",
+        ),
     ],
 )
 def test_bad_study_files(tmp_path, text, match):
@@ -46,8 +47,9 @@ def test_bad_study_files(tmp_path, text, match):
 
 def test_user_study_file_and_unknown_name(tmp_path):
     p = tmp_path / "mine.toml"
-    p.write_text("[study]\nname='mine'\n[[case]]\nname='a'\nscenario.mass_kg=70\nscenario.v_x_m_s=0.9\n"
-                 "contact.mu_s=0.9\n")
+    p.write_text(
+        "[study]\nname='mine'\n[[case]]\nname='a'\nscenario.mass_kg=70\nscenario.v_x_m_s=0.9\ncontact.mu_s=0.9\n"
+    )
     cfg = resolve_studies(str(p))[0].cases[0].config("paper")
     assert (cfg.scenario.mass_kg, cfg.scenario.v_x_m_s, cfg.contact.mu_s) == (70.0, 0.9, 0.9)
     with pytest.raises(ParameterError, match="unknown study"):

@@ -12,7 +12,15 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from astropark.experiments.sweep import SweepSpecError, execute_run, load_spec, read_results, run_sweep, stored_keys, summarize
+from astropark.experiments.sweep import (
+    SweepSpecError,
+    execute_run,
+    load_spec,
+    read_results,
+    run_sweep,
+    stored_keys,
+    summarize,
+)
 
 SMALL = """
 [sweep]
@@ -71,7 +79,10 @@ def test_runs_are_deterministic_and_keyed(tmp_path):
 
 def test_grid_times_draws(tmp_path):
     p = tmp_path / "g.toml"
-    p.write_text(SMALL.format(samples=3, duration=0.1) + "\n[grid]\ncontact.mu_s = [0.8, 0.9]\nsensing.angle_noise_rad = [0.0, 0.001]\n")
+    p.write_text(
+        SMALL.format(samples=3, duration=0.1)
+        + "\n[grid]\ncontact.mu_s = [0.8, 0.9]\nsensing.angle_noise_rad = [0.0, 0.001]\n"
+    )
     runs = load_spec(p).runs()
     assert len(runs) == 12
     assert {r.contact.mu_s for r in runs} == {0.8, 0.9}
@@ -80,7 +91,7 @@ def test_grid_times_draws(tmp_path):
 def test_dispersion_reaches_the_simulation(tmp_path):
     runs = load_spec(_spec(tmp_path, samples=3, duration=0.1)).runs()
     rows = [execute_run(r) for r in runs]
-    for r, row in zip(runs, rows):
+    for r, row in zip(runs, rows, strict=False):
         # the sampled contact speed is the robot's measured torso speed at contact
         assert row["robot_v0_m_s"] == pytest.approx(r.scenario.v_x_m_s, rel=1e-9)
         assert row["key"] == r.hash and row["scenario.mass_kg"] == r.scenario.mass_kg
@@ -189,8 +200,7 @@ def test_summary_cli(tmp_path, capsys):
         main(["sweep-summary", str(tmp_path / "o"), "--json"])
     assert exc.value.code == 0
     doc = _json.loads(capsys.readouterr().out)
-    assert set(doc) == {"runs", "parked", "not_at_rest", "bar_passed", "failed_by_reason", "gamma_quantiles",
-                        "figures"}
+    assert set(doc) == {"runs", "parked", "not_at_rest", "bar_passed", "failed_by_reason", "gamma_quantiles", "figures"}
     assert doc["runs"] == 2 and len(doc["figures"]) == 2
     assert all(Path(f).exists() for f in doc["figures"])
 

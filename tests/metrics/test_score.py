@@ -11,16 +11,22 @@ from hypothesis import strategies as st
 
 from astropark.constants import ETA, TABLE_IV
 from astropark.expected.model import ExpectedModelParams, simulate
-from astropark.trials.features import Features, extract_features
 from astropark.metrics.score import gamma_t, score, score_features
+from astropark.trials.features import Features, extract_features
 
 
 def _features(col: int) -> Features:
     return Features(
-        v0_m_s=1.0716, peak_force_n=TABLE_IV["peak_force_n"][col], peak_time_s=0.2, peak_position_m=0.15,
-        stabilization_time_s=TABLE_IV["stabilization_time_s"][col], stop_rule="speed",
+        v0_m_s=1.0716,
+        peak_force_n=TABLE_IV["peak_force_n"][col],
+        peak_time_s=0.2,
+        peak_position_m=0.15,
+        stabilization_time_s=TABLE_IV["stabilization_time_s"][col],
+        stop_rule="speed",
         parking_distance_m=TABLE_IV["parking_distance_m"][col],
-        velocity_fluctuation_m_s2=TABLE_IV["velocity_fluctuation_m_s2"][col], f_stop_n=0.01, v_stop_m_s=0.01,
+        velocity_fluctuation_m_s2=TABLE_IV["velocity_fluctuation_m_s2"][col],
+        f_stop_n=0.01,
+        v_stop_m_s=0.01,
     )
 
 

@@ -10,14 +10,22 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from astropark.reporting.animation import AnimationError, animate
 from astropark.config import ParkingConfig
 from astropark.experiments.parking import run_parking
+from astropark.reporting.animation import AnimationError, animate
 from astropark.reporting.run_folder import write_run
 
 CHROMIUM = next((c for c in ("chromium", "chromium-browser", "google-chrome") if shutil.which(c)), None)
-CHROME_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+CHROME_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 @pytest.fixture(scope="module")
@@ -60,18 +68,42 @@ def test_report_renders_in_headless_chromium(tmp_path):
     assert n_img >= 14 and "Table" in html and "synthetic" in html.lower()
     assert 'src="data:image/' in html and 'src="http' not in html  # self-contained: every image embedded
     if CHROMIUM is None:
-        pytest.skip("Chromium is not installed (apt-get install chromium, or `make report`): "
-                    "the page was written but not rendered")
+        pytest.skip(
+            "Chromium is not installed (apt-get install chromium, or `make report`): "
+            "the page was written but not rendered"
+        )
     profile = tmp_path / "profile"
-    dom = subprocess.run([CHROMIUM, *CHROME_FLAGS, f"--user-data-dir={profile}", "--virtual-time-budget=15000",
-                          "--dump-dom", path.as_uri()], capture_output=True, text=True, timeout=120)
+    dom = subprocess.run(
+        [
+            CHROMIUM,
+            *CHROME_FLAGS,
+            f"--user-data-dir={profile}",
+            "--virtual-time-budget=15000",
+            "--dump-dom",
+            path.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert dom.returncode == 0, dom.stderr[-2000:]
     m = re.search(r'data-images="(\d+)" data-images-ok="(\w+)"', dom.stdout)
     assert m, "the page's load script did not run"
     assert int(m.group(1)) == n_img and m.group(2) == "yes", "some images did not render"
     shot = tmp_path / "shot.png"
-    subprocess.run([CHROMIUM, *CHROME_FLAGS, f"--user-data-dir={profile}", "--window-size=1200,3000",
-                    f"--screenshot={shot}", path.as_uri()], capture_output=True, timeout=120, check=True)
+    subprocess.run(
+        [
+            CHROMIUM,
+            *CHROME_FLAGS,
+            f"--user-data-dir={profile}",
+            "--window-size=1200,3000",
+            f"--screenshot={shot}",
+            path.as_uri(),
+        ],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
     import imageio.v2 as iio
 
     img = iio.imread(shot)

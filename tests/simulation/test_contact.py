@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from astropark.simulation.contact import ContactParams, friction_coefficient, normal_force, step, tangential_force
 from astropark.errors import ParameterError
+from astropark.simulation.contact import ContactParams, friction_coefficient, normal_force, step, tangential_force
 
 P = ContactParams()
 
@@ -49,8 +49,10 @@ def test_friction_coefficient_regimes():
     assert P.mu_k < mid < P.mu_s
 
 
-@pytest.mark.parametrize("kwargs,match", [({"mu_k": 0.9}, "mu_k"), ({"k_n_per_m_e": -1.0}, "k_n_per_m_e"),
-                                          ({"v_friction_m_s": 1e-3}, "v_friction_m_s")])
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [({"mu_k": 0.9}, "mu_k"), ({"k_n_per_m_e": -1.0}, "k_n_per_m_e"), ({"v_friction_m_s": 1e-3}, "v_friction_m_s")],
+)
 def test_bad_contact_params(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         ContactParams(**kwargs)
@@ -69,11 +71,12 @@ def test_free_body_drop_matches_solve_ivp(v_in):
     def rhs(t, y):
         return [y[1], -normal_force(y[0], y[1], P) / m]
 
-    sol = integrate.solve_ivp(rhs, (0, t_end), [0.0, v_in], method="LSODA", rtol=1e-10, atol=1e-13,
-                              max_step=2e-7, dense_output=True)
+    sol = integrate.solve_ivp(
+        rhs, (0, t_end), [0.0, v_in], method="LSODA", rtol=1e-10, atol=1e-13, max_step=2e-7, dense_output=True
+    )
     t_ref = np.arange(0, t_end, 1e-7)
     x_ref, v_ref = sol.sol(t_ref)
-    f_ref = np.array([normal_force(x, v, P) for x, v in zip(x_ref, v_ref)])
+    f_ref = np.array([normal_force(x, v, P) for x, v in zip(x_ref, v_ref, strict=False)])
     dt, n = 1e-7, t_ref.size
     x, v = 0.0, v_in
     xs, vs, fs = np.empty(n), np.empty(n), np.empty(n)
@@ -82,9 +85,11 @@ def test_free_body_drop_matches_solve_ivp(v_in):
         fs[k] = normal_force(x, v, P)
         v += -fs[k] / m * dt
         x += v * dt
+
     def release(f):
         i_pk = int(np.argmax(f))
         return i_pk + int(np.flatnonzero(f[i_pk:] <= 0.01 * f[i_pk])[0])
+
     i_ref, i_eul = release(f_ref), release(fs)
     assert xs.max() == pytest.approx(x_ref.max(), rel=1e-3)
     assert t_ref[i_eul] == pytest.approx(t_ref[i_ref], rel=0.02)
@@ -97,7 +102,9 @@ def test_fast_law_equals_reference_law():
 
     fast = make_hand_force(P)
     rng = np.random.default_rng(0)
-    for delta, rate, slip in zip(rng.uniform(-2e-4, 2e-3, 3000), rng.normal(0, 0.2, 3000), rng.normal(0, 0.05, 3000)):
+    for delta, rate, slip in zip(
+        rng.uniform(-2e-4, 2e-3, 3000), rng.normal(0, 0.2, 3000), rng.normal(0, 0.05, 3000), strict=False
+    ):
         f_n = normal_force(delta, rate, P)
         f_t = tangential_force(slip, f_n, P)
         assert fast(delta, rate, slip) == pytest.approx((f_n, f_t), rel=1e-12, abs=1e-12)

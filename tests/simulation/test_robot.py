@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 import math
 from pathlib import Path
 
@@ -18,8 +17,9 @@ from astropark.simulation.robot import RobotModelError, build_robot, travel_limi
 
 
 def _robot(scenario=None, robot=None, physics=None):
-    return build_robot(RobotConfig(**(robot or {})), ScenarioConfig(**(scenario or {})),
-                       PhysicsConfig(**(physics or {})))
+    return build_robot(
+        RobotConfig(**(robot or {})), ScenarioConfig(**(scenario or {})), PhysicsConfig(**(physics or {}))
+    )
 
 
 def _kin(r):
@@ -135,10 +135,15 @@ def test_energy_drift_shrinks_with_step(integrator):
     assert drifts[1] < 1e-2
 
 
-@pytest.mark.parametrize("changes,match", [({"scenario.mass_kg": -80.0}, "scenario.mass_kg"),
-                                           ({"physics.integrator": "leapfrog"}, "physics.integrator"),
-                                           ({"scenario.yaw_rad": 1.0}, "scenario.yaw_rad"),
-                                           ({"physics.timestep_s": 0.0}, "physics.timestep_s")])
+@pytest.mark.parametrize(
+    "changes,match",
+    [
+        ({"scenario.mass_kg": -80.0}, "scenario.mass_kg"),
+        ({"physics.integrator": "leapfrog"}, "physics.integrator"),
+        ({"scenario.yaw_rad": 1.0}, "scenario.yaw_rad"),
+        ({"physics.timestep_s": 0.0}, "physics.timestep_s"),
+    ],
+)
 def test_bad_robot_config(changes, match):
     with pytest.raises(ParameterError, match=match):
         ParkingConfig().replace(changes)
@@ -158,14 +163,20 @@ def test_tip_velocity_matches_mujoco():
         q = tuple(d.qpos[i[f"{j}_{a}_qpos"]] for j in ("shoulder", "elbow", "wrist"))
         qd = tuple(d.qvel[i[f"{j}_{a}_dof"]] for j in ("shoulder", "elbow", "wrist"))
         mujoco.mj_jacSite(r.model, d, jac, None, i[f"hand_tip_{a}"])
-        v = kin.tip_velocity(a, (d.qpos[i["torso_x_qpos"]], d.qpos[i["torso_y_qpos"]]),
-                             (d.qvel[i["torso_x_dof"]], d.qvel[i["torso_y_dof"]]), d.qpos[i["torso_yaw_qpos"]],
-                             d.qvel[i["torso_yaw_dof"]], q, qd)
+        v = kin.tip_velocity(
+            a,
+            (d.qpos[i["torso_x_qpos"]], d.qpos[i["torso_y_qpos"]]),
+            (d.qvel[i["torso_x_dof"]], d.qvel[i["torso_y_dof"]]),
+            d.qpos[i["torso_yaw_qpos"]],
+            d.qvel[i["torso_yaw_dof"]],
+            q,
+            qd,
+        )
         np.testing.assert_allclose(v, (jac @ d.qvel)[:2], atol=1e-12)
 
 
 def test_missing_names_are_listed(tmp_path):
-    src = (tmp_path / "src.xml")
+    src = tmp_path / "src.xml"
     from astropark.simulation.robot import mjcf_path
 
     text = mjcf_path(RobotConfig()).read_text().replace('name="hand_tip_left"', 'name="tip_l"')
@@ -208,8 +219,12 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "robots"
 
 def test_second_robot_geometry_and_travel_limit_come_from_its_file():
     cfg = ParkingConfig.from_file(EXAMPLES / "compact_astronaut.toml")
-    r = _robot(robot={"mjcf": str(EXAMPLES / "compact_astronaut.xml"),
-                      "initial_elbow_flexion_rad": cfg.robot.initial_elbow_flexion_rad})
+    r = _robot(
+        robot={
+            "mjcf": str(EXAMPLES / "compact_astronaut.xml"),
+            "initial_elbow_flexion_rad": cfg.robot.initial_elbow_flexion_rad,
+        }
+    )
     g = r.geometry
     assert (g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m, g.elbow_limit_rad) == (0.32, 0.30, 0.10, 0.22, 2.7)
     reach = lambda f: math.sqrt(0.32**2 + 0.30**2 + 2 * 0.32 * 0.30 * math.cos(f))  # noqa: E731

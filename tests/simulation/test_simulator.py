@@ -21,10 +21,12 @@ PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 
-def _sim(physics=PhysicsConfig(), control_period_s=1e-3, contact=None, noise=None):
-    robot = build_robot(RobotConfig(), ScenarioConfig(), physics)
+def _sim(physics=None, control_period_s=1e-3, contact=None, noise=None):
+    robot = build_robot(RobotConfig(), ScenarioConfig(), physics or PhysicsConfig())
     g = robot.geometry
-    ctrl = ParkingController(NormalForceMap(PARAMS), ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m))
+    ctrl = ParkingController(
+        NormalForceMap(PARAMS), ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m)
+    )
     return Simulator(robot, ctrl, control_period_s=control_period_s, contact=contact, sensing=noise)
 
 
@@ -42,8 +44,11 @@ def test_rk4_is_refused_with_reason():
 
 def test_divergence_raises_physics_error():
     """An absurdly stiff contact at a coarse step blows up: a named error, not garbage."""
-    sim = _sim(PhysicsConfig(timestep_s=5e-4), control_period_s=1e-3,
-               contact=ContactParams(k_n_per_m_e=1e12, c_max_n_s_per_m=1e9))
+    sim = _sim(
+        PhysicsConfig(timestep_s=5e-4),
+        control_period_s=1e-3,
+        contact=ContactParams(k_n_per_m_e=1e12, c_max_n_s_per_m=1e9),
+    )
     with pytest.raises(PhysicsError):
         sim.run(0.2)
 

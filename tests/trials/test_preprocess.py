@@ -72,8 +72,11 @@ def test_no_contact_found():
 
 @pytest.mark.parametrize(
     "kwargs,match",
-    [({"force_cutoff_hz": -1.0}, "force_cutoff_hz"), ({"filter_order": 0}, "filter_order"),
-     ({"onset_low_fraction": 0.5, "onset_high_fraction": 0.2}, "onset_low_fraction")],
+    [
+        ({"force_cutoff_hz": -1.0}, "force_cutoff_hz"),
+        ({"filter_order": 0}, "filter_order"),
+        ({"onset_low_fraction": 0.5, "onset_high_fraction": 0.2}, "onset_low_fraction"),
+    ],
 )
 def test_bad_options(kwargs, match):
     with pytest.raises(ParameterError, match=match):

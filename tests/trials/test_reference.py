@@ -6,8 +6,14 @@ import numpy as np
 import pytest
 
 from astropark.constants import TABLE_IV
-from astropark.trials.reference import DEFAULT_SEED, ArmModelParams, calibrate, clean_reference_features, generate_trial
-from astropark.trials.reference import reference_trial
+from astropark.trials.reference import (
+    DEFAULT_SEED,
+    ArmModelParams,
+    calibrate,
+    clean_reference_features,
+    generate_trial,
+    reference_trial,
+)
 
 
 def test_reference_is_labelled_synthetic():

@@ -40,24 +40,34 @@ def test_mass_override(tmp_path):
 
 
 BAD = {
-    "missing column": ("# mass_kg: 80\ntime_s,force_n\n" + "\n".join(r.rsplit(",", 1)[0] for r in _good_rows()),
-                       "missing required column.*position_m"),
-    "duplicate column": ("# mass_kg: 80\ntime_s,force_n,position_m,force_n\n" +
-                         "\n".join(r + ",1" for r in _good_rows()), "duplicate column"),
-    "text in column": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) + "\n0.3,abc,0.1",
-                       "line 203, column force_n: not a number"),
-    "nan in column": ("# mass_kg: 80\ntime_s,force_n,position_m\n0.0,nan,0\n" + "\n".join(_good_rows()[1:]),
-                      "column force_n: value is 'nan'"),
-    "non-increasing time": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) +
-                            "\n0.1,1,1", "not strictly increasing"),
-    "too few samples": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows(10)),
-                        "too few samples"),
+    "missing column": (
+        "# mass_kg: 80\ntime_s,force_n\n" + "\n".join(r.rsplit(",", 1)[0] for r in _good_rows()),
+        "missing required column.*position_m",
+    ),
+    "duplicate column": (
+        "# mass_kg: 80\ntime_s,force_n,position_m,force_n\n" + "\n".join(r + ",1" for r in _good_rows()),
+        "duplicate column",
+    ),
+    "text in column": (
+        "# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) + "\n0.3,abc,0.1",
+        "line 203, column force_n: not a number",
+    ),
+    "nan in column": (
+        "# mass_kg: 80\ntime_s,force_n,position_m\n0.0,nan,0\n" + "\n".join(_good_rows()[1:]),
+        "column force_n: value is 'nan'",
+    ),
+    "non-increasing time": (
+        "# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) + "\n0.1,1,1",
+        "not strictly increasing",
+    ),
+    "too few samples": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows(10)), "too few samples"),
     "no mass": ("time_s,force_n,position_m\n" + "\n".join(_good_rows()), "no mass given"),
-    "ragged line": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) + "\n1,2",
-                    "has 2 fields"),
+    "ragged line": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) + "\n1,2", "has 2 fields"),
     "empty": ("# only comments\n", "no header row"),
-    "low rate": ("# mass_kg: 80\ntime_s,force_n,position_m\n" +
-                 "\n".join(f"{i * 0.02},{i},{i}" for i in range(100)), "below 100 Hz"),
+    "low rate": (
+        "# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(f"{i * 0.02},{i},{i}" for i in range(100)),
+        "below 100 Hz",
+    ),
 }
 
 
@@ -113,8 +123,7 @@ def test_c3d_fixture_round_trip(tmp_path):
     trial = generate_trial(seed=2)
     path = tmp_path / "trial.c3d"
     _write_c3d(path, trial)
-    back = read_trial_c3d(path, force_channel="FX_HANDS", marker="STERNUM", axis="-y", mass_kg=80.0,
-                          force_scale_n=10.0)
+    back = read_trial_c3d(path, force_channel="FX_HANDS", marker="STERNUM", axis="-y", mass_kg=80.0, force_scale_n=10.0)
     assert back.rate_hz == pytest.approx(1000.0)
     n = back.time_s.size
     np.testing.assert_allclose(back.force_n[:n:5], trial.force_n[:n:5], atol=1e-3)
@@ -122,14 +131,22 @@ def test_c3d_fixture_round_trip(tmp_path):
     b = prepare_trial(trial).features
     assert a.peak_force_n == pytest.approx(b.peak_force_n, rel=1e-3)
     assert a.parking_distance_m == pytest.approx(b.parking_distance_m, rel=5e-3)
-    assert read_trial(path, mass_kg=80.0, force_channel="FX_HANDS", marker="STERNUM", axis="-y",
-                      force_scale_n=10.0).mass_kg == 80.0
+    assert (
+        read_trial(
+            path, mass_kg=80.0, force_channel="FX_HANDS", marker="STERNUM", axis="-y", force_scale_n=10.0
+        ).mass_kg
+        == 80.0
+    )
 
 
 @pytest.mark.parametrize(
     "kwargs,match",
-    [({"force_channel": "FZ"}, "no analog channel 'FZ'"), ({"marker": "HEAD"}, "no marker 'HEAD'"),
-     ({"axis": "w"}, "axis must be"), ({"mass_kg": -80.0}, "mass_kg")],
+    [
+        ({"force_channel": "FZ"}, "no analog channel 'FZ'"),
+        ({"marker": "HEAD"}, "no marker 'HEAD'"),
+        ({"axis": "w"}, "axis must be"),
+        ({"mass_kg": -80.0}, "mass_kg"),
+    ],
 )
 def test_c3d_bad_options(tmp_path, kwargs, match):
     path = tmp_path / "trial.c3d"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import sys
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 from rich.console import Console
@@ -29,23 +29,23 @@ app = typer.Typer(
 )
 out = Console(width=None if sys.stdout.isatty() else 120)
 
-MassOpt = Annotated[Optional[float], typer.Option("--mass-kg", help="Total moving mass, kg (overrides the file).")]
+MassOpt = Annotated[float | None, typer.Option("--mass-kg", help="Total moving mass, kg (overrides the file).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of tables.")]
-ForceChannelOpt = Annotated[Optional[str], typer.Option(help="C3D: analog channel of the normal force.")]
-MarkerOpt = Annotated[Optional[str], typer.Option(help="C3D: torso marker label.")]
+ForceChannelOpt = Annotated[str | None, typer.Option(help="C3D: analog channel of the normal force.")]
+MarkerOpt = Annotated[str | None, typer.Option(help="C3D: torso marker label.")]
 AxisOpt = Annotated[str, typer.Option(help="C3D: wall-normal lab axis, optionally signed (x, -y, ...).")]
 ForceScaleOpt = Annotated[float, typer.Option("--force-scale-n", help="C3D: newtons per analog unit.")]
-UnitsOpt = Annotated[Optional[str], typer.Option(help="C3D: marker units (mm, cm, m); default from the file.")]
+UnitsOpt = Annotated[str | None, typer.Option(help="C3D: marker units (mm, cm, m); default from the file.")]
 
 
 def _load(
-    path: Optional[Path],
-    mass_kg: Optional[float],
-    force_channel: Optional[str] = None,
-    marker: Optional[str] = None,
+    path: Path | None,
+    mass_kg: float | None,
+    force_channel: str | None = None,
+    marker: str | None = None,
     axis: str = "x",
     force_scale_n: float = 1.0,
-    position_units: Optional[str] = None,
+    position_units: str | None = None,
 ) -> Trial:
     if path is None:
         trial = reference_trial()
@@ -58,8 +58,13 @@ def _load(
             trial = replace(trial, mass_kg=float(mass_kg))
         return trial
     return read_trial(
-        path, mass_kg=mass_kg, force_channel=force_channel, marker=marker, axis=axis,
-        force_scale_n=force_scale_n, position_units=position_units,
+        path,
+        mass_kg=mass_kg,
+        force_channel=force_channel,
+        marker=marker,
+        axis=axis,
+        force_scale_n=force_scale_n,
+        position_units=position_units,
     )
 
 

@@ -6,7 +6,7 @@ import contextlib
 import json
 import time
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -21,7 +21,7 @@ from .run import ConfigOpt, SetOpt, resolve_config
 def study(
     name: Annotated[str, typer.Argument(help="B.1 .. B.4, 'all', or a study .toml file.")],
     json_out: JsonOpt = False,
-    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Write study.json here too.")] = None,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="Write study.json here too.")] = None,
     jobs: Annotated[int, typer.Option("--jobs", help="Parallel processes (joblib).")] = 1,
     config: ConfigOpt = None,
     sets: SetOpt = None,
@@ -38,7 +38,11 @@ def study(
     base = resolve_config(config, sets)
     studies = resolve_studies(name)
     err = Console(stderr=True)
-    with err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots") if not json_out else contextlib.nullcontext():
+    with (
+        err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots")
+        if not json_out
+        else contextlib.nullcontext()
+    ):
         rows = run_studies(studies, n_jobs=jobs, base=base)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -53,31 +57,55 @@ def study(
 
 def _print_study(rows: list[dict[str, Any]]) -> None:
     table = Table(title="studies: robot vs its expected model")
-    for c in ("study", "case", "scaling", "exp. travel (m)", "f_max r/e (N)", "t_d r/e (s)", "s r/e (m)", "Gamma",
-              "yaw (deg)", "v_y end", "bar", "reason"):
+    for c in (
+        "study",
+        "case",
+        "scaling",
+        "exp. travel (m)",
+        "f_max r/e (N)",
+        "t_d r/e (s)",
+        "s r/e (m)",
+        "Gamma",
+        "yaw (deg)",
+        "v_y end",
+        "bar",
+        "reason",
+    ):
         table.add_column(c)
     for row in rows:
         r, e = row.get("robot") or {}, row.get("expected") or {}
-        def pair(k: str) -> str:
+
+        def pair(k: str, r: dict = r, e: dict = e) -> str:
             a, b = r.get(k), e.get(k)
             return f"{_fmt(a) if a is not None else '-'} / {_fmt(b) if b is not None else '-'}"
+
         failed_checks = [c["check"] for c in row.get("quality_bar", []) if not c["passed"]]
         verdict = "pass" if row.get("bar_passed") else "FAIL: " + ", ".join(failed_checks or ["diverged"])
-        table.add_row(str(row["study"]), str(row["case"]), str(row["scaling"]), _fmt(row["expected_travel_m"]) if row.get("expected_travel_m") is not None else "-",
-                      pair("peak_force_n"), pair("stabilization_time_s"), pair("parking_distance_m"),
-                      _fmt(row["gamma"]) if row["gamma"] is not None else "inf",
-                      _fmt(row["final_yaw_deg"]) if row["final_yaw_deg"] is not None else "-",
-                      _fmt(row["final_vy_m_s"]) if row["final_vy_m_s"] is not None else "-", verdict,
-                      str(row["reason"] or ""))
+        table.add_row(
+            str(row["study"]),
+            str(row["case"]),
+            str(row["scaling"]),
+            _fmt(row["expected_travel_m"]) if row.get("expected_travel_m") is not None else "-",
+            pair("peak_force_n"),
+            pair("stabilization_time_s"),
+            pair("parking_distance_m"),
+            _fmt(row["gamma"]) if row["gamma"] is not None else "inf",
+            _fmt(row["final_yaw_deg"]) if row["final_yaw_deg"] is not None else "-",
+            _fmt(row["final_vy_m_s"]) if row["final_vy_m_s"] is not None else "-",
+            verdict,
+            str(row["reason"] or ""),
+        )
     out.print(table)
 
 
 @app.command()
 def sweep(
     spec_path: Annotated[Path, typer.Argument(metavar="SPEC.toml", help="Sweep spec (see astropark.sweep).")],
-    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Results folder (default runs/sweep-<name>).")] = None,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="Results folder (default runs/sweep-<name>).")] = None,
     workers: Annotated[int, typer.Option("--workers", help="Local worker processes.")] = 2,
-    cluster: Annotated[Optional[str], typer.Option("--cluster", help="tcp://HOST:PORT (Dask), ray://HOST:PORT or ray.")] = None,
+    cluster: Annotated[
+        str | None, typer.Option("--cluster", help="tcp://HOST:PORT (Dask), ray://HOST:PORT or ray.")
+    ] = None,
     restart: Annotated[bool, typer.Option("--restart", help="Discard results of a different spec in --out.")] = False,
 ) -> None:
     """Run a parameter sweep; rerunning resumes where it stopped."""
@@ -93,9 +121,15 @@ def sweep(
     already = len(stored_keys(folder) & {r.hash for r in spec.runs()}) if not restart else 0
     counts = {"failed": 0}
     t0 = time.perf_counter()
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn("failed {task.fields[failed]}"), TextColumn("{task.fields[rate]} runs/s"),
-                  TimeRemainingColumn(), console=Console(stderr=True)) as prog:
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("failed {task.fields[failed]}"),
+        TextColumn("{task.fields[rate]} runs/s"),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+    ) as prog:
         task = prog.add_task(spec.name, total=total, completed=already, failed=0, rate="-")
 
         def on_row(row: dict[str, object]) -> None:
@@ -105,7 +139,9 @@ def sweep(
             prog.update(task, advance=1, failed=counts["failed"], rate=f"{rate:.2f}")
 
         had, ran = run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, on_row=on_row)
-    out.print(f"{spec.name}: {had} runs were already stored, {ran} run now ({counts['failed']} failed); results in {folder}")
+    out.print(
+        f"{spec.name}: {had} runs were already stored, {ran} run now ({counts['failed']} failed); results in {folder}"
+    )
 
 
 @app.command("sweep-summary")
@@ -114,8 +150,8 @@ def sweep_summary(
     json_out: JsonOpt = False,
 ) -> None:
     """Summarise a sweep: parked / failed by reason, Gamma quantiles, and maps."""
-    from ..reporting.plotting import write_sweep_maps
     from ..experiments.sweep import read_results, summarize
+    from ..reporting.plotting import write_sweep_maps
 
     df = read_results(folder)
     summary = summarize(df)
@@ -133,5 +169,7 @@ def sweep_summary(
         t.add_row(f"failed: {reason}", str(n))
     out.print(t)
     if summary["gamma_quantiles"]:
-        out.print("Gamma quantiles (parked runs): " + ", ".join(f"{k} {v:.3f}" for k, v in summary["gamma_quantiles"].items()))
+        out.print(
+            "Gamma quantiles (parked runs): " + ", ".join(f"{k} {v:.3f}" for k, v in summary["gamma_quantiles"].items())
+        )
     out.print("wrote " + ", ".join(str(p) for p in paths))

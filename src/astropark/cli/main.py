@@ -12,8 +12,10 @@ import sys
 import typer
 
 from ..errors import AstroparkError
+
 # isort: off
 from . import trials, run, experiments, media  # noqa: F401  (they register their commands, in help order)
+
 # isort: on
 from .common import app
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 from rich.console import Console
@@ -16,7 +16,7 @@ from .common import app, out
 def animate(
     run_dir: Annotated[Path, typer.Argument(help="A folder written by 'astropark run'.")],
     fmt: Annotated[str, typer.Option("--format", help="mp4 | gif.")] = "mp4",
-    out_path: Annotated[Optional[Path], typer.Option("--out", help="Output file (default RUN_DIR/animation.FMT).")] = None,
+    out_path: Annotated[Path | None, typer.Option("--out", help="Output file (default RUN_DIR/animation.FMT).")] = None,
     renderer: Annotated[str, typer.Option(help="auto | mujoco | matplotlib.")] = "auto",
 ) -> None:
     """Render a run: MuJoCo offscreen (EGL/OSMesa), else a matplotlib drawing."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import datetime
 import json
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -18,17 +18,28 @@ from .common import EXIT_PARKING_FAILED, FEATURE_ROWS, JsonOpt, _fmt, app, out
 config_app = typer.Typer(help="The run configuration: every key, its default and its unit.", no_args_is_help=True)
 app.add_typer(config_app, name="config")
 
-ConfigOpt = Annotated[Optional[Path], typer.Option(
-    "--config", help="A configuration TOML file, or a run's summary.json to reproduce that run.")]
-SetOpt = Annotated[Optional[list[str]], typer.Option(
-    "--set", help="KEY=VALUE with a dotted key, e.g. --set contact.mu_s=0.6 (repeatable).")]
+ConfigOpt = Annotated[
+    Path | None,
+    typer.Option("--config", help="A configuration TOML file, or a run's summary.json to reproduce that run."),
+]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="KEY=VALUE with a dotted key, e.g. --set contact.mu_s=0.6 (repeatable)."),
+]
 
 #: Shortcut options of ``run`` -> the dotted key each sets.
-SHORTCUTS = {"--mass-kg": "scenario.mass_kg", "--v0": "scenario.v_x_m_s", "--vy": "scenario.v_y_m_s",
-             "--duration-s": "scenario.duration_s", "--scaling": "expected.scaling"}
+SHORTCUTS = {
+    "--mass-kg": "scenario.mass_kg",
+    "--v0": "scenario.v_x_m_s",
+    "--vy": "scenario.v_y_m_s",
+    "--duration-s": "scenario.duration_s",
+    "--scaling": "expected.scaling",
+}
 
 
-def resolve_config(config: Path | None, sets: list[str] | None, shortcuts: dict[str, Any] | None = None) -> ParkingConfig:
+def resolve_config(
+    config: Path | None, sets: list[str] | None, shortcuts: dict[str, Any] | None = None
+) -> ParkingConfig:
     """The configuration from a file (or defaults), then the shortcut options, then ``--set``."""
     cfg = ParkingConfig.from_file(config) if config is not None else ParkingConfig()
     changes: dict[str, Any] = {}
@@ -59,13 +70,14 @@ def config_show(config: ConfigOpt = None, sets: SetOpt = None) -> None:
 def run_cmd(
     config: ConfigOpt = None,
     sets: SetOpt = None,
-    mass_kg: Annotated[Optional[float], typer.Option("--mass-kg", help="Shortcut: scenario.mass_kg (kg).")] = None,
-    v0: Annotated[Optional[float], typer.Option("--v0", help="Shortcut: scenario.v_x_m_s (m/s).")] = None,
-    vy: Annotated[Optional[float], typer.Option("--vy", help="Shortcut: scenario.v_y_m_s (m/s).")] = None,
-    duration_s: Annotated[Optional[float], typer.Option("--duration-s", help="Shortcut: scenario.duration_s (s).")] = None,
-    scaling: Annotated[Optional[str], typer.Option("--scaling", help="Shortcut: expected.scaling "
-                                                   "(paper | travel-limited).")] = None,
-    out_dir: Annotated[Optional[Path], typer.Option("--out", help="Output folder (default runs/run-<time>).")] = None,
+    mass_kg: Annotated[float | None, typer.Option("--mass-kg", help="Shortcut: scenario.mass_kg (kg).")] = None,
+    v0: Annotated[float | None, typer.Option("--v0", help="Shortcut: scenario.v_x_m_s (m/s).")] = None,
+    vy: Annotated[float | None, typer.Option("--vy", help="Shortcut: scenario.v_y_m_s (m/s).")] = None,
+    duration_s: Annotated[float | None, typer.Option("--duration-s", help="Shortcut: scenario.duration_s (s).")] = None,
+    scaling: Annotated[
+        str | None, typer.Option("--scaling", help="Shortcut: expected.scaling (paper | travel-limited).")
+    ] = None,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="Output folder (default runs/run-<time>).")] = None,
     json_out: JsonOpt = False,
 ) -> None:
     """Simulate one robot parking (study B.1 by default) and score it.
@@ -79,16 +91,24 @@ def run_cmd(
     from ..reporting.run_folder import write_run
     from ..simulation.robot import mjcf_path
 
-    cfg = resolve_config(config, sets, {"--mass-kg": mass_kg, "--v0": v0, "--vy": vy, "--duration-s": duration_s,
-                                        "--scaling": scaling})
+    cfg = resolve_config(
+        config, sets, {"--mass-kg": mass_kg, "--v0": v0, "--vy": vy, "--duration-s": duration_s, "--scaling": scaling}
+    )
     folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
     if folder.exists() and not folder.is_dir():
         raise ConfigError(f"--out {folder} exists and is not a folder")
     mjcf_path(cfg.robot)  # inputs are checked before any work
     load_human(cfg.expected)
     err = Console(stderr=True)
-    with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
-                  TimeElapsedColumn(), console=err, disable=json_out, transient=True) as prog:
+    with Progress(
+        TextColumn("simulating"),
+        BarColumn(),
+        TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
+        TimeElapsedColumn(),
+        console=err,
+        disable=json_out,
+        transient=True,
+    ) as prog:
         task = prog.add_task("sim", total=cfg.scenario.duration_s)
         result = run_parking(cfg, progress=lambda t: prog.update(task, completed=t))
     write_run(result, folder)
@@ -106,9 +126,11 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
     sc = cfg.scenario
     paper = s.at_human_case and cfg.expected.human_trial == REFERENCE_HUMAN and cfg.expected.identification == "refined"
     human = "the SYNTHETIC reference human" if cfg.expected.human_trial == REFERENCE_HUMAN else cfg.expected.human_trial
-    title = (f"m = {sc.mass_kg:g} kg, v_x = {sc.v_x_m_s:g} m/s, v_y = {sc.v_y_m_s:g} m/s; human: {human}")
+    title = f"m = {sc.mass_kg:g} kg, v_x = {sc.v_x_m_s:g} m/s, v_y = {sc.v_y_m_s:g} m/s; human: {human}"
     table = Table(title=("Table IV comparison, " if paper else "") + title)
-    cols = ["feature", "human", "expected", "robot"] + (["paper human", "paper expected", "paper robot"] if paper else [])
+    cols = ["feature", "human", "expected", "robot"] + (
+        ["paper human", "paper expected", "paper robot"] if paper else []
+    )
     for c in cols:
         table.add_column(c, justify="right")
     for key, label, paper_key in FEATURE_ROWS:
@@ -122,10 +144,14 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
     table.add_row(*(row + ([_fmt(v) for v in TABLE_IV["gamma"]] if paper else [])))
     out.print(table)
     if not s.at_human_case:
-        out.print("Gamma compares the robot with the human at the human's own mass and speed; "
-                  "away from them, compare the robot with its expected model.")
-    out.print(f"touchdown peak (first 50 ms, physics-step resolution): {s.touchdown_peak_force_n:.1f} N; hand slip "
-              f"{s.hand_slip_m * 1e3:.2f} mm; final yaw {s.final_yaw_deg:.3f} deg; s_max {s.s_max_m:.3f} m")
+        out.print(
+            "Gamma compares the robot with the human at the human's own mass and speed; "
+            "away from them, compare the robot with its expected model."
+        )
+    out.print(
+        f"touchdown peak (first 50 ms, physics-step resolution): {s.touchdown_peak_force_n:.1f} N; hand slip "
+        f"{s.hand_slip_m * 1e3:.2f} mm; final yaw {s.final_yaw_deg:.3f} deg; s_max {s.s_max_m:.3f} m"
+    )
     if s.failed:
         out.print(f"[red]robot parking FAILED ({s.failure.kind.value}): {s.failure.detail}[/red]")
     qt = Table(title="quality bar")
@@ -134,5 +160,7 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
     for c in result.quality_checks():
         qt.add_row(c.name, _fmt(c.value), c.limit, "[green]pass[/green]" if c.passed else "[red]FAIL[/red]")
     out.print(qt)
-    out.print(f"wrote {folder}/: trajectory.parquet, summary.json (configuration {doc['config_hash']}), "
-              "robot_trial.csv and fig15-18 PNGs")
+    out.print(
+        f"wrote {folder}/: trajectory.parquet, summary.json (configuration {doc['config_hash']}), "
+        "robot_trial.csv and fig15-18 PNGs"
+    )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
 from rich.table import Table
@@ -33,7 +33,9 @@ from .common import (
 
 @app.command()
 def fit(
-    trial: Annotated[Optional[Path], typer.Argument(help="Trial file (.csv or .c3d); default: the reference trial.")] = None,
+    trial: Annotated[
+        Path | None, typer.Argument(help="Trial file (.csv or .c3d); default: the reference trial.")
+    ] = None,
     mass_kg: MassOpt = None,
     method: Annotated[str, typer.Option(help="Identification method: paper | refined.")] = "refined",
     json_out: JsonOpt = False,
@@ -73,7 +75,9 @@ def fit(
         typer.echo(json.dumps(doc, indent=2))
         return
     label = f"{tr.source}" + (" [SYNTHETIC]" if synthetic else "")
-    out.print(f"[bold]astropark fit[/bold] {label}: mass {tr.mass_kg:g} kg, {tr.rate_hz:.0f} Hz, {tr.time_s.size} samples")
+    out.print(
+        f"[bold]astropark fit[/bold] {label}: mass {tr.mass_kg:g} kg, {tr.rate_hz:.0f} Hz, {tr.time_s.size} samples"
+    )
     out.print(_thresholds_line(prepared))
     ptab = Table(title="expected-model parameters")
     ptab.add_column("parameter")
@@ -81,7 +85,9 @@ def fit(
     if result.method == "refined":
         ptab.add_column("refined", justify="right")
     for key, label_ in (
-        ("k_n_per_m", "k_e (N/m)"), ("t_s_s", "t_s (s)"), ("c_ts_n_s_per_m", "c_ts (N s/m)"),
+        ("k_n_per_m", "k_e (N/m)"),
+        ("t_s_s", "t_s (s)"),
+        ("c_ts_n_s_per_m", "c_ts (N s/m)"),
         ("s_c_n_s_per_m2", "s_c (N s/m^2)"),
     ):
         row = [label_, _fmt(getattr(paper.params, key), 5)]
@@ -97,7 +103,7 @@ def fit(
     gt = Table(title="Gamma of the model vs the trial (1 = identical)")
     for c in ("method", "Gamma", "Gamma_f", "Gamma_t", "Gamma_s", "Gamma_v"):
         gt.add_column(c, justify="right")
-    for r in ([paper] if result.method == "paper" else [paper, result]):
+    for r in [paper] if result.method == "paper" else [paper, result]:
         s = r.score
         gt.add_row(r.method, *(_fmt(x) for x in (s.gamma, s.gamma_f, s.gamma_t, s.gamma_s, s.gamma_v)))
     out.print(gt)

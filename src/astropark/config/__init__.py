@@ -21,7 +21,22 @@ from .sections import (
 from .tree import SECTIONS, ConfigError, ParkingConfig, coerce, flatten, keys
 
 __all__ = [
-    "BUILTIN_ROBOT", "IDENTIFICATIONS", "INTEGRATORS", "REFERENCE_HUMAN", "SCALINGS", "SECTIONS", "ConfigError",
-    "ContactParams", "ControllerConfig", "ExpectedConfig", "ParkingConfig", "PhysicsConfig", "RobotConfig",
-    "ScenarioConfig", "SensingConfig", "coerce", "flatten", "keys",
+    "BUILTIN_ROBOT",
+    "IDENTIFICATIONS",
+    "INTEGRATORS",
+    "REFERENCE_HUMAN",
+    "SCALINGS",
+    "SECTIONS",
+    "ConfigError",
+    "ContactParams",
+    "ControllerConfig",
+    "ExpectedConfig",
+    "ParkingConfig",
+    "PhysicsConfig",
+    "RobotConfig",
+    "ScenarioConfig",
+    "SensingConfig",
+    "coerce",
+    "flatten",
+    "keys",
 ]

@@ -230,9 +230,18 @@ class ControllerConfig(_Section):
     def __post_init__(self) -> None:
         self._positive("control_period_s", "tangential_v_min_m_s", "v_stop_m_s", "rest_ramp_s")
         self._non_negative(
-            "velocity_kp_s_per_m", "velocity_kd_s_per_m", "lambda_min", "attitude_kn_n_per_rad",
-            "attitude_kd_n_s_per_rad", "k_f_max", "yaw_budget", "hold_k_n_per_m", "hold_d_n_s_per_m",
-            "hold_k_tangential_n_per_m", "hold_d_tangential_n_s_per_m", "rest_damping_n_s_per_m",
+            "velocity_kp_s_per_m",
+            "velocity_kd_s_per_m",
+            "lambda_min",
+            "attitude_kn_n_per_rad",
+            "attitude_kd_n_s_per_rad",
+            "k_f_max",
+            "yaw_budget",
+            "hold_k_n_per_m",
+            "hold_d_n_s_per_m",
+            "hold_k_tangential_n_per_m",
+            "hold_d_tangential_n_s_per_m",
+            "rest_damping_n_s_per_m",
         )
         self._finite("lambda_max")
         if not self.lambda_max > max(1.0, self.lambda_min):
@@ -269,8 +278,9 @@ class SensingConfig(_Section):
     @property
     def active(self) -> bool:
         """True if any reading is noisy."""
-        return any((self.velocity_noise_m_s, self.position_noise_m, self.angle_noise_rad,
-                    self.angular_rate_noise_rad_s))
+        return any(
+            (self.velocity_noise_m_s, self.position_noise_m, self.angle_noise_rad, self.angular_rate_noise_rad_s)
+        )
 
 
 #: The embedded synthetic reference human, as ``expected.human_trial`` names it.
@@ -303,8 +313,10 @@ class ExpectedConfig(_Section):
         if not isinstance(self.human_trial, str) or not self.human_trial:
             self._fail("human_trial", f"'{REFERENCE_HUMAN}' or the path of a trial CSV file")
         if self.human_trial.lower().endswith(".c3d"):
-            self._fail("human_trial", "a CSV trial (read a C3D trial with astropark.read_trial and save it with "
-                                      "astropark.write_trial_csv)")
+            self._fail(
+                "human_trial",
+                "a CSV trial (read a C3D trial with astropark.read_trial and save it with astropark.write_trial_csv)",
+            )
         self._optional_positive("human_mass_kg")
         self._choice("identification", IDENTIFICATIONS)
         self._choice("scaling", SCALINGS)

@@ -63,9 +63,7 @@ def _split(key: str) -> tuple[str, str]:
     if section not in SECTIONS:
         raise ConfigError(f"unknown configuration key {key!r}: sections are {', '.join(SECTIONS)}")
     if name not in _field_types(section):
-        raise ConfigError(
-            f"unknown configuration key {key!r}; {section} keys: {', '.join(_field_types(section))}"
-        )
+        raise ConfigError(f"unknown configuration key {key!r}; {section} keys: {', '.join(_field_types(section))}")
     return section, name
 
 
@@ -147,8 +145,12 @@ class ParkingConfig:
         for name, cls in SECTIONS.items():
             if not isinstance(getattr(self, name), cls):
                 raise ConfigError(f"section {name} must be a {cls.__name__}, got {type(getattr(self, name)).__name__}")
-        require_whole_multiple("controller.control_period_s", self.controller.control_period_s,
-                               self.physics.timestep_s, "physics.timestep_s")
+        require_whole_multiple(
+            "controller.control_period_s",
+            self.controller.control_period_s,
+            self.physics.timestep_s,
+            "physics.timestep_s",
+        )
 
     # ----- access -------------------------------------------------------------------------
 

@@ -13,5 +13,15 @@ from .kinematics import ArmKinematics
 from .tangential import TangentialControl
 from .velocity_mapping import VelocityMapping
 
-__all__ = ["ArmKinematics", "AttitudeControl", "ControlOutput", "HandHold", "NormalForceMap", "ParkingController",
-           "SensorReadings", "TangentialControl", "VelocityMapping", "build_controller"]
+__all__ = [
+    "ArmKinematics",
+    "AttitudeControl",
+    "ControlOutput",
+    "HandHold",
+    "NormalForceMap",
+    "ParkingController",
+    "SensorReadings",
+    "TangentialControl",
+    "VelocityMapping",
+    "build_controller",
+]

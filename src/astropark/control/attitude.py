@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import ParameterError, require_non_negative
 from ..config import ControllerConfig
+from ..errors import ParameterError, require_non_negative
 
 _DEFAULTS = ControllerConfig()
 

@@ -12,7 +12,8 @@ Four pieces, one module each, behind one small interface (:class:`ParkingControl
 4. :class:`VelocityMapping`: tau_out = lambda tau with the incremental PD law of eq. 22 on
    e = v - v_d (robot faster than expected -> lambda grows), the paper's gains. It starts at
    the expected model's force peak (engineering choice, ``mapping_from_peak``; the peak is at
-   or after t_s): up to the peak the force is mapped open loop (lambda = 1). A soft touchdown stops the hands and forearms, so the robot carries
+   or after t_s): up to the peak the force is mapped open loop (lambda = 1). A soft touchdown
+   stops the hands and forearms, so the robot carries
    8 % less momentum than the expected model's 80 kg point mass (73.3 kg x v0); a velocity
    loop running from contact cuts the force by that much to follow the model's velocity, and
    the human-like peak force is lost (B.1: -5 % with the mapping from contact, +0.2 % from the
@@ -136,7 +137,9 @@ class ParkingController:
         # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
         d_x = max(0.5 * (tips["left"][0] + tips["right"][0]) - s.torso_position_m[0], 1e-3)
         d_y = max(0.5 * (tips["left"][1] - tips["right"][1]), 1e-3)
-        f_y_total = self.tangential.force_y(total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x)
+        f_y_total = self.tangential.force_y(
+            total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x
+        )
         # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
         per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s, -d_x * f_y_total, d_y)
         torques: dict[str, tuple[float, float]] = {}
@@ -149,8 +152,15 @@ class ParkingController:
             tip = tips[arm]
             if arm not in self._anchors:
                 self._anchors[arm] = tip
-            tip_v = kin.tip_velocity(arm, s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad,
-                                     s.torso_omega_rad_s, s.q_rad[arm], s.qd_rad_s[arm])
+            tip_v = kin.tip_velocity(
+                arm,
+                s.torso_position_m,
+                s.torso_velocity_m_s,
+                s.torso_yaw_rad,
+                s.torso_omega_rad_s,
+                s.q_rad[arm],
+                s.qd_rad_s[arm],
+            )
             f_hold = self.hold.force(tip, tip_v, self._anchors[arm])
             jac = kin.tip_jacobian(s.torso_yaw_rad, s.q_rad[arm])
             tau = jac.T @ (np.array([fx, fy]) + f_hold)
@@ -168,10 +178,13 @@ def build_controller(
         kinematics,
         tangential=TangentialControl(k_f_max=s.k_f_max, v_min_m_s=s.tangential_v_min_m_s),
         attitude=AttitudeControl(s.attitude_kn_n_per_rad, s.attitude_kd_n_s_per_rad, s.attitude_min_share),
-        velocity=VelocityMapping(k_p_s_per_m=s.velocity_kp_s_per_m, k_d_s_per_m=s.velocity_kd_s_per_m,
-                                 lambda_min=s.lambda_min, lambda_max=s.lambda_max),
-        hold=HandHold(s.hold_k_n_per_m, s.hold_d_n_s_per_m, s.hold_k_tangential_n_per_m,
-                      s.hold_d_tangential_n_s_per_m),
+        velocity=VelocityMapping(
+            k_p_s_per_m=s.velocity_kp_s_per_m,
+            k_d_s_per_m=s.velocity_kd_s_per_m,
+            lambda_min=s.lambda_min,
+            lambda_max=s.lambda_max,
+        ),
+        hold=HandHold(s.hold_k_n_per_m, s.hold_d_n_s_per_m, s.hold_k_tangential_n_per_m, s.hold_d_tangential_n_s_per_m),
         v_stop_m_s=s.v_stop_m_s,
         rest_ramp_s=s.rest_ramp_s,
         rest_damping_n_s_per_m=s.rest_damping_n_s_per_m,

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import require_non_negative
 from ..config import ControllerConfig
+from ..errors import require_non_negative
 
 _DEFAULTS = ControllerConfig()
 
@@ -40,7 +40,9 @@ class HandHold:
         undo the tangential braking (B.4: v_y left at 0.22 m/s with a 4000 N/m spring).
         """
         e = tip - anchor
-        return np.array([
-            -self.k_n_per_m * e[0] - self.d_n_s_per_m * tip_velocity[0],
-            -self.k_tangential_n_per_m * e[1] - self.d_tangential_n_s_per_m * tip_velocity[1],
-        ])
+        return np.array(
+            [
+                -self.k_n_per_m * e[0] - self.d_n_s_per_m * tip_velocity[0],
+                -self.k_tangential_n_per_m * e[1] - self.d_tangential_n_s_per_m * tip_velocity[1],
+            ]
+        )

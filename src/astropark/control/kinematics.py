@@ -39,8 +39,14 @@ class ArmKinematics:
         return np.array([sx + ox, sy + oy])
 
     def tip_velocity(
-        self, arm: str, xy: tuple[float, float], v_xy: tuple[float, float], yaw_rad: float, omega: float,
-        q: tuple[float, float, float], qd: tuple[float, float, float],
+        self,
+        arm: str,
+        xy: tuple[float, float],
+        v_xy: tuple[float, float],
+        yaw_rad: float,
+        omega: float,
+        q: tuple[float, float, float],
+        qd: tuple[float, float, float],
     ) -> np.ndarray:
         """Hand tip velocity in the world frame, m/s (rigid-body kinematics of the chain)."""
         a1 = yaw_rad + q[0]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..errors import require_non_negative, require_positive
 from ..config import ControllerConfig
+from ..errors import require_non_negative, require_positive
 
 _DEFAULTS = ControllerConfig()
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..errors import ParameterError, require_non_negative
 from ..config import ControllerConfig
+from ..errors import ParameterError, require_non_negative
 
 _DEFAULTS = ControllerConfig()
 

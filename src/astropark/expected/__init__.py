@@ -11,6 +11,17 @@ from .provenance import expected_model_for, fitted_model, load_human
 from .scaling import limit_travel, scale_paper, scale_travel_limited, travel_m
 
 __all__ = [
-    "ExpectedModelParams", "FitResult", "expected_model_for", "fit_expected_model", "fitted_model", "limit_travel",
-    "load_human", "model_features", "model_state", "scale_paper", "scale_travel_limited", "simulate", "travel_m",
+    "ExpectedModelParams",
+    "FitResult",
+    "expected_model_for",
+    "fit_expected_model",
+    "fitted_model",
+    "limit_travel",
+    "load_human",
+    "model_features",
+    "model_state",
+    "scale_paper",
+    "scale_travel_limited",
+    "simulate",
+    "travel_m",
 ]

@@ -23,10 +23,10 @@ from scipy import integrate, optimize
 
 from ..constants import ALPHA, BETA, ETA, GAMMA_S_WEIGHT
 from ..errors import FitError, ParameterError
-from .model import ExpectedModelParams, model_state, simulate
+from ..metrics.score import ParkingScore, score
 from ..trials.features import Features, extract_features
 from ..trials.preprocess import PreparedTrial
-from ..metrics.score import ParkingScore, score
+from .model import ExpectedModelParams, model_state, simulate
 
 Method = Literal["paper", "refined"]
 METHODS: tuple[str, ...] = ("paper", "refined")
@@ -171,15 +171,17 @@ def fit_expected_model(
         z0 = np.log([paper.k_n_per_m, t_s0, max(paper.s_c_n_s_per_m2, 1e-3)])
         if unpack(z0) is None:
             continue
-        r = optimize.minimize(objective, z0, method="Nelder-Mead",
-                              options={"maxfev": per_start, "xatol": 1e-7, "fatol": 1e-12})
+        r = optimize.minimize(
+            objective, z0, method="Nelder-Mead", options={"maxfev": per_start, "xatol": 1e-7, "fatol": 1e-12}
+        )
         nfev += int(r.nfev)
         if res is None or r.fun < res.fun:
             res = r
     if res is None:
         raise FitError(f"{prepared.record.label}: no valid starting point for the refined fit")
-    res = optimize.minimize(objective, res.x, method="Nelder-Mead",
-                            options={"maxfev": max_evaluations // 2, "xatol": 1e-7, "fatol": 1e-12})
+    res = optimize.minimize(
+        objective, res.x, method="Nelder-Mead", options={"maxfev": max_evaluations // 2, "xatol": 1e-7, "fatol": 1e-12}
+    )
     nfev += int(res.nfev)
     assert res is not None
     best = unpack(res.x)

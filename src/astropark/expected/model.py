@@ -79,15 +79,19 @@ class ExpectedModelParams:
     def to_json_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
 
-    def with_mass(self, mass_kg: float) -> "ExpectedModelParams":
+    def with_mass(self, mass_kg: float) -> ExpectedModelParams:
         """The same motion x(t), v(t) for another mass: k, c_ts and s_c scale with m, so
         the force scales by ``mass_kg / self.mass_kg``."""
         require_positive("mass_kg", mass_kg)
         r = mass_kg / self.mass_kg
-        return self.replace(mass_kg=mass_kg, k_n_per_m=self.k_n_per_m * r, c_ts_n_s_per_m=self.c_ts_n_s_per_m * r,
-                            s_c_n_s_per_m2=self.s_c_n_s_per_m2 * r)
+        return self.replace(
+            mass_kg=mass_kg,
+            k_n_per_m=self.k_n_per_m * r,
+            c_ts_n_s_per_m=self.c_ts_n_s_per_m * r,
+            s_c_n_s_per_m2=self.s_c_n_s_per_m2 * r,
+        )
 
-    def replace(self, **changes: float) -> "ExpectedModelParams":
+    def replace(self, **changes: float) -> ExpectedModelParams:
         """A copy with some fields changed (validated again)."""
         return checked_replace(self, "expected-model", **changes)
 
@@ -102,10 +106,14 @@ def _damping_integral(tau: np.ndarray, a: float, b: float) -> np.ndarray:
     sb = math.sqrt(b)
     z0 = a / (2.0 * sb)
     z1 = z0 + sb * tau
-    return math.sqrt(math.pi) / (2.0 * sb) * (special.erfcx(z0) - np.exp(-(a * tau + b * tau * tau)) * special.erfcx(z1))
+    return (
+        math.sqrt(math.pi) / (2.0 * sb) * (special.erfcx(z0) - np.exp(-(a * tau + b * tau * tau)) * special.erfcx(z1))
+    )
 
 
-def model_state(params: ExpectedModelParams, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def model_state(
+    params: ExpectedModelParams, time_s: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Closed-form (force N, position m, velocity m/s, acceleration m/s^2) at ``time_s`` >= 0."""
     t = np.asarray(time_s, dtype=float)
     p = params
@@ -150,7 +158,9 @@ def model_state_at(params: ExpectedModelParams, time_s: float) -> tuple[float, f
     else:
         sb = math.sqrt(b)
         z0 = a / (2.0 * sb)
-        integral = math.sqrt(math.pi) / (2.0 * sb) * (float(special.erfcx(z0)) - decay * float(special.erfcx(z0 + sb * tau)))
+        integral = (
+            math.sqrt(math.pi) / (2.0 * sb) * (float(special.erfcx(z0)) - decay * float(special.erfcx(z0 + sb * tau)))
+        )
     f = (p.c_ts_n_s_per_m + p.s_c_n_s_per_m2 * tau) * v
     return f, p.x_ts_m + p.v_ts_m_s * integral, v, -f / m
 

@@ -59,8 +59,9 @@ def fitted_model(human: PreparedTrial, identification: str = "refined") -> Expec
 
 def at_human_case(scenario: ScenarioConfig, fit: ExpectedModelParams) -> bool:
     """True if ``scenario`` is the fitted human's own mass and (within 1 %) speed."""
-    return (abs(scenario.mass_kg - fit.mass_kg) < 1e-9
-            and abs(scenario.v_x_m_s - fit.v0_m_s) / fit.v0_m_s < SAME_SPEED_REL)
+    return (
+        abs(scenario.mass_kg - fit.mass_kg) < 1e-9 and abs(scenario.v_x_m_s - fit.v0_m_s) / fit.v0_m_s < SAME_SPEED_REL
+    )
 
 
 def expected_model_for(

@@ -41,9 +41,7 @@ from ..errors import ParameterError, require_positive
 from .model import ExpectedModelParams
 
 #: The paper's printed (v0, t_s) pairs, Tables V-VII (t_s does not depend on mass there).
-PAPER_TS_BY_V0: tuple[tuple[float, float], ...] = tuple(
-    sorted({(row[1], row[3]) for row in PAPER_SCALING_TABLE})
-)
+PAPER_TS_BY_V0: tuple[tuple[float, float], ...] = tuple(sorted({(row[1], row[3]) for row in PAPER_SCALING_TABLE}))
 
 
 def paper_t_s(v0_m_s: float) -> float:
@@ -62,9 +60,9 @@ def damping_growth_ratio(params: ExpectedModelParams) -> float:
 @lru_cache(maxsize=1)
 def reference_growth_ratio() -> float:
     """sigma of the refined fit of the embedded reference trial."""
-    from .identification import fit_expected_model
     from ..trials.preprocess import prepare_trial
     from ..trials.reference import reference_trial
+    from .identification import fit_expected_model
 
     return damping_growth_ratio(fit_expected_model(prepare_trial(reference_trial()), method="refined").params)
 
@@ -108,7 +106,9 @@ def compress_time(params: ExpectedModelParams, alpha: float) -> ExpectedModelPar
     require_positive("alpha", alpha)
     p = params
     return p.replace(
-        k_n_per_m=p.k_n_per_m / alpha**2, t_s_s=p.t_s_s * alpha, c_ts_n_s_per_m=p.c_ts_n_s_per_m / alpha,
+        k_n_per_m=p.k_n_per_m / alpha**2,
+        t_s_s=p.t_s_s * alpha,
+        c_ts_n_s_per_m=p.c_ts_n_s_per_m / alpha,
         s_c_n_s_per_m2=p.s_c_n_s_per_m2 / alpha**2,
     )
 

@@ -12,7 +12,23 @@ from .sweep_spec import SweepSpec, SweepSpecError, load_spec
 from .sweep_store import read_results, stored_keys
 
 __all__ = [
-    "Case", "ParkingResult", "Study", "StudyFormatError", "SweepSpec", "SweepSpecError", "builtin_studies",
-    "execute_run", "load_spec", "load_study", "outcome", "read_results", "resolve_studies", "run_case",
-    "run_parking", "run_studies", "run_sweep", "stored_keys", "summarize",
+    "Case",
+    "ParkingResult",
+    "Study",
+    "StudyFormatError",
+    "SweepSpec",
+    "SweepSpecError",
+    "builtin_studies",
+    "execute_run",
+    "load_spec",
+    "load_study",
+    "outcome",
+    "read_results",
+    "resolve_studies",
+    "run_case",
+    "run_parking",
+    "run_studies",
+    "run_sweep",
+    "stored_keys",
+    "summarize",
 ]

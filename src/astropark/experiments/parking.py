@@ -70,12 +70,18 @@ class ParkingResult:
 
     def to_json_dict(self) -> dict[str, object]:
         """What ``summary.json`` holds: the resolved configuration, the numbers, the model."""
-        return {"config": self.config.to_dict(), "config_hash": self.config.hash,
-                **self.summary.to_json_dict(), "expected_parameters": self.expected_model.to_json_dict(),
-                "wall_x_m": float(self.simulation.meta.get("wall_x_m", 0.0))}
+        return {
+            "config": self.config.to_dict(),
+            "config_hash": self.config.hash,
+            **self.summary.to_json_dict(),
+            "expected_parameters": self.expected_model.to_json_dict(),
+            "wall_x_m": float(self.simulation.meta.get("wall_x_m", 0.0)),
+        }
 
 
-def run_parking(config: ParkingConfig | None = None, *, progress: Callable[[float], None] | None = None) -> ParkingResult:
+def run_parking(
+    config: ParkingConfig | None = None, *, progress: Callable[[float], None] | None = None
+) -> ParkingResult:
     """Simulate one parking and score it (see the module docstring).
 
     Args:
@@ -91,10 +97,10 @@ def run_parking(config: ParkingConfig | None = None, *, progress: Callable[[floa
     robot = build_robot_for(cfg)
     params = expected_model_for(sc, cfg.expected, human, s_max_m=robot.s_max_m)
     g = robot.geometry
-    ctrl = build_controller(cfg.controller, params,
-                            ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m))
-    traj = Simulator(robot, ctrl, contact=cfg.contact, control_period_s=cfg.controller.control_period_s,
-                     sensing=cfg.sensing).run(sc.duration_s, progress=progress)
+    ctrl = build_controller(cfg.controller, params, ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m))
+    traj = Simulator(
+        robot, ctrl, contact=cfg.contact, control_period_s=cfg.controller.control_period_s, sensing=cfg.sensing
+    ).run(sc.duration_s, progress=progress)
     th = human.thresholds
     expected = simulate(params, duration_s=max(sc.duration_s, 1.5))
     exp_features = extract_features(expected, th)
@@ -102,8 +108,7 @@ def run_parking(config: ParkingConfig | None = None, *, progress: Callable[[floa
     final_gap = float(max(traj.column("gap_left_m")[-1], traj.column("gap_right_m")[-1]))
     failure = traj.failure or hand_left_wall(final_gap)
     rf = extract_features(robot_rec, th)
-    robot_score = score(robot_rec, human.record, human_features=human.features, s_max_m=robot.s_max_m,
-                        failure=failure)
+    robot_score = score(robot_rec, human.record, human_features=human.features, s_max_m=robot.s_max_m, failure=failure)
     expected_score = score(expected, human.record, human_features=human.features, s_max_m=robot.s_max_m)
     t = traj.column("time_s")
     summary = RunSummary(

@@ -115,17 +115,34 @@ def resolve_studies(name: str) -> list[Study]:
     raise ParameterError(f"unknown study {name!r}; built-in: {', '.join(studies)}, 'all', or a .toml file")
 
 
-def case_row(case: Case, scaling: str, config: ParkingConfig, result: ParkingResult | None,
-             error: PhysicsError | None = None) -> dict[str, object]:
+def case_row(
+    case: Case, scaling: str, config: ParkingConfig, result: ParkingResult | None, error: PhysicsError | None = None
+) -> dict[str, object]:
     """One study row: the case, its configuration hash and the run's summary (flat for tables)."""
-    row: dict[str, object] = {"study": case.study, "case": case.name, "scaling": scaling,
-                              "config_hash": config.hash, "overrides": dict(case.overrides),
-                              "mass_kg": config.scenario.mass_kg, "v_x_m_s": config.scenario.v_x_m_s,
-                              "v_y_m_s": config.scenario.v_y_m_s}
+    row: dict[str, object] = {
+        "study": case.study,
+        "case": case.name,
+        "scaling": scaling,
+        "config_hash": config.hash,
+        "overrides": dict(case.overrides),
+        "mass_kg": config.scenario.mass_kg,
+        "v_x_m_s": config.scenario.v_x_m_s,
+        "v_y_m_s": config.scenario.v_y_m_s,
+    }
     if result is None:
         failure = diverged(str(error))
-        row.update({"robot": None, "expected": None, "gamma": None, "failed": True, "reason": failure.detail,
-                    "failure_kind": failure.kind.name, "quality_bar": [], "bar_passed": False})
+        row.update(
+            {
+                "robot": None,
+                "expected": None,
+                "gamma": None,
+                "failed": True,
+                "reason": failure.detail,
+                "failure_kind": failure.kind.name,
+                "quality_bar": [],
+                "bar_passed": False,
+            }
+        )
         return row
     doc = result.to_json_dict()
     robot = dict(doc["robot"])  # type: ignore[arg-type]
@@ -135,23 +152,39 @@ def case_row(case: Case, scaling: str, config: ParkingConfig, result: ParkingRes
         note = f"the expected model asks for {travel:.3f} m of travel, beyond the arm's s_max = {s_max:.3f} m"
         reason = f"{reason}; {note}" if reason else note
     feature_keys = result.summary.robot.to_json_dict()
-    row.update({
-        "robot": {k: robot[k] for k in feature_keys},
-        "expected": {k: v for k, v in doc["expected"].items() if k != "gamma"},  # type: ignore[union-attr]
-        "expected_parameters": doc["expected_parameters"],
-        "expected_travel_m": travel,
-        "s_max_m": s_max,
-        "reason": reason,
-        **{k: robot[k] for k in ("gamma", "failed", "failure_kind", "final_yaw_deg", "final_vy_m_s", "hand_slip_m",
-                                 "final_gap_m", "mean_normal_force_left_n", "mean_normal_force_right_n",
-                                 "touchdown_peak_force_n")},
-        "quality_bar": doc["quality_bar"],
-        "bar_passed": doc["bar_passed"],
-    })
+    row.update(
+        {
+            "robot": {k: robot[k] for k in feature_keys},
+            "expected": {k: v for k, v in doc["expected"].items() if k != "gamma"},  # type: ignore[union-attr]
+            "expected_parameters": doc["expected_parameters"],
+            "expected_travel_m": travel,
+            "s_max_m": s_max,
+            "reason": reason,
+            **{
+                k: robot[k]
+                for k in (
+                    "gamma",
+                    "failed",
+                    "failure_kind",
+                    "final_yaw_deg",
+                    "final_vy_m_s",
+                    "hand_slip_m",
+                    "final_gap_m",
+                    "mean_normal_force_left_n",
+                    "mean_normal_force_right_n",
+                    "touchdown_peak_force_n",
+                )
+            },
+            "quality_bar": doc["quality_bar"],
+            "bar_passed": doc["bar_passed"],
+        }
+    )
     return row
 
 
-def run_case(case: Case, scaling: str, base: ParkingConfig | None = None) -> tuple[dict[str, object], ParkingResult | None]:
+def run_case(
+    case: Case, scaling: str, base: ParkingConfig | None = None
+) -> tuple[dict[str, object], ParkingResult | None]:
     """Run one case with one scaling: its row and the full result (``None`` if it diverged).
 
     A diverged or failed run is reported in the row, never hidden.
@@ -168,8 +201,9 @@ def _row_only(case: Case, scaling: str, base: ParkingConfig | None) -> dict[str,
     return run_case(case, scaling, base)[0]
 
 
-def run_studies(studies: list[Study], *, scalings: tuple[str, ...] = SCALINGS, n_jobs: int = 1,
-                base: ParkingConfig | None = None) -> list[dict[str, object]]:
+def run_studies(
+    studies: list[Study], *, scalings: tuple[str, ...] = SCALINGS, n_jobs: int = 1, base: ParkingConfig | None = None
+) -> list[dict[str, object]]:
     """All cases of ``studies`` x ``scalings``, in order; ``n_jobs`` > 1 runs them with joblib."""
     for s in scalings:
         if s not in SCALINGS:

@@ -42,24 +42,32 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
         s = res.summary
         row.update({f"robot_{k}": v for k, v in s.robot.to_json_dict().items()})
         failure = s.failure
-        row.update({
-            "gamma": s.gamma if failure is None else None,
-            "final_yaw_deg": s.final_yaw_deg,
-            "final_vx_m_s": s.final_vx_m_s,
-            "final_vy_m_s": s.final_vy_m_s,
-            "hand_slip_m": s.hand_slip_m,
-            "touchdown_peak_force_n": s.touchdown_peak_force_n,
-            "expected_peak_force_n": s.expected.peak_force_n,
-            "s_max_m": s.s_max_m,
-            "bar_passed": bool(res.to_json_dict()["bar_passed"]),
-        })
+        row.update(
+            {
+                "gamma": s.gamma if failure is None else None,
+                "final_yaw_deg": s.final_yaw_deg,
+                "final_vx_m_s": s.final_vx_m_s,
+                "final_vy_m_s": s.final_vy_m_s,
+                "hand_slip_m": s.hand_slip_m,
+                "touchdown_peak_force_n": s.touchdown_peak_force_n,
+                "expected_peak_force_n": s.expected.peak_force_n,
+                "s_max_m": s.s_max_m,
+                "bar_passed": bool(res.to_json_dict()["bar_passed"]),
+            }
+        )
     except PhysicsError as exc:
         failure = diverged(str(exc))
         row.update({"gamma": None, "bar_passed": False})
-    row.update({"failed": failure is not None, "failure_kind": None if failure is None else failure.kind.name,
-                "reason": None if failure is None else failure.detail,
-                "astropark_version": __version__, "mujoco_version": version("mujoco"),
-                "wall_time_s": time.perf_counter() - t0})
+    row.update(
+        {
+            "failed": failure is not None,
+            "failure_kind": None if failure is None else failure.kind.name,
+            "reason": None if failure is None else failure.detail,
+            "astropark_version": __version__,
+            "mujoco_version": version("mujoco"),
+            "wall_time_s": time.perf_counter() - t0,
+        }
+    )
     return row
 
 
@@ -76,8 +84,12 @@ def _backend(cluster: str | None) -> tuple[str, dict[str, Any], Callable[[], Non
         import ray
         from ray.util.joblib import register_ray
 
-        ray.init(address=None if cluster == "ray" else cluster, ignore_reinit_error=True,
-                 runtime_env=None, log_to_driver=False)
+        ray.init(
+            address=None if cluster == "ray" else cluster,
+            ignore_reinit_error=True,
+            runtime_env=None,
+            log_to_driver=False,
+        )
         register_ray()
         return "ray", {}, ray.shutdown
     raise ParameterError(f"cluster must be tcp://HOST:PORT (Dask), ray://HOST:PORT or ray, got {cluster!r}")
@@ -105,7 +117,7 @@ def iter_results(runs: list[ParkingConfig], *, workers: int, cluster: str | None
                 return
             batch = max(4 * workers, 8)
             for i in range(0, len(runs), batch):
-                yield from Parallel(return_as="list")(delayed(execute_run)(r) for r in runs[i:i + batch])
+                yield from Parallel(return_as="list")(delayed(execute_run)(r) for r in runs[i : i + batch])
     finally:
         cleanup()
 
@@ -144,8 +156,11 @@ def outcome(row: pd.Series | dict[str, Any]) -> str:
         kind = row.get("failure_kind")
         return FailureKind[kind].value if isinstance(kind, str) and kind in FailureKind.__members__ else "unknown"
     at_rest = True
-    for key, limit in (("final_vx_m_s", REST_SPEED_M_S), ("final_vy_m_s", REST_SPEED_M_S),
-                       ("final_yaw_deg", YAW_DEG_LATERAL)):
+    for key, limit in (
+        ("final_vx_m_s", REST_SPEED_M_S),
+        ("final_vy_m_s", REST_SPEED_M_S),
+        ("final_yaw_deg", YAW_DEG_LATERAL),
+    ):
         value = row.get(key)
         if value is None or pd.isna(value) or abs(float(value)) >= limit:
             at_rest = False
@@ -160,12 +175,24 @@ def summarize(df: pd.DataFrame) -> dict[str, Any]:
     q = {f"q{int(p * 100):02d}": float(g.quantile(p)) for p in (0.05, 0.25, 0.5, 0.75, 0.95)} if len(g) else {}
     counts = kinds.value_counts().to_dict()
     bar = df["bar_passed"].astype(bool) if "bar_passed" in df else pd.Series(False, index=df.index)
-    return {"runs": int(len(df)), "parked": int(parked.sum()),
-            "not_at_rest": int(counts.pop("not at rest", 0)),
-            "bar_passed": int(bar.sum()),
-            "failed_by_reason": {str(k): int(v) for k, v in counts.items() if k != "parked"},
-            "gamma_quantiles": q}
+    return {
+        "runs": int(len(df)),
+        "parked": int(parked.sum()),
+        "not_at_rest": int(counts.pop("not at rest", 0)),
+        "bar_passed": int(bar.sum()),
+        "failed_by_reason": {str(k): int(v) for k, v in counts.items() if k != "parked"},
+        "gamma_quantiles": q,
+    }
 
 
-__all__ = ["SweepSpec", "SweepSpecError", "execute_run", "load_spec", "outcome", "read_results", "run_sweep",
-           "stored_keys", "summarize"]
+__all__ = [
+    "SweepSpec",
+    "SweepSpecError",
+    "execute_run",
+    "load_spec",
+    "outcome",
+    "read_results",
+    "run_sweep",
+    "stored_keys",
+    "summarize",
+]

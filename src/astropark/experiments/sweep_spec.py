@@ -49,14 +49,26 @@ DISTRIBUTIONS = ("uniform", "normal", "loguniform", "choice")
 
 #: Flat parameter names of earlier versions -> the dotted key that replaces each.
 FORMER_NAMES = {
-    "mass_kg": "scenario.mass_kg", "v_x_m_s": "scenario.v_x_m_s", "v_y_m_s": "scenario.v_y_m_s",
-    "yaw_rad": "scenario.yaw_rad", "duration_s": "scenario.duration_s", "timestep_s": "physics.timestep_s",
-    "control_period_s": "controller.control_period_s", "scaling": "expected.scaling", "mu_s": "contact.mu_s",
-    "mu_k": "contact.mu_k", "contact_k_n_per_m_e": "contact.k_n_per_m_e", "contact_exponent": "contact.exponent",
-    "contact_c_max_n_s_per_m": "contact.c_max_n_s_per_m", "contact_depth_m": "contact.depth_m",
-    "v_stiction_m_s": "contact.v_stiction_m_s", "v_friction_m_s": "contact.v_friction_m_s",
-    "velocity_noise_m_s": "sensing.velocity_noise_m_s", "position_noise_m": "sensing.position_noise_m",
-    "angle_noise_rad": "sensing.angle_noise_rad", "angular_rate_noise_rad_s": "sensing.angular_rate_noise_rad_s",
+    "mass_kg": "scenario.mass_kg",
+    "v_x_m_s": "scenario.v_x_m_s",
+    "v_y_m_s": "scenario.v_y_m_s",
+    "yaw_rad": "scenario.yaw_rad",
+    "duration_s": "scenario.duration_s",
+    "timestep_s": "physics.timestep_s",
+    "control_period_s": "controller.control_period_s",
+    "scaling": "expected.scaling",
+    "mu_s": "contact.mu_s",
+    "mu_k": "contact.mu_k",
+    "contact_k_n_per_m_e": "contact.k_n_per_m_e",
+    "contact_exponent": "contact.exponent",
+    "contact_c_max_n_s_per_m": "contact.c_max_n_s_per_m",
+    "contact_depth_m": "contact.depth_m",
+    "v_stiction_m_s": "contact.v_stiction_m_s",
+    "v_friction_m_s": "contact.v_friction_m_s",
+    "velocity_noise_m_s": "sensing.velocity_noise_m_s",
+    "position_noise_m": "sensing.position_noise_m",
+    "angle_noise_rad": "sensing.angle_noise_rad",
+    "angular_rate_noise_rad_s": "sensing.angular_rate_noise_rad_s",
 }
 SEED_KEY = "sensing.seed"
 
@@ -82,8 +94,10 @@ class SweepSpec:
         root = base or ParkingConfig()
         rng = np.random.default_rng(self.seed)
         n_draws = self.samples if self.random else 1
-        draws = [{name: _draw(rng, *next(iter(self.random[name].items()))) for name in sorted(self.random)}
-                 for _ in range(n_draws)]
+        draws = [
+            {name: _draw(rng, *next(iter(self.random[name].items()))) for name in sorted(self.random)}
+            for _ in range(n_draws)
+        ]
         grid_names = sorted(self.grid)
         points = list(itertools.product(*(self.grid[n] for n in grid_names))) or [()]
         seeds = np.random.default_rng([self.seed, 1]).integers(0, 2**31 - 1, size=n_draws * len(points))
@@ -91,7 +105,7 @@ class SweepSpec:
         k = 0
         for d in draws:
             for pt in points:
-                values = dict(self.fixed) | dict(zip(grid_names, pt)) | d
+                values = dict(self.fixed) | dict(zip(grid_names, pt, strict=False)) | d
                 if SEED_KEY not in values:
                     values[SEED_KEY] = int(seeds[k])
                 out.append(root.replace(values))
@@ -164,13 +178,17 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
             raise SweepSpecError(f"{p.name}: [grid] {name} needs a non-empty list")
     for name, value in rand.items():
         if not isinstance(value, dict) or len(value) != 1 or next(iter(value)) not in DISTRIBUTIONS:
-            raise SweepSpecError(f"{p.name}: [random] {name} needs one of {', '.join(DISTRIBUTIONS)}, e.g. "
-                                 "{ uniform = [low, high] }")
-        (kind, args), = value.items()
+            raise SweepSpecError(
+                f"{p.name}: [random] {name} needs one of {', '.join(DISTRIBUTIONS)}, e.g. {{ uniform = [low, high] }}"
+            )
+        ((kind, args),) = value.items()
         where = f"{p.name}: [random] {name}"
         if not isinstance(args, list) or not args or (kind != "choice" and len(args) != 2):
-            raise SweepSpecError(f"{where}: {kind} needs a list of two numbers" if kind != "choice"
-                                 else f"{where}: choice needs a non-empty list")
+            raise SweepSpecError(
+                f"{where}: {kind} needs a list of two numbers"
+                if kind != "choice"
+                else f"{where}: choice needs a non-empty list"
+            )
         if kind != "choice":
             for v in args:
                 _number(name, v, where)
@@ -181,10 +199,17 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
             if kind == "normal" and args[1] < 0:
                 raise SweepSpecError(f"{where}: normal std must be >= 0")
     spec = SweepSpec(
-        name=str(head.get("name", p.stem)), seed=seed, samples=samples, fixed=fixed, grid=grid, random=rand,
-        fingerprint=hashlib.sha256(json.dumps(
-            {"seed": seed, "samples": samples, "fixed": fixed, "grid": grid, "random": rand}, sort_keys=True
-        ).encode()).hexdigest()[:20],
+        name=str(head.get("name", p.stem)),
+        seed=seed,
+        samples=samples,
+        fixed=fixed,
+        grid=grid,
+        random=rand,
+        fingerprint=hashlib.sha256(
+            json.dumps(
+                {"seed": seed, "samples": samples, "fixed": fixed, "grid": grid, "random": rand}, sort_keys=True
+            ).encode()
+        ).hexdigest()[:20],
     )
     try:
         spec.runs(base)  # every resolved run must be a valid configuration

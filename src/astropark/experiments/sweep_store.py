@@ -30,7 +30,7 @@ def stored_keys(out: Path) -> set[str]:
     d = _parts_dir(out)
     if not d.is_dir():
         return set()
-    return {p.name[len("run-"):-len(".parquet")] for p in d.glob("run-*.parquet")}
+    return {p.name[len("run-") : -len(".parquet")] for p in d.glob("run-*.parquet")}
 
 
 def write_row(out: Path, row: dict[str, Any]) -> Path:
@@ -84,6 +84,16 @@ def prepare_output(spec: SweepSpec, out: Path, *, restart: bool) -> None:
             for f in _parts_dir(out).glob("*.parquet"):
                 f.unlink()
     tmp = out / ".manifest.json.tmp"
-    tmp.write_text(json.dumps({"name": spec.name, "fingerprint": spec.fingerprint, "seed": spec.seed,
-                               "runs": len(spec.runs()), "code": code}, indent=2))
+    tmp.write_text(
+        json.dumps(
+            {
+                "name": spec.name,
+                "fingerprint": spec.fingerprint,
+                "seed": spec.seed,
+                "runs": len(spec.runs()),
+                "code": code,
+            },
+            indent=2,
+        )
+    )
     os.replace(tmp, manifest)

@@ -9,5 +9,14 @@ from .quality import Check, passed, quality_checks
 from .score import ParkingScore, score, score_features
 from .summary import RunSummary
 
-__all__ = ["Check", "Failure", "FailureKind", "ParkingScore", "RunSummary", "passed", "quality_checks", "score",
-           "score_features"]
+__all__ = [
+    "Check",
+    "Failure",
+    "FailureKind",
+    "ParkingScore",
+    "RunSummary",
+    "passed",
+    "quality_checks",
+    "score",
+    "score_features",
+]

@@ -63,16 +63,19 @@ def did_not_stop() -> Failure:
 def travel_limit(distance_m: float, s_max_m: float) -> Failure | None:
     """A failure if the parking distance reaches the travel limit."""
     if distance_m >= s_max_m:
-        return Failure(FailureKind.TRAVEL_LIMIT,
-                       f"parking distance {distance_m:.4f} m >= travel limit s_max = {s_max_m:.4f} m")
+        return Failure(
+            FailureKind.TRAVEL_LIMIT, f"parking distance {distance_m:.4f} m >= travel limit s_max = {s_max_m:.4f} m"
+        )
     return None
 
 
 def rebound(velocity_after_peak_m_s: np.ndarray, limit_m_s: float) -> Failure | None:
     """A failure if the body moves back from the wall faster than ``limit_m_s`` after the peak."""
     if velocity_after_peak_m_s.size and float(velocity_after_peak_m_s.min()) < -limit_m_s:
-        return Failure(FailureKind.REBOUND, f"rebound: torso velocity {float(velocity_after_peak_m_s.min()):.4f} m/s "
-                                            "away from the wall after the peak")
+        return Failure(
+            FailureKind.REBOUND,
+            f"rebound: torso velocity {float(velocity_after_peak_m_s.min()):.4f} m/s away from the wall after the peak",
+        )
     return None
 
 

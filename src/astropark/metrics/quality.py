@@ -29,8 +29,12 @@ class Check:
     passed: bool
 
     def to_json_dict(self) -> dict[str, object]:
-        return {"check": self.name, "value": self.value if math.isfinite(self.value) else None,
-                "limit": self.limit, "passed": self.passed}
+        return {
+            "check": self.name,
+            "value": self.value if math.isfinite(self.value) else None,
+            "limit": self.limit,
+            "passed": self.passed,
+        }
 
 
 @dataclass(frozen=True)
@@ -71,23 +75,48 @@ def quality_checks(s: RunSummary) -> tuple[Check, ...]:
     ):
         checks.append(Check(name, value, f"|.| <= {limit:g}", abs(value) <= limit))
     ratio = s.touchdown_peak_force_n / e.peak_force_n if e.peak_force_n > 0 else math.inf
-    checks.append(Check("touchdown peak / expected peak", ratio, f"<= {TOUCHDOWN_PEAK_RATIO:g}",
-                        ratio <= TOUCHDOWN_PEAK_RATIO))
+    checks.append(
+        Check("touchdown peak / expected peak", ratio, f"<= {TOUCHDOWN_PEAK_RATIO:g}", ratio <= TOUCHDOWN_PEAK_RATIO)
+    )
     if s.at_human_case:
         lo, hi = GAMMA_RANGE
         checks.append(Check("Gamma vs human", s.gamma, f"in [{lo:g}, {hi:g}]", lo <= s.gamma <= hi))
         checks.append(Check("hand slip (m)", s.hand_slip_m, f"< {HAND_SLIP_M:g}", s.hand_slip_m < HAND_SLIP_M))
-        checks.append(Check("|final yaw| (deg)", abs(s.final_yaw_deg), f"< {YAW_DEG_HUMAN_CASE:g}",
-                            abs(s.final_yaw_deg) < YAW_DEG_HUMAN_CASE))
+        checks.append(
+            Check(
+                "|final yaw| (deg)",
+                abs(s.final_yaw_deg),
+                f"< {YAW_DEG_HUMAN_CASE:g}",
+                abs(s.final_yaw_deg) < YAW_DEG_HUMAN_CASE,
+            )
+        )
     if s.v_y_m_s != 0.0:
-        checks.append(Check("|final v_y| (m/s)", abs(s.final_vy_m_s), f"< {REST_SPEED_M_S:g}",
-                            abs(s.final_vy_m_s) < REST_SPEED_M_S))
-        checks.append(Check("|final yaw| (deg)", abs(s.final_yaw_deg), f"< {YAW_DEG_LATERAL:g}",
-                            abs(s.final_yaw_deg) < YAW_DEG_LATERAL))
-        checks.append(Check("hand gap at the end (m)", s.final_gap_m, f"<= {HANDS_ON_WALL_GAP_M:g}",
-                            s.final_gap_m <= HANDS_ON_WALL_GAP_M))
-        lead, other = ((s.mean_normal_force_left_n, s.mean_normal_force_right_n) if s.v_y_m_s > 0
-                       else (s.mean_normal_force_right_n, s.mean_normal_force_left_n))
+        checks.append(
+            Check(
+                "|final v_y| (m/s)", abs(s.final_vy_m_s), f"< {REST_SPEED_M_S:g}", abs(s.final_vy_m_s) < REST_SPEED_M_S
+            )
+        )
+        checks.append(
+            Check(
+                "|final yaw| (deg)",
+                abs(s.final_yaw_deg),
+                f"< {YAW_DEG_LATERAL:g}",
+                abs(s.final_yaw_deg) < YAW_DEG_LATERAL,
+            )
+        )
+        checks.append(
+            Check(
+                "hand gap at the end (m)",
+                s.final_gap_m,
+                f"<= {HANDS_ON_WALL_GAP_M:g}",
+                s.final_gap_m <= HANDS_ON_WALL_GAP_M,
+            )
+        )
+        lead, other = (
+            (s.mean_normal_force_left_n, s.mean_normal_force_right_n)
+            if s.v_y_m_s > 0
+            else (s.mean_normal_force_right_n, s.mean_normal_force_left_n)
+        )
         side = "left" if s.v_y_m_s > 0 else "right"
         checks.append(Check(f"{side} hand pushes harder (mean N, Fig. 24)", lead - other, "> 0", lead > other))
     return tuple(checks)

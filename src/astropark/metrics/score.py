@@ -112,9 +112,7 @@ def velocity_ratios(
     return out[0], out[1]
 
 
-def score_features(
-    robot: Features, human: Features, *, gamma_v: float, s_max_m: float = PAPER_S_MAX_M
-) -> ParkingScore:
+def score_features(robot: Features, human: Features, *, gamma_v: float, s_max_m: float = PAPER_S_MAX_M) -> ParkingScore:
     """Gamma from two feature sets and a given Gamma_v (e.g. the paper's Table IV check)."""
     if not human.stopped:
         raise FeatureError("the human record has no stabilization time; it cannot be a reference")

@@ -62,7 +62,9 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
     data = mujoco.MjData(model)
     ids = robot.ids
     cols = {
-        "torso_x_qpos": "torso_x_m", "torso_y_qpos": "torso_y_m", "torso_yaw_qpos": "torso_yaw_rad",
+        "torso_x_qpos": "torso_x_m",
+        "torso_y_qpos": "torso_y_m",
+        "torso_yaw_qpos": "torso_yaw_rad",
         **{f"{j}_{a}_qpos": f"q_{j}_{a}_rad" for a in ("left", "right") for j in ("shoulder", "elbow", "wrist")},
     }
     width, height = size
@@ -87,16 +89,28 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
                 tip = data.site_xpos[ids[f"hand_tip_{side}"]].copy()
                 tip[2] += 0.35  # above the arm, toward the camera
                 g = scene.geoms[scene.ngeom]
-                mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
-                                    np.array([1.0, 0.15, 0.1, 1.0], dtype=np.float32))
-                mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_ARROW, 0.025, tip,
-                                     tip - np.array([FORCE_ARROW_M_PER_N * f, 0.0, 0.0]))
+                mujoco.mjv_initGeom(
+                    g,
+                    mujoco.mjtGeom.mjGEOM_ARROW,
+                    np.zeros(3),
+                    np.zeros(3),
+                    np.eye(3).ravel(),
+                    np.array([1.0, 0.15, 0.1, 1.0], dtype=np.float32),
+                )
+                mujoco.mjv_connector(
+                    g, mujoco.mjtGeom.mjGEOM_ARROW, 0.025, tip, tip - np.array([FORCE_ARROW_M_PER_N * f, 0.0, 0.0])
+                )
                 scene.ngeom += 1
         if scene.ngeom < scene.maxgeom:  # the expected model's torso as a ghost
             g = scene.geoms[scene.ngeom]
-            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_BOX, np.array([0.12, 0.18, 0.3]),
-                                np.array([x_exp[int(i)], float(row["torso_y_m"]), 0.31]), np.eye(3).ravel(),
-                                np.array([0.2, 0.5, 1.0, 0.25], dtype=np.float32))
+            mujoco.mjv_initGeom(
+                g,
+                mujoco.mjtGeom.mjGEOM_BOX,
+                np.array([0.12, 0.18, 0.3]),
+                np.array([x_exp[int(i)], float(row["torso_y_m"]), 0.31]),
+                np.eye(3).ravel(),
+                np.array([0.2, 0.5, 1.0, 0.25], dtype=np.float32),
+            )
             scene.ngeom += 1
         frames.append(renderer.render().copy())
     renderer.close()
@@ -143,8 +157,12 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
             ax.plot(pts_a[:, 0], pts_a[:, 1], "o-", color="tab:gray", lw=3, ms=4)
             f = float(row[f"fn_{side}_n"])
             if f > 0.5:
-                ax.annotate("", xy=(p[0] - FORCE_ARROW_M_PER_N * f, p[1]), xytext=(p[0], p[1]),
-                            arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 2})
+                ax.annotate(
+                    "",
+                    xy=(p[0] - FORCE_ARROW_M_PER_N * f, p[1]),
+                    xytext=(p[0], p[1]),
+                    arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 2},
+                )
         ax.set_title(f"t = {row['time_s']:.3f} s   f = {row['fn_left_n'] + row['fn_right_n']:.0f} N")
         fig.canvas.draw()
         frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())

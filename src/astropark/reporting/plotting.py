@@ -41,8 +41,12 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     ax.plot(h.time_s, h.force_n, label="human (synthetic reference)", color="k")
     ax.plot(e.time_s, e.force_n, "--", label="expected model")
     ax.plot(t, tr.column("fn_left_n") + tr.column("fn_right_n"), label="robot")
-    ax.set(xlabel="time since contact (s)", ylabel="normal contact force (N)", title="Fig. 16: contact force",
-           xlim=(0, t[-1]))
+    ax.set(
+        xlabel="time since contact (s)",
+        ylabel="normal contact force (N)",
+        title="Fig. 16: contact force",
+        xlim=(0, t[-1]),
+    )
     ax.legend()
     paths.append(_save(fig, out / "fig16_contact_force.png"))
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -50,8 +54,12 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     ax.plot(e.time_s, e.position_m, "--", label="expected model")
     ax.plot(t, tr.column("torso_x_m") - tr.column("torso_x_m")[0], label="robot")
     ax.axhline(result.summary.s_max_m, color="r", lw=0.8, label="s_max")
-    ax.set(xlabel="time since contact (s)", ylabel="torso displacement (m)", title="Fig. 17: torso position",
-           xlim=(0, t[-1]))
+    ax.set(
+        xlabel="time since contact (s)",
+        ylabel="torso displacement (m)",
+        title="Fig. 17: torso position",
+        xlim=(0, t[-1]),
+    )
     ax.legend()
     paths.append(_save(fig, out / "fig17_torso_position.png"))
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -75,14 +83,21 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     gamma = pd.to_numeric(df["gamma"], errors="coerce").to_numpy(dtype=float)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     ok = ~failed & np.isfinite(gamma)
-    sc = ax.scatter(vx[ok], mass[ok], c=gamma[ok], cmap="viridis", s=28, vmin=1.0, vmax=max(1.2, np.nanmax(gamma[ok]) if ok.any() else 1.2))
+    sc = ax.scatter(
+        vx[ok],
+        mass[ok],
+        c=gamma[ok],
+        cmap="viridis",
+        s=28,
+        vmin=1.0,
+        vmax=max(1.2, np.nanmax(gamma[ok]) if ok.any() else 1.2),
+    )
     ax.scatter(vx[~ok], mass[~ok], marker="x", color="r", s=28, label="failed")
     fig.colorbar(sc, ax=ax, label="Gamma (1 = human)")
     ax.set(xlabel="v_x at contact (m/s)", ylabel="mass (kg)", title="Gamma over v0 x mass")
     if (~ok).any():
         ax.legend()
     paths.append(_save(fig, out / "gamma_v0_mass.png"))
-    from ..experiments.sweep import outcome
 
     kinds = df.apply(outcome, axis=1).to_numpy()
     fig, ax = plt.subplots(figsize=(6, 4.2))

@@ -21,10 +21,14 @@ from ..trials.trial import Trial, write_trial_csv
 def robot_trial(result: ParkingResult) -> Trial:
     """The robot's parking as a trial (contact at t = 0; force = both hands' normal force)."""
     r = result.robot
-    return Trial(time_s=r.time_s, force_n=r.force_n, position_m=r.position_m, mass_kg=r.mass_kg,
-                 metadata={"source": "astropark run",
-                                                        "config_hash": result.config.hash},
-                 source="robot")
+    return Trial(
+        time_s=r.time_s,
+        force_n=r.force_n,
+        position_m=r.position_m,
+        mass_kg=r.mass_kg,
+        metadata={"source": "astropark run", "config_hash": result.config.hash},
+        source="robot",
+    )
 
 
 def write_run(result: ParkingResult, folder: str | Path, *, figures: bool = True) -> list[Path]:
@@ -35,8 +39,13 @@ def write_run(result: ParkingResult, folder: str | Path, *, figures: bool = True
     summary = out / "summary.json"
     summary.write_text(json.dumps(result.to_json_dict(), indent=2))
     paths.append(summary)
-    paths.append(write_trial_csv(robot_trial(result), out / "robot_trial.csv",
-                                 comments=["robot parking simulated by astropark; time from first contact"]))
+    paths.append(
+        write_trial_csv(
+            robot_trial(result),
+            out / "robot_trial.csv",
+            comments=["robot parking simulated by astropark; time from first contact"],
+        )
+    )
     if figures:
         from .plotting import write_figures
 

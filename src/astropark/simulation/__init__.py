@@ -12,5 +12,17 @@ from .log import LOG_COLUMNS, Trajectory
 from .robot import ArmGeometry, Robot, RobotModelError, build_robot, build_robot_for, travel_limit_m
 from .simulator import Simulator
 
-__all__ = ["LOG_COLUMNS", "ArmGeometry", "Robot", "RobotModelError", "Simulator", "Trajectory", "build_robot",
-           "build_robot_for", "friction_coefficient", "normal_force", "tangential_force", "travel_limit_m"]
+__all__ = [
+    "LOG_COLUMNS",
+    "ArmGeometry",
+    "Robot",
+    "RobotModelError",
+    "Simulator",
+    "Trajectory",
+    "build_robot",
+    "build_robot_for",
+    "friction_coefficient",
+    "normal_force",
+    "tangential_force",
+    "travel_limit_m",
+]

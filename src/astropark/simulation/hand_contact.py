@@ -29,8 +29,14 @@ class HandContact:
         params: contact constants.
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, tip_site_ids: tuple[int, int], wall_x_m: float,
-                 params: ContactParams) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        tip_site_ids: tuple[int, int],
+        wall_x_m: float,
+        params: ContactParams,
+    ) -> None:
         self.normal_force_n = {a: 0.0 for a in ARMS}
         self.tangential_force_n = {a: 0.0 for a in ARMS}
         self.peak_total_normal_n = 0.0

@@ -16,13 +16,28 @@ from ..trials.record import ParkingRecord
 _J = ("shoulder", "elbow", "wrist")
 #: The columns of a trajectory, SI units in the names.
 LOG_COLUMNS: tuple[str, ...] = (
-    "time_s", "torso_x_m", "torso_y_m", "torso_yaw_rad", "torso_vx_m_s", "torso_vy_m_s", "torso_omega_rad_s",
+    "time_s",
+    "torso_x_m",
+    "torso_y_m",
+    "torso_yaw_rad",
+    "torso_vx_m_s",
+    "torso_vy_m_s",
+    "torso_omega_rad_s",
     *(f"q_{j}_{a}_rad" for a in ARMS for j in _J),
     *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in _J),
     *(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow")),
-    "fn_left_n", "fn_right_n", "ft_left_n", "ft_right_n", "gap_left_m", "gap_right_m",
-    "tip_y_left_m", "tip_y_right_m", "fn_max_in_period_n",
-    "expected_force_n", "expected_velocity_m_s", "lambda",
+    "fn_left_n",
+    "fn_right_n",
+    "ft_left_n",
+    "ft_right_n",
+    "gap_left_m",
+    "gap_right_m",
+    "tip_y_left_m",
+    "tip_y_right_m",
+    "fn_max_in_period_n",
+    "expected_force_n",
+    "expected_velocity_m_s",
+    "lambda",
 )
 
 

@@ -63,8 +63,12 @@ REQUIRED_NAMES: dict[str, tuple[str, ...]] = {
     "site": ("torso_front", *(f"hand_tip_{a}" for a in ARMS)),
     "actuator": tuple(f"{j}_{a}_motor" for a in ARMS for j in ("shoulder", "elbow")),
 }
-_OBJ_TYPES = {"body": _OBJ.mjOBJ_BODY, "joint": _OBJ.mjOBJ_JOINT, "site": _OBJ.mjOBJ_SITE,
-              "actuator": _OBJ.mjOBJ_ACTUATOR}
+_OBJ_TYPES = {
+    "body": _OBJ.mjOBJ_BODY,
+    "joint": _OBJ.mjOBJ_JOINT,
+    "site": _OBJ.mjOBJ_SITE,
+    "actuator": _OBJ.mjOBJ_ACTUATOR,
+}
 
 #: Sensors the controller reads: name -> (type, object type, object name).
 SENSORS: dict[str, tuple[mujoco.mjtSensor, mujoco.mjtObj, str]] = {
@@ -114,7 +118,7 @@ class Robot:
 
     @property
     def total_mass_kg(self) -> float:
-        return float(np.sum(self.model.body_mass[self.ids["torso"]:]))
+        return float(np.sum(self.model.body_mass[self.ids["torso"] :]))
 
 
 def mjcf_path(robot: RobotConfig) -> Path:
@@ -148,8 +152,9 @@ def travel_limit_m(g: ArmGeometry, robot: RobotConfig) -> float:
     ``hand_offset_m`` outside the shoulder line; the torso advances by the loss of the
     shoulder-wrist reach along the normal.
     """
-    return (_normal_reach(g, robot.hand_offset_m, robot.initial_elbow_flexion_rad)
-            - _normal_reach(g, robot.hand_offset_m, g.elbow_limit_rad))
+    return _normal_reach(g, robot.hand_offset_m, robot.initial_elbow_flexion_rad) - _normal_reach(
+        g, robot.hand_offset_m, g.elbow_limit_rad
+    )
 
 
 def _rod_inertia(mass: float, length: float, radius: float) -> list[float]:
@@ -158,8 +163,9 @@ def _rod_inertia(mass: float, length: float, radius: float) -> list[float]:
     return [axial, transverse, transverse]
 
 
-def arm_ik(g: ArmGeometry, hand_offset_m: float, side: str, shoulder_xy: np.ndarray, wall_x: float,
-           yaw: float) -> tuple[float, float, float]:
+def arm_ik(
+    g: ArmGeometry, hand_offset_m: float, side: str, shoulder_xy: np.ndarray, wall_x: float, yaw: float
+) -> tuple[float, float, float]:
     """Joint angles (shoulder, elbow, wrist) putting the hand square on the wall, ``hand_offset_m``
     outside the shoulder."""
     l1, l2, l3 = g.upper_arm_m, g.forearm_m, g.hand_m
@@ -182,13 +188,20 @@ def arm_ik(g: ArmGeometry, hand_offset_m: float, side: str, shoulder_xy: np.ndar
 
 
 def _check_names(model: mujoco.MjModel, source: str) -> None:
-    missing = [f"{kind} {name}" for kind, names in REQUIRED_NAMES.items() for name in names
-               if mujoco.mj_name2id(model, _OBJ_TYPES[kind], name) < 0]
+    missing = [
+        f"{kind} {name}"
+        for kind, names in REQUIRED_NAMES.items()
+        for name in names
+        if mujoco.mj_name2id(model, _OBJ_TYPES[kind], name) < 0
+    ]
     if missing:
         raise RobotModelError(f"{source}: not an astropark robot, missing: {', '.join(missing)}")
-    want = {"torso_x": (mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)), "torso_y": (mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
-            "torso_yaw": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)),
-            **{f"{j}_{a}": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)) for a in ARMS for j in JOINTS}}
+    want = {
+        "torso_x": (mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
+        "torso_y": (mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
+        "torso_yaw": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)),
+        **{f"{j}_{a}": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)) for a in ARMS for j in JOINTS},
+    }
     for name, (jtype, axis) in want.items():
         jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, name)
         if model.jnt_type[jid] != jtype or not np.allclose(model.jnt_axis[jid], axis):
@@ -198,8 +211,7 @@ def _check_names(model: mujoco.MjModel, source: str) -> None:
 
 def _link_bodies(model: mujoco.MjModel, side: str) -> tuple[int, int, int]:
     """Body ids of the upper arm, forearm and hand (the bodies of the three arm joints)."""
-    return tuple(int(model.jnt_bodyid[mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"{j}_{side}")])
-                 for j in JOINTS)  # type: ignore[return-value]
+    return tuple(int(model.jnt_bodyid[mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"{j}_{side}")]) for j in JOINTS)  # type: ignore[return-value]
 
 
 def _geometry(model: mujoco.MjModel, source: str) -> ArmGeometry:
@@ -208,8 +220,11 @@ def _geometry(model: mujoco.MjModel, source: str) -> ArmGeometry:
     for side in ARMS:
         upper, fore, hand = _link_bodies(model, side)
         tip = model.site_pos[mujoco.mj_name2id(model, _OBJ.mjOBJ_SITE, f"hand_tip_{side}")]
-        for what, vec in (("forearm body", model.body_pos[fore]), ("hand body", model.body_pos[hand]),
-                          (f"hand_tip_{side} site", tip)):
+        for what, vec in (
+            ("forearm body", model.body_pos[fore]),
+            ("hand body", model.body_pos[hand]),
+            (f"hand_tip_{side} site", tip),
+        ):
             if abs(vec[1]) > 1e-9 or abs(vec[2]) > 1e-9 or vec[0] <= 0:
                 raise RobotModelError(f"{source}: the {side} {what} must lie on its parent link's +x axis")
         shoulder = model.body_pos[upper]
@@ -219,10 +234,20 @@ def _geometry(model: mujoco.MjModel, source: str) -> ArmGeometry:
         lo, hi = model.jnt_range[elbow]
         limit = -lo if side == "left" else hi
         if limit <= 0:
-            raise RobotModelError(f"{source}: joint elbow_{side} must flex to {'negative' if side == 'left' else 'positive'}"
-                                  " angles (elbows bend outward)")
-        per_side.append((float(model.body_pos[fore][0]), float(model.body_pos[hand][0]), float(tip[0]),
-                         float(shoulder[1]) if side == "left" else -float(shoulder[1]), float(limit), float(shoulder[0])))
+            raise RobotModelError(
+                f"{source}: joint elbow_{side} must flex to {'negative' if side == 'left' else 'positive'}"
+                " angles (elbows bend outward)"
+            )
+        per_side.append(
+            (
+                float(model.body_pos[fore][0]),
+                float(model.body_pos[hand][0]),
+                float(tip[0]),
+                float(shoulder[1]) if side == "left" else -float(shoulder[1]),
+                float(limit),
+                float(shoulder[0]),
+            )
+        )
     (l1, l2, l3, sy, lim, sx), right = per_side
     if not np.allclose(per_side[0], right, rtol=0, atol=1e-9) or sy <= 0 or abs(sx) > 1e-9:
         raise RobotModelError(f"{source}: the arms must be mirror images, shoulders at (0, +-y) on the torso")
@@ -237,7 +262,7 @@ def _apply_overrides(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: RobotCon
         body.inertia = [v * scale for v in body.inertia]
     lengths = {"upper_arm": robot.upper_arm_m, "forearm": robot.forearm_m, "hand": robot.hand_m}
     for side in ARMS:
-        bodies = dict(zip(("upper_arm", "forearm", "hand"), _link_bodies(model, side)))
+        bodies = dict(zip(("upper_arm", "forearm", "hand"), _link_bodies(model, side), strict=False))
         for part, length in lengths.items():
             if length is None:
                 continue
@@ -272,8 +297,14 @@ def _ensure_sensors_and_wall(spec: mujoco.MjSpec) -> None:
     if spec.site("wall_surface") is None:
         spec.worldbody.add_site(name="wall_surface", pos=[0, 0, 0], size=[0.005, 0, 0])
     if spec.geom("wall_plate") is None:
-        spec.worldbody.add_geom(name="wall_plate", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 1.0, 0.5],
-                                contype=0, conaffinity=0, rgba=[0.6, 0.6, 0.65, 0.4])
+        spec.worldbody.add_geom(
+            name="wall_plate",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.01, 1.0, 0.5],
+            contype=0,
+            conaffinity=0,
+            rgba=[0.6, 0.6, 0.65, 0.4],
+        )
 
 
 def build_robot(
@@ -302,11 +333,15 @@ def build_robot(
     model = spec.compile()
     geom = _geometry(model, source)
     if not robot.initial_elbow_flexion_rad < geom.elbow_limit_rad:
-        raise ParameterError(f"robot.initial_elbow_flexion_rad must be below the elbow limit "
-                             f"{geom.elbow_limit_rad:.4g} rad, got {robot.initial_elbow_flexion_rad!r}")
+        raise ParameterError(
+            f"robot.initial_elbow_flexion_rad must be below the elbow limit "
+            f"{geom.elbow_limit_rad:.4g} rad, got {robot.initial_elbow_flexion_rad!r}"
+        )
     if not robot.hand_offset_m < 0.5 * geom.upper_arm_m:
-        raise ParameterError(f"robot.hand_offset_m must be below half the upper arm ({0.5 * geom.upper_arm_m:g} m), "
-                             f"got {robot.hand_offset_m!r}")
+        raise ParameterError(
+            f"robot.hand_offset_m must be below half the upper arm ({0.5 * geom.upper_arm_m:g} m), "
+            f"got {robot.hand_offset_m!r}"
+        )
     # Contact pose with the torso at the origin: the wall where the hand tips are. The passive
     # wrist is relaxed in the contact pose (hand square to the wall): a spring preloaded at
     # contact would push the tip along the wall from the first instant.
@@ -353,8 +388,14 @@ def _ids(model: mujoco.MjModel) -> dict[str, int]:
     return ids
 
 
-def _contact_state(robot: RobotConfig, scenario: ScenarioConfig, geom: ArmGeometry, model: mujoco.MjModel,
-                   ids: dict[str, int], wall_x: float) -> tuple[np.ndarray, np.ndarray]:
+def _contact_state(
+    robot: RobotConfig,
+    scenario: ScenarioConfig,
+    geom: ArmGeometry,
+    model: mujoco.MjModel,
+    ids: dict[str, int],
+    wall_x: float,
+) -> tuple[np.ndarray, np.ndarray]:
     qpos = np.zeros(model.nq)
     qvel = np.zeros(model.nv)
     qpos[ids["torso_yaw_qpos"]] = scenario.yaw_rad
@@ -362,7 +403,7 @@ def _contact_state(robot: RobotConfig, scenario: ScenarioConfig, geom: ArmGeomet
     for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
         shoulder = np.array([-s * y, c * y])
         q = arm_ik(geom, robot.hand_offset_m, side, shoulder, wall_x, scenario.yaw_rad)
-        for j, val in zip(JOINTS, q):
+        for j, val in zip(JOINTS, q, strict=False):
             qpos[ids[f"{j}_{side}_qpos"]] = val
     qvel[ids["torso_x_dof"]] = scenario.v_x_m_s
     qvel[ids["torso_y_dof"]] = scenario.v_y_m_s

@@ -58,9 +58,11 @@ def _noisy(s: SensorReadings, n: SensingConfig, rng: np.random.Generator) -> Sen
         torso_yaw_rad=s.torso_yaw_rad + g(0, ang) if ang else s.torso_yaw_rad,
         torso_omega_rad_s=s.torso_omega_rad_s + g(0, rate) if rate else s.torso_omega_rad_s,
         torso_position_m=tuple(v + g(0, n.position_noise_m) for v in s.torso_position_m)
-        if n.position_noise_m else s.torso_position_m,
+        if n.position_noise_m
+        else s.torso_position_m,
         torso_velocity_m_s=tuple(v + g(0, n.velocity_noise_m_s) for v in s.torso_velocity_m_s)
-        if n.velocity_noise_m_s else s.torso_velocity_m_s,
+        if n.velocity_noise_m_s
+        else s.torso_velocity_m_s,
         q_rad={a: tuple(v + g(0, ang) for v in q) for a, q in s.q_rad.items()} if ang else s.q_rad,
         qd_rad_s={a: tuple(v + g(0, rate) for v in q) for a, q in s.qd_rad_s.items()} if rate else s.qd_rad_s,
     )

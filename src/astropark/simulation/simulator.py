@@ -128,7 +128,7 @@ class Simulator:
             log.put(k, g_q, data.qpos[qadr])
             log.put(k, g_qd, data.qvel[dadr])
             log.put(k, g_tau, (*out.torque_n_m["left"], *out.torque_n_m["right"]))
-            for a, tip in zip(ARMS, tips):
+            for a, tip in zip(ARMS, tips, strict=False):
                 log.set(k, f"fn_{a}_n", hands.normal_force_n[a])
                 log.set(k, f"ft_{a}_n", hands.tangential_force_n[a])
                 log.set(k, f"gap_{a}_m", wall - site_xpos[tip, 0])
@@ -153,7 +153,9 @@ class Simulator:
             names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         return Trajectory(
-            data=log.data[:rows].copy(), mass_kg=robot.total_mass_kg, s_max_m=robot.s_max_m, failure=failure,
-            meta={"timestep_s": float(model.opt.timestep), "control_period_s": self.control_period_s,
-                  "wall_x_m": wall},
+            data=log.data[:rows].copy(),
+            mass_kg=robot.total_mass_kg,
+            s_max_m=robot.s_max_m,
+            failure=failure,
+            meta={"timestep_s": float(model.opt.timestep), "control_period_s": self.control_period_s, "wall_x_m": wall},
         )

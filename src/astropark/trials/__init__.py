@@ -11,6 +11,17 @@ from .reference import reference_trial
 from .trial import Trial, read_trial, read_trial_c3d, read_trial_csv, write_trial_csv
 
 __all__ = [
-    "Features", "ParkingRecord", "PreparedTrial", "PreprocessOptions", "StopThresholds", "Trial", "extract_features",
-    "prepare_trial", "read_trial", "read_trial_c3d", "read_trial_csv", "reference_trial", "write_trial_csv",
+    "Features",
+    "ParkingRecord",
+    "PreparedTrial",
+    "PreprocessOptions",
+    "StopThresholds",
+    "Trial",
+    "extract_features",
+    "prepare_trial",
+    "read_trial",
+    "read_trial_c3d",
+    "read_trial_csv",
+    "reference_trial",
+    "write_trial_csv",
 ]

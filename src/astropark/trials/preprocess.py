@@ -169,8 +169,7 @@ def detect_onset(time_s: np.ndarray, force_n: np.ndarray, *, options: Preprocess
     f_pk = float(f[i_pk])
     if f_pk < options.min_peak_snr * sigma or f_pk <= 0:
         raise FeatureError(
-            f"no contact found: peak force {f_pk:.3g} N is below {options.min_peak_snr:g} x noise "
-            f"({sigma:.3g} N)"
+            f"no contact found: peak force {f_pk:.3g} N is below {options.min_peak_snr:g} x noise ({sigma:.3g} N)"
         )
     lo = max(options.onset_low_fraction * f_pk, 5 * sigma)
     hi = max(options.onset_high_fraction * f_pk, 2 * lo)

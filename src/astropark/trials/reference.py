@@ -70,9 +70,7 @@ class ArmModelParams:
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
-            if name == "reflex_delay_s":
-                require_non_negative(name, value)
-            elif name == "hand_mass_kg":
+            if name == "reflex_delay_s" or name == "hand_mass_kg":
                 require_non_negative(name, value)
             else:
                 require_positive(name, value)
@@ -114,7 +112,12 @@ def simulate_arm(p: ArmModelParams, *, duration_s: float = 1.5, rate_hz: float =
     x, v = sol.y
     f = arm_force_n(t, x, v, p)
     return ParkingRecord(
-        time_s=t, force_n=f, position_m=x, velocity_m_s=v, acceleration_m_s2=-f / p.trunk_mass_kg, mass_kg=p.mass_kg,
+        time_s=t,
+        force_n=f,
+        position_m=x,
+        velocity_m_s=v,
+        acceleration_m_s2=-f / p.trunk_mass_kg,
+        mass_kg=p.mass_kg,
         label="synthetic human (clean)",
     )
 
@@ -132,8 +135,13 @@ def calibrate(start: ArmModelParams | None = None) -> ArmModelParams:
     p0 = start or ArmModelParams()
 
     def make(z: np.ndarray) -> ArmModelParams:
-        return replace(p0, k_n_per_m=float(np.exp(z[0])), c0_n_s_per_m=float(np.exp(z[1])),
-                       yield_force_n=float(np.exp(z[2])), handover_s=float(np.exp(z[3])))
+        return replace(
+            p0,
+            k_n_per_m=float(np.exp(z[0])),
+            c0_n_s_per_m=float(np.exp(z[1])),
+            yield_force_n=float(np.exp(z[2])),
+            handover_s=float(np.exp(z[3])),
+        )
 
     def resid(z: np.ndarray) -> np.ndarray:
         f = extract_features(simulate_arm(make(z), rate_hz=5000.0))

@@ -164,7 +164,7 @@ def read_trial_csv(path: str | Path, *, mass_kg: float | None = None) -> Trial:
         cells = [c.strip() for c in ln.split(",")]
         if len(cells) != len(names):
             raise TrialFormatError(f"{source}: line {line_no} has {len(cells)} fields, the header has {len(names)}")
-        for name, cell in zip(names, cells):
+        for name, cell in zip(names, cells, strict=False):
             if name not in REQUIRED_COLUMNS and name not in OPTIONAL_COLUMNS:
                 continue
             try:
