@@ -36,6 +36,10 @@ MarkerOpt = Annotated[str | None, typer.Option(help="C3D: torso marker label.")]
 AxisOpt = Annotated[str, typer.Option(help="C3D: wall-normal lab axis, optionally signed (x, -y, ...).")]
 ForceScaleOpt = Annotated[float, typer.Option("--force-scale-n", help="C3D: newtons per analog unit.")]
 UnitsOpt = Annotated[str | None, typer.Option(help="C3D: marker units (mm, cm, m); default from the file.")]
+ForcePlatformOpt = Annotated[
+    list[int] | None,
+    typer.Option("--force-platform", help="C3D: force platform (1-based) whose force is the hands' (repeatable)."),
+]
 
 
 def _load(
@@ -46,6 +50,7 @@ def _load(
     axis: str = "x",
     force_scale_n: float = 1.0,
     position_units: str | None = None,
+    force_platforms: list[int] | None = None,
 ) -> Trial:
     if path is None:
         trial = reference_trial()
@@ -65,6 +70,7 @@ def _load(
         axis=axis,
         force_scale_n=force_scale_n,
         position_units=position_units,
+        force_platforms=tuple(force_platforms) if force_platforms else None,
     )
 
 

@@ -17,6 +17,7 @@ from ..trials.reference import DEFAULT_SEED, write_reference
 from .common import (
     AxisOpt,
     ForceChannelOpt,
+    ForcePlatformOpt,
     ForceScaleOpt,
     JsonOpt,
     MarkerOpt,
@@ -44,11 +45,12 @@ def fit(
     axis: AxisOpt = "x",
     force_scale_n: ForceScaleOpt = 1.0,
     position_units: UnitsOpt = None,
+    force_platform: ForcePlatformOpt = None,
 ) -> None:
     """Fit the expected model to a trial and compare the model with it."""
     if method not in METHODS:
         raise typer.BadParameter(f"must be one of {', '.join(METHODS)}, got {method!r}", param_hint="--method")
-    tr = _load(trial, mass_kg, force_channel, marker, axis, force_scale_n, position_units)
+    tr = _load(trial, mass_kg, force_channel, marker, axis, force_scale_n, position_units, force_platform)
     prepared = prepare_trial(tr)
     paper = fit_expected_model(prepared, method="paper")
     result = paper if method == "paper" else fit_expected_model(prepared, method="refined")

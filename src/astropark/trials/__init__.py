@@ -8,7 +8,8 @@ from .features import Features, StopThresholds, extract_features
 from .preprocess import PreparedTrial, PreprocessOptions, prepare_trial
 from .record import ParkingRecord
 from .reference import reference_trial
-from .trial import Trial, read_trial, read_trial_c3d, read_trial_csv, write_trial_csv
+from .c3d import read_trial_c3d
+from .trial import Trial, read_trial, read_trial_csv, write_trial_csv
 
 __all__ = [
     "Features",

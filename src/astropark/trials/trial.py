@@ -201,86 +201,6 @@ def write_trial_csv(trial: Trial, path: str | Path, *, comments: list[str] | Non
     return p
 
 
-_AXES = {"x": 0, "y": 1, "z": 2}
-_LENGTH_UNITS_M = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
-
-
-def read_trial_c3d(
-    path: str | Path,
-    *,
-    force_channel: str,
-    marker: str,
-    axis: str = "x",
-    mass_kg: float,
-    force_scale_n: float = 1.0,
-    position_units: str | None = None,
-) -> Trial:
-    """Read a trial from a C3D motion-capture file with ezc3d.
-
-    The force is one analog channel (already the normal force of both hands, times
-    ``force_scale_n`` N per unit); the torso displacement is one marker's coordinate along
-    ``axis`` (``x``, ``y``, ``z``, or with a leading ``-`` to flip the sign so that the motion
-    toward the wall is positive). Marker data are linearly resampled onto the analog clock.
-
-    Args:
-        path: the ``.c3d`` file.
-        force_channel: label of the analog channel holding the normal force.
-        marker: label of the torso marker.
-        axis: wall-normal axis of the lab frame, optionally signed (``-y``).
-        mass_kg: total moving mass, kg.
-        force_scale_n: newtons per analog unit.
-        position_units: marker units (``mm``, ``cm``, ``m``); default: the file's POINT:UNITS.
-    """
-    import ezc3d
-
-    p = Path(path)
-    source = p.name
-    require_positive("mass_kg", mass_kg)
-    require_positive("force_scale_n", force_scale_n)
-    sign = -1.0 if axis.startswith("-") else 1.0
-    ax = axis.lstrip("+-").lower()
-    if ax not in _AXES:
-        raise ParameterError(f"axis must be one of x, y, z (optionally signed), got {axis!r}")
-    if not p.is_file():
-        raise TrialFormatError(f"trial file not found: {p}")
-    try:
-        c3d = ezc3d.c3d(str(p))
-    except Exception as exc:  # ezc3d raises plain RuntimeError/IOError on malformed files
-        raise TrialFormatError(f"{source}: not a readable C3D file ({exc})") from None
-    params = c3d["parameters"]
-    point_labels = [s.strip() for s in params["POINT"]["LABELS"]["value"]]
-    analog_labels = [s.strip() for s in params["ANALOG"]["LABELS"]["value"]] if "ANALOG" in params else []
-    if marker not in point_labels:
-        raise TrialFormatError(f"{source}: no marker {marker!r}; markers are {', '.join(point_labels) or 'none'}")
-    if force_channel not in analog_labels:
-        raise TrialFormatError(
-            f"{source}: no analog channel {force_channel!r}; channels are {', '.join(analog_labels) or 'none'}"
-        )
-    units = position_units
-    if units is None:
-        units = str(params["POINT"]["UNITS"]["value"][0]).strip() if "UNITS" in params["POINT"] else "m"
-    if units not in _LENGTH_UNITS_M:
-        raise ParameterError(f"position units must be one of {', '.join(_LENGTH_UNITS_M)}, got {units!r}")
-    point_rate = float(c3d["header"]["points"]["frame_rate"])
-    analog_rate = float(c3d["header"]["analogs"]["frame_rate"])
-    pts = np.asarray(c3d["data"]["points"])
-    pos = sign * pts[_AXES[ax], point_labels.index(marker), :] * _LENGTH_UNITS_M[units]
-    force = np.asarray(c3d["data"]["analogs"])[0, analog_labels.index(force_channel), :] * force_scale_n
-    t_points = np.arange(pos.size) / point_rate
-    t_analog = np.arange(force.size) / analog_rate
-    keep = t_analog <= t_points[-1]
-    if np.any(~np.isfinite(pos)):
-        raise TrialFormatError(f"{source}: marker {marker!r} has gaps (NaN frames); fill them before reading")
-    return Trial(
-        time_s=t_analog[keep],
-        force_n=force[keep],
-        position_m=np.interp(t_analog[keep], t_points, pos),
-        mass_kg=float(mass_kg),
-        metadata={"format": "c3d", "force_channel": force_channel, "marker": marker, "axis": axis},
-        source=source,
-    )
-
-
 def read_trial(
     path: str | Path,
     *,
@@ -288,29 +208,39 @@ def read_trial(
     force_channel: str | None = None,
     marker: str | None = None,
     axis: str = "x",
+    force_platforms: tuple[int, ...] | None = None,
     force_scale_n: float = 1.0,
     position_units: str | None = None,
 ) -> Trial:
     """Read a trial file by its suffix: ``.c3d`` with ezc3d, anything else as CSV.
 
-    For C3D, ``mass_kg``, ``force_channel`` and ``marker`` are required and the remaining
-    arguments are passed to :func:`read_trial_c3d`; for CSV they must stay at their defaults.
+    For C3D, ``mass_kg``, ``marker`` and one force source (``force_channel`` or
+    ``force_platforms``) are required, and the arguments are passed to
+    :func:`astropark.trials.c3d.read_trial_c3d`; for CSV they must stay at their defaults.
     """
     p = Path(path)
     if p.suffix.lower() == ".c3d":
+        from .c3d import read_trial_c3d
+
         if mass_kg is None:
             raise ParameterError("mass_kg is required for a C3D trial (pass --mass-kg)")
-        if force_channel is None or marker is None:
-            raise ParameterError("a C3D trial needs force_channel and marker (--force-channel, --marker)")
+        if marker is None:
+            raise ParameterError("a C3D trial needs the torso marker (--marker)")
+        if (force_channel is None) == (force_platforms is None):
+            raise ParameterError(
+                "a C3D trial needs its force from an analog channel (--force-channel) or from "
+                "force platforms (--force-platform), one of the two"
+            )
         return read_trial_c3d(
             p,
             force_channel=force_channel,
+            force_platforms=force_platforms,
             marker=marker,
             axis=axis,
             mass_kg=mass_kg,
             force_scale_n=force_scale_n,
             position_units=position_units,
         )
-    if force_channel is not None or marker is not None or position_units is not None:
-        raise ParameterError("force_channel, marker and position_units apply to C3D files only")
+    if force_channel is not None or force_platforms is not None or marker is not None or position_units is not None:
+        raise ParameterError("force_channel, force_platforms, marker and position_units apply to C3D files only")
     return read_trial_csv(p, mass_kg=mass_kg)
