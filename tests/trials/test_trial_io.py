@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from astropark.errors import ParameterError, TrialFormatError
+from astropark.trials.c3d import read_trial_c3d
 from astropark.trials.preprocess import prepare_trial
 from astropark.trials.reference import generate_trial
-from astropark.trials.c3d import read_trial_c3d
 from astropark.trials.trial import Trial, read_trial, read_trial_csv, write_trial_csv
 
 
