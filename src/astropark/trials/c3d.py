@@ -49,6 +49,36 @@ def _platform_force(c3d: dict, platforms: tuple[int, ...], ax: int, source: str)
     return total, "/".join(sorted(units))
 
 
+def _marker_position(
+    c3d: dict, marker: str, sign: float, ax: str, position_units: str | None, source: str
+) -> tuple[np.ndarray, float]:
+    """The marker's signed coordinate along lab axis ``ax``, m, and the point rate, Hz."""
+    params = c3d["parameters"]
+    point_labels = [s.strip() for s in params["POINT"]["LABELS"]["value"]]
+    if marker not in point_labels:
+        raise TrialFormatError(f"{source}: no marker {marker!r}; markers are {', '.join(point_labels) or 'none'}")
+    units = position_units
+    if units is None:
+        raw = params["POINT"].get("UNITS", {}).get("value", ["m"])
+        units = str(raw[0]).strip() if len(raw) else ""
+        if units == "":
+            raise TrialFormatError(f"{source}: POINT:UNITS is empty; pass --position-units mm|cm|m")
+    if units not in _LENGTH_UNITS_M:
+        raise ParameterError(f"position units must be one of {', '.join(_LENGTH_UNITS_M)}, got {units!r}")
+    pts = np.asarray(c3d["data"]["points"])
+    pos = sign * pts[_AXES[ax], point_labels.index(marker), :] * _LENGTH_UNITS_M[units]
+    return pos, float(c3d["header"]["points"]["frame_rate"])
+
+
+def _analog_channel(c3d: dict, channel: str, source: str) -> np.ndarray:
+    """One analog channel's samples, in its own units."""
+    params = c3d["parameters"]
+    labels = [s.strip() for s in params["ANALOG"]["LABELS"]["value"]] if "ANALOG" in params else []
+    if channel not in labels:
+        raise TrialFormatError(f"{source}: no analog channel {channel!r}; channels are {', '.join(labels) or 'none'}")
+    return np.asarray(c3d["data"]["analogs"])[0, labels.index(channel), :]
+
+
 def read_trial_c3d(
     path: str | Path,
     *,
@@ -95,30 +125,11 @@ def read_trial_c3d(
         c3d = ezc3d.c3d(str(p), extract_forceplat_data=force_platforms is not None)
     except Exception as exc:  # ezc3d raises plain RuntimeError/ValueError on malformed files
         raise TrialFormatError(f"{source}: not a readable C3D file ({' '.join(str(exc).split())})") from None
-    params = c3d["parameters"]
-    point_labels = [s.strip() for s in params["POINT"]["LABELS"]["value"]]
-    if marker not in point_labels:
-        raise TrialFormatError(f"{source}: no marker {marker!r}; markers are {', '.join(point_labels) or 'none'}")
-    units = position_units
-    if units is None:
-        raw = params["POINT"].get("UNITS", {}).get("value", ["m"])
-        units = str(raw[0]).strip() if len(raw) else ""
-        if units == "":
-            raise TrialFormatError(f"{source}: POINT:UNITS is empty; pass --position-units mm|cm|m")
-    if units not in _LENGTH_UNITS_M:
-        raise ParameterError(f"position units must be one of {', '.join(_LENGTH_UNITS_M)}, got {units!r}")
-    point_rate = float(c3d["header"]["points"]["frame_rate"])
+    pos, point_rate = _marker_position(c3d, marker, sign, ax, position_units, source)
     analog_rate = float(c3d["header"]["analogs"]["frame_rate"])
-    pts = np.asarray(c3d["data"]["points"])
-    pos = sign * pts[_AXES[ax], point_labels.index(marker), :] * _LENGTH_UNITS_M[units]
     meta = {"format": "c3d", "marker": marker, "axis": axis}
     if force_channel is not None:
-        analog_labels = [s.strip() for s in params["ANALOG"]["LABELS"]["value"]] if "ANALOG" in params else []
-        if force_channel not in analog_labels:
-            raise TrialFormatError(
-                f"{source}: no analog channel {force_channel!r}; channels are {', '.join(analog_labels) or 'none'}"
-            )
-        force = np.asarray(c3d["data"]["analogs"])[0, analog_labels.index(force_channel), :] * force_scale_n
+        force = _analog_channel(c3d, force_channel, source) * force_scale_n
         meta["force_channel"] = force_channel
     else:
         along, unit = _platform_force(c3d, tuple(force_platforms or ()), _AXES[ax], source)

@@ -1,0 +1,127 @@
+"""The report's prose: the engineering choices and the paper's inconsistencies, with reasons.
+
+Numbers that come from a run are ``str.format`` fields (``{s_max_m}``, ``{touchdown_n}``),
+filled from the run the report shows; the rest are the paper's or measured once and named so.
+"""
+
+from __future__ import annotations
+
+ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
+    (
+        "Synthetic reference human (arm model with reflex hand-over from a stiffening spring to growing damping "
+        "plus a yield force; hands and forearms, 3.7 kg, caught on the rail)",
+        "The paper's raw data are not public. A model that is not the expected model makes identification a real "
+        "test. The caught mass is what makes the torso's deceleration peak exceed f_max/m, as in the paper's human "
+        "(-3.238 against -3.09 m/s^2).",
+    ),
+    (
+        "Contact onset by back-extrapolating a quadratic fitted to the force ramp",
+        "A bare threshold is late by threshold/slope and moves with the noise. "
+        "Measured error on noisy data: under 1 ms.",
+    ),
+    (
+        "Stop thresholds raised to 4 x the filtered noise and reported",
+        "0.01 N lies below a 0.3 N sensor's noise floor.",
+    ),
+    (
+        "Refined fit: Nelder-Mead on the Gamma parts plus the curve errors, with c_ts tied by continuity (eq. 10), "
+        "four starts in t_s",
+        "It keeps the paper's continuous force. The objective has separate basins in t_s.",
+    ),
+    (
+        "Paper scaling: k = 22.5 m v0, t_s interpolated log-log through the printed values, c_ts by continuity, "
+        "s_c keeps the reference fit's s_c/(m w^2)",
+        "This reproduces every printed k exactly and every c_ts within 4 %. The printed S_c fit no unit.",
+    ),
+    (
+        "Travel-limited scaling: time compression of the same model where its travel exceeds 0.9 s_max",
+        "It keeps the human-like shape exactly. The cost is a peak force 1/alpha times higher.",
+    ),
+    (
+        "Arm lengths 0.34 / 0.33 / 0.08 m, elbows bent 50 deg at contact, limit 150 deg",
+        "This gives s_max = {s_max_m:.3f} m computed from the geometry. Shorter arms would start 21 deg from straight.",
+    ),
+    (
+        "Touchdown as a catch: the hand tips start at rest on the wall",
+        "Without it the hands hit at the robot's speed: a 40 kN spike and chatter. "
+        "Touchdown peak on B.1: {touchdown_n:.1f} N.",
+    ),
+    (
+        "Passive wrist 150 N m/rad, relaxed in the contact pose",
+        "At 30 N m/rad the hand strut buckles at 375 N per hand. A preloaded spring made kN spikes.",
+    ),
+    (
+        "Friction transition speeds v_s = 0.02 m/s, v_d = 0.05 m/s",
+        "The stiction damper mu_s f_n/v_s must stay stable for the explicit step.",
+    ),
+    (
+        "MuJoCo Euler at 1e-5 s, contact applied between mj_step1 and mj_step2",
+        "5e-5 s chatters at touchdown. 2e-5 s is converged for B.1 but chatters above about 1 kN (B.2 at 3.5 m/s, "
+        "travel-limited). See the convergence table for dt against dt/5.",
+    ),
+    (
+        "Damping law c(t) v in the damping phase",
+        "It equals the model's force when the robot follows the model, keeps braking a lagging robot, "
+        "and is zero at rest.",
+    ),
+    (
+        "Velocity mapping with the paper's gains, positional form, output clamped",
+        "No wind-up. A soft touchdown leaves the robot 8 % short of the point mass's momentum; a loop from "
+        "contact would cut the peak force by 5-10 %.",
+    ),
+    (
+        "Task-space hand hold (4000 N/m, 60 N s/m)",
+        "It supplies the folding arm's inertial forces. Without it the hands are pulled off the wall.",
+    ),
+    (
+        "Tangential k_f = v_y/v_x, capped by mu and by the yaw-moment budget d_y/d_x; attitude feedforward",
+        "v_y and v_x then stop together (eq. 16). The budget is the physical origin of the paper's '30 % of v_x'; "
+        "a 200-run sweep puts the limit at v_y/v_x = 0.25-0.30.",
+    ),
+    (
+        "Tangential force per hand in proportion to its normal load; each hand keeps at least 2 % of the load",
+        "With an even split the lightly loaded hand exceeded its friction and slid. An unloaded hand lifts off and "
+        "re-touches with an impact.",
+    ),
+    (
+        "Catch along the wall too, and a tangential hand hold that is a damper, not a spring",
+        "A spring to the first contact point pushed the wall the wrong way once a hand had crept a few mm "
+        "(B.4: v_y stuck at 0.22 m/s).",
+    ),
+    (
+        "Velocity mapping started at the expected model's force peak, against the model's velocity profile scaled "
+        "to the robot's speed there",
+        "The peak force stays the model's at every speed; the scaled profile reaches zero with the model, so a "
+        "robot that lags is still braked.",
+    ),
+)
+
+PAPER_NOTES: tuple[tuple[str, str], ...] = (
+    (
+        "Eq. 25 (Gamma_t) prints a fraction that shrinks when the robot is slower",
+        "We use its reciprocal, the only reading that reproduces Table IV (1.033 and 1.015 against the printed "
+        "1.034 and 1.016).",
+    ),
+    (
+        "The stabilization time's force rule (0.01 N) is never met by a damper",
+        "Force rule or speed rule (0.01 m/s); the printed 0.924 s of the expected model matches the speed rule.",
+    ),
+    (
+        "Eq. 11 prints t, not t - t_s",
+        "We write it with (t - t_s) to match the damping law; with continuity the two differ by a constant.",
+    ),
+    (
+        "The S_c columns of Tables V-VII fit eq. 11 in no unit, and Tables V and VI disagree at 80 kg / 2 m/s",
+        "We compute our s_c and print the paper's beside it.",
+    ),
+    (
+        "The printed c_ts values are continuity at one millisecond before t_s",
+        "We use continuity at t_s; the difference is 1-3.6 %.",
+    ),
+    (
+        "The paper's scaling asks for 0.92 m (2.0 m/s) and 1.51 m (3.5 m/s) of travel",
+        "This is beyond the arm's {s_max_m:.3f} m, so those cases fail with the paper's numbers. "
+        "The travel-limited scaling "
+        "is our answer.",
+    ),
+)
