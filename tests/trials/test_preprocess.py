@@ -1,4 +1,4 @@
-"""Contact detection, filtering and features on noisy data vs the clean signal (issue 2 targets)."""
+"""Contact detection, filtering and features on noisy data vs the clean signal."""
 
 from __future__ import annotations
 

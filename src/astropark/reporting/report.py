@@ -230,6 +230,40 @@ def _scaling_rows() -> list[dict[str, Any]]:
     return rows
 
 
+def _facts(b1: ParkingResult, scaling_rows: list[dict[str, Any]]) -> dict[str, float]:
+    """The numbers the report's prose quotes, computed here (see :mod:`.report_text`)."""
+    from ..constants import ETA
+    from ..metrics.score import score_features
+    from ..trials.features import Features
+
+    def printed(col: int) -> Features:
+        return Features(
+            1.0716,
+            TABLE_IV["peak_force_n"][col],
+            0.2,
+            0.15,
+            TABLE_IV["stabilization_time_s"][col],
+            "speed",
+            TABLE_IV["parking_distance_m"][col],
+            TABLE_IV["velocity_fluctuation_m_s2"][col],
+            0.01,
+            0.01,
+        )
+
+    diffs = [100 * abs(r["c_diff"]) for r in scaling_rows]
+    travel = {r["v0"]: r["travel_paper"] for r in scaling_rows if r["m"] == 80.0}
+    return {
+        "s_max_m": b1.summary.s_max_m,
+        "touchdown_n": b1.summary.touchdown_peak_force_n,
+        "gamma_expected": score_features(printed(1), printed(0), gamma_v=ETA).gamma,
+        "gamma_robot": score_features(printed(2), printed(0), gamma_v=ETA).gamma,
+        "c_diff_lo": min(diffs),
+        "c_diff_hi": max(diffs),
+        "travel_20": travel[2.0],
+        "travel_35": travel[3.5],
+    }
+
+
 def _animations(out: Path, b1_dir: Path) -> tuple[dict[str, str], str]:
     """GIFs of B.1 and B.4 (travel-limited), and which renderer made them."""
     from .animation import animate
@@ -266,6 +300,8 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
     figs |= _b4_figs(next(v for k, v in tl.items() if k[0] == "B.4"))
     conv, conv_rel = _convergence(b1)
     anims, anim_note = _animations(out_p, b1_dir) if animations else ({}, "")
+    scaling_rows = _scaling_rows()
+    facts = _facts(b1, scaling_rows)
     env = Environment(
         loader=PackageLoader("astropark.reporting", "templates"), autoescape=select_autoescape(["html", "j2"])
     )
@@ -278,7 +314,7 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
         b1=b1,
         b1_checks=b1.quality_checks(),
         rows=[cr.row for cr in runs.values()],
-        scaling_rows=_scaling_rows(),
+        scaling_rows=scaling_rows,
         figs=figs,
         conv=conv,
         conv_rel=conv_rel,
@@ -286,11 +322,8 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
         anim_note=anim_note,
         human=b1.human,
         s_max_m=s_max,
-        choices=[
-            (c, why.format(s_max_m=s_max, touchdown_n=b1.summary.touchdown_peak_force_n))
-            for c, why in ENGINEERING_CHOICES
-        ],
-        paper_notes=[(c, why.format(s_max_m=s_max)) for c, why in PAPER_NOTES],
+        choices=[(c, why.format(**facts)) for c, why in ENGINEERING_CHOICES],
+        paper_notes=[(c, why.format(**facts)) for c, why in PAPER_NOTES],
     )
     path = out_p / "report.html"
     path.write_text(html, encoding="utf-8")

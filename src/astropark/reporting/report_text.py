@@ -17,7 +17,7 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     (
         "Contact onset by back-extrapolating a quadratic fitted to the force ramp",
         "A bare threshold is late by threshold/slope and moves with the noise. "
-        "Measured error on noisy data: under 1 ms.",
+        "The tests hold it within 1 ms on noisy synthetic trials.",
     ),
     (
         "Stop thresholds raised to 4 x the filtered noise and reported",
@@ -31,7 +31,7 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     (
         "Paper scaling: k = 22.5 m v0, t_s interpolated log-log through the printed values, c_ts by continuity, "
         "s_c keeps the reference fit's s_c/(m w^2)",
-        "This reproduces every printed k exactly and every c_ts within 4 %. The printed S_c fit no unit.",
+        "This reproduces every printed k exactly and every c_ts within {c_diff_hi:.1f} %. The printed S_c fit no unit.",
     ),
     (
         "Travel-limited scaling: time compression of the same model where its travel exceeds 0.9 s_max",
@@ -43,12 +43,14 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     ),
     (
         "Touchdown as a catch: the hand tips start at rest on the wall",
-        "Without it the hands hit at the robot's speed: a 40 kN spike and chatter. "
+        "Without it the hands hit at the robot's speed: a spike of tens of kN (m_eff dv over a fraction of a "
+        "millisecond) and chatter. "
         "Touchdown peak on B.1: {touchdown_n:.1f} N.",
     ),
     (
         "Passive wrist 150 N m/rad, relaxed in the contact pose",
-        "At 30 N m/rad the hand strut buckles at 375 N per hand. A preloaded spring made kN spikes.",
+        "At 30 N m/rad the 0.08 m hand strut buckles at k / L = 375 N per hand. A spring preloaded at contact "
+        "would push the tip along the wall from the first instant.",
     ),
     (
         "Friction transition speeds v_s = 0.02 m/s, v_d = 0.05 m/s",
@@ -56,8 +58,8 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     ),
     (
         "MuJoCo Euler at 1e-5 s, contact applied between mj_step1 and mj_step2",
-        "5e-5 s chatters at touchdown. 2e-5 s is converged for B.1 but chatters above about 1 kN (B.2 at 3.5 m/s, "
-        "travel-limited). See the convergence table for dt against dt/5.",
+        "Coarser steps chatter at touchdown at the highest forces (B.2 at 3.5 m/s, travel-limited). The "
+        "convergence table measures dt against dt/5 for this report's runs.",
     ),
     (
         "Damping law c(t) v in the damping phase",
@@ -66,8 +68,8 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     ),
     (
         "Velocity mapping with the paper's gains, positional form, output clamped",
-        "No wind-up. A soft touchdown leaves the robot 8 % short of the point mass's momentum; a loop from "
-        "contact would cut the peak force by 5-10 %.",
+        "No wind-up. A soft touchdown stops the hands and forearms, so the robot carries less momentum than the "
+        "model's point mass; a loop from contact would cut the human-like peak force.",
     ),
     (
         "Task-space hand hold (4000 N/m, 60 N s/m)",
@@ -76,7 +78,7 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     (
         "Tangential k_f = v_y/v_x, capped by mu and by the yaw-moment budget d_y/d_x; attitude feedforward",
         "v_y and v_x then stop together (eq. 16). The budget is the physical origin of the paper's '30 % of v_x'; "
-        "a 200-run sweep puts the limit at v_y/v_x = 0.25-0.30.",
+        "'astropark sweep examples/sweep_mc200.toml' maps where the limit lies.",
     ),
     (
         "Tangential force per hand in proportion to its normal load; each hand keeps at least 2 % of the load",
@@ -86,7 +88,7 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
     (
         "Catch along the wall too, and a tangential hand hold that is a damper, not a spring",
         "A spring to the first contact point pushed the wall the wrong way once a hand had crept a few mm "
-        "(B.4: v_y stuck at 0.22 m/s).",
+        "and B.4 then stopped with v_y left over.",
     ),
     (
         "Velocity mapping started at the expected model's force peak, against the model's velocity profile scaled "
@@ -99,8 +101,8 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
 PAPER_NOTES: tuple[tuple[str, str], ...] = (
     (
         "Eq. 25 (Gamma_t) prints a fraction that shrinks when the robot is slower",
-        "We use its reciprocal, the only reading that reproduces Table IV (1.033 and 1.015 against the printed "
-        "1.034 and 1.016).",
+        "We use its reciprocal, the only reading that reproduces Table IV: the printed features give "
+        "{gamma_expected:.3f} and {gamma_robot:.3f} against the printed 1.034 and 1.016.",
     ),
     (
         "The stabilization time's force rule (0.01 N) is never met by a damper",
@@ -116,11 +118,12 @@ PAPER_NOTES: tuple[tuple[str, str], ...] = (
     ),
     (
         "The printed c_ts values are continuity at one millisecond before t_s",
-        "We use continuity at t_s; the difference is 1-3.6 %.",
+        "We use continuity at t_s; the difference is {c_diff_lo:.1f}-{c_diff_hi:.1f} %.",
     ),
     (
-        "The paper's scaling asks for 0.92 m (2.0 m/s) and 1.51 m (3.5 m/s) of travel",
-        "This is beyond the arm's {s_max_m:.3f} m, so those cases fail with the paper's numbers. "
+        "The paper's scaling asks for more travel at 2.0 and 3.5 m/s than the arm has",
+        "Its printed models travel {travel_20:.2f} m (2.0 m/s) and {travel_35:.2f} m (3.5 m/s), beyond the "
+        "arm's {s_max_m:.3f} m, so those cases fail with the paper's numbers. "
         "The travel-limited scaling "
         "is our answer.",
     ),

@@ -55,7 +55,7 @@ class Features:
     f_stop_n: float
     v_stop_m_s: float
 
-    #: The keys every JSON output uses (issue 2's contract).
+    #: The keys every JSON output uses (a stable contract).
     JSON_KEYS = (
         "v0_m_s",
         "peak_force_n",

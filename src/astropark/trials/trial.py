@@ -23,7 +23,7 @@ REQUIRED_COLUMNS = ("time_s", "force_n", "position_m")
 OPTIONAL_COLUMNS = ("velocity_m_s",)
 #: Fewest samples a trial may have (0.5 s at the minimum rate of 100 Hz).
 MIN_SAMPLES = 50
-#: Lowest accepted sampling rate, Hz (issue 2: rate >= 100 Hz).
+#: Lowest accepted sampling rate, Hz.
 MIN_RATE_HZ = 100.0
 
 
