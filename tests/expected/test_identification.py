@@ -75,3 +75,22 @@ def test_refined_fit_recovers_known_parameters_from_noisy_model_data():
 def test_unknown_method(prepared_reference):
     with pytest.raises(ParameterError, match="method"):
         fit_expected_model(prepared_reference, method="magic")  # type: ignore[arg-type]
+
+
+def test_refined_fit_failure_says_what_failed(monkeypatch, prepared_reference):
+    """When no candidate parks, the error names why, in words a user can act on."""
+    import astropark.expected.identification as ident
+    from astropark.errors import FitError
+    from astropark.metrics.failure import did_not_stop
+    from astropark.metrics.score import ParkingScore
+
+    def never_stops(params, prepared):
+        return None, ParkingScore(float("inf"), 0.4, float("inf"), float("inf"), float("inf"), did_not_stop())
+
+    monkeypatch.setattr(ident, "_evaluate", never_stops)
+    with pytest.raises(
+        FitError,
+        match=r"no expected model that parks like this trial: did not stop \(\d+ of \d+ "
+        r"tried\).*--method paper",
+    ):
+        ident.fit_expected_model(prepared_reference, method="refined", max_evaluations=200)

@@ -145,15 +145,23 @@ def fit_expected_model(
         except ParameterError:
             return None
 
+    rejected: dict[str, int] = {}
+
     def objective(z: np.ndarray) -> float:
         p = unpack(z)
         if p is None:
+            rejected["its elastic phase ends past maximum compression"] = 1 + rejected.get(
+                "its elastic phase ends past maximum compression", 0
+            )
             return 1e6
         try:
             _, sc = _evaluate(p, prepared)
         except (ValueError, ArithmeticError):
+            rejected["it could not be evaluated"] = 1 + rejected.get("it could not be evaluated", 0)
             return 1e6
         if sc.failed:
+            why = sc.failure.kind.value if sc.failure is not None else "failed"
+            rejected[why] = 1 + rejected.get(why, 0)
             return 1e3
         parts = np.array([sc.gamma_f, sc.gamma_t, sc.gamma_s, sc.gamma_v])
         ef, ex = _curve_errors(p, prepared)
@@ -186,7 +194,12 @@ def fit_expected_model(
     assert res is not None
     best = unpack(res.x)
     if best is None or not math.isfinite(res.fun) or res.fun >= 1e3:
-        raise FitError(f"{prepared.record.label}: refined fit found no valid model ({res.message})")
+        common = sorted(rejected.items(), key=lambda kv: -kv[1])
+        why = "; ".join(f"{reason} ({n} of {nfev} tried)" for reason, n in common[:3]) or "none was valid"
+        raise FitError(
+            f"{prepared.record.label}: the refined fit found no expected model that parks like this trial: {why}. "
+            "Check that the record goes on until the body is at rest, or use --method paper (eqs. 9-11)"
+        )
     feats, sc = _evaluate(best, prepared)
     return FitResult("refined", best, feats, sc, c_ts_data, paper, nfev)
 

@@ -167,6 +167,12 @@ def detect_onset(time_s: np.ndarray, force_n: np.ndarray, *, options: Preprocess
     f = f - offset
     f_raw = f_raw - offset
     f_pk = float(f[i_pk])
+    f_low = float(np.min(f))
+    if -f_low > max(5.0 * f_pk, options.min_peak_snr * sigma):
+        raise FeatureError(
+            f"no contact found: the force is negative where the contact is (down to {f_low:.4g} N, peak "
+            f"{f_pk:.3g} N): the sensor logs compression as negative; negate the force column"
+        )
     if f_pk < options.min_peak_snr * sigma or f_pk <= 0:
         raise FeatureError(
             f"no contact found: peak force {f_pk:.3g} N is below {options.min_peak_snr:g} x noise ({sigma:.3g} N)"
@@ -206,8 +212,14 @@ def detect_onset(time_s: np.ndarray, force_n: np.ndarray, *, options: Preprocess
     return t0, offset
 
 
-def prepare_trial(trial: Trial, *, options: PreprocessOptions | None = None) -> PreparedTrial:
-    """Detect contact, filter, differentiate and extract the features of ``trial``."""
+def prepare_trial(
+    trial: Trial, *, options: PreprocessOptions | None = None, check_consistency: bool = True
+) -> PreparedTrial:
+    """Detect contact, filter, differentiate and extract the features of ``trial``.
+
+    With ``check_consistency`` (the default) a trial whose units or mass look wrong is refused
+    with the likely cause (:mod:`astropark.trials.consistency`).
+    """
     opt = options or PreprocessOptions()
     t = trial.time_s
     rate = trial.rate_hz
@@ -221,8 +233,14 @@ def prepare_trial(trial: Trial, *, options: PreprocessOptions | None = None) -> 
     if trial.velocity_m_s is not None:
         v_ext, inner = _extended(t, trial.velocity_m_s, t0, pad_s)
         v_filt = _lowpass(v_ext, opt.position_cutoff_hz, rate, opt.filter_order)[inner]
-        v_noise = noise_std(trial.velocity_m_s) * _filtered_noise_gain(
-            opt.position_cutoff_hz, rate, opt.filter_order, derivative=False
+        # A white-noise estimate of the column overstates the noise of a column that is itself
+        # a derivative of the position (its noise is high-pass, removed by the filter): the
+        # column is never taken as noisier than differentiating the position would be.
+        v_noise = min(
+            noise_std(trial.velocity_m_s)
+            * _filtered_noise_gain(opt.position_cutoff_hz, rate, opt.filter_order, derivative=False),
+            noise_std(trial.position_m)
+            * _filtered_noise_gain(opt.position_cutoff_hz, rate, opt.filter_order, derivative=True),
         )
     else:
         v_filt = np.gradient(x_filt, t)
@@ -252,9 +270,14 @@ def prepare_trial(trial: Trial, *, options: PreprocessOptions | None = None) -> 
         label=trial.source,
         metadata=dict(trial.metadata),
     )
+    features = extract_features(record, thresholds)
+    if check_consistency:
+        from .consistency import check_consistency as _check
+
+        _check(record, features, trial.source)
     return PreparedTrial(
         record=record,
-        features=extract_features(record, thresholds),
+        features=features,
         thresholds=thresholds,
         onset_time_s=t0,
         force_offset_n=offset,

@@ -5,7 +5,8 @@ and filtering (those live in :mod:`astropark.preprocess`).
 
 CSV format (see README): a header row with ``time_s``, ``force_n``, ``position_m`` and
 optionally ``velocity_m_s``; lines starting with ``#`` are comments, and ``# key: value``
-comment lines carry metadata (``mass_kg`` is the one the package uses).
+comment lines carry metadata: ``mass_kg``, and optionally ``position_units`` (m, cm, mm) and
+``force_units`` (N, kN) when the columns are not in SI.
 """
 
 from __future__ import annotations
@@ -124,12 +125,35 @@ def _resolve_mass(meta: dict[str, str], mass_kg: float | None, source: str) -> f
     return m
 
 
-def read_trial_csv(path: str | Path, *, mass_kg: float | None = None) -> Trial:
-    """Read a trial CSV file (format in the module docstring).
+#: Length and force units a trial file may be in, to SI.
+LENGTH_UNITS_M = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
+FORCE_UNITS_N = {"N": 1.0, "kN": 1e3}
+
+
+def _unit(meta: dict[str, str], key: str, given: str | None, table: dict[str, float], source: str) -> tuple[str, float]:
+    """The unit of a column: the option if given, else the ``# key:`` metadata, else SI."""
+    unit = given if given is not None else meta.get(key, "m" if table is LENGTH_UNITS_M else "N")
+    if unit not in table:
+        where = f"--{key.replace('_', '-')}" if given is not None else f"'# {key}:' in {source}"
+        raise ParameterError(f"{where} must be one of {', '.join(table)}, got {unit!r}")
+    return unit, table[unit]
+
+
+def read_trial_csv(
+    path: str | Path,
+    *,
+    mass_kg: float | None = None,
+    position_units: str | None = None,
+    force_units: str | None = None,
+) -> Trial:
+    """Read a trial CSV file (format in the module docstring); values are converted to SI.
 
     Args:
         path: the file.
         mass_kg: total moving mass, kg; overrides the file's ``# mass_kg:`` metadata.
+        position_units: ``mm``, ``cm`` or ``m`` for ``position_m`` (and ``velocity_m_s`` per
+            second); overrides ``# position_units:``; default m.
+        force_units: ``N`` or ``kN`` for ``force_n``; overrides ``# force_units:``; default N.
 
     Raises:
         TrialFormatError: the file is missing, malformed or incomplete; the message names the
@@ -139,7 +163,7 @@ def read_trial_csv(path: str | Path, *, mass_kg: float | None = None) -> Trial:
     p = Path(path)
     source = p.name
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")  # a byte-order mark (Excel's UTF-8 export) is skipped
     except FileNotFoundError:
         raise TrialFormatError(f"trial file not found: {p}") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -176,11 +200,17 @@ def read_trial_csv(path: str | Path, *, mass_kg: float | None = None) -> Trial:
             data[name].append(value)
     meta = _parse_metadata(comments)
     mass = _resolve_mass(meta, mass_kg, source)
+    pos_unit, to_m = _unit(meta, "position_units", position_units, LENGTH_UNITS_M, source)
+    force_unit, to_n = _unit(meta, "force_units", force_units, FORCE_UNITS_N, source)
+    meta.pop("position_units", None)  # the values below are SI from here on
+    meta.pop("force_units", None)
+    if (pos_unit, force_unit) != ("m", "N"):
+        meta["converted_from"] = f"position {pos_unit}, force {force_unit}"
     return Trial(
         time_s=np.array(data["time_s"]),
-        force_n=np.array(data["force_n"]),
-        position_m=np.array(data["position_m"]),
-        velocity_m_s=np.array(data["velocity_m_s"]) if "velocity_m_s" in names else None,
+        force_n=np.array(data["force_n"]) * to_n,
+        position_m=np.array(data["position_m"]) * to_m,
+        velocity_m_s=np.array(data["velocity_m_s"]) * to_m if "velocity_m_s" in names else None,
         mass_kg=mass,
         metadata=meta,
         source=source,
@@ -211,19 +241,21 @@ def read_trial(
     force_platforms: tuple[int, ...] | None = None,
     force_scale_n: float = 1.0,
     position_units: str | None = None,
+    force_units: str | None = None,
 ) -> Trial:
     """Read a trial file by its suffix: ``.c3d`` with ezc3d, anything else as CSV.
 
     For C3D, ``mass_kg``, ``marker`` and one force source (``force_channel`` or
     ``force_platforms``) are required, and the arguments are passed to
-    :func:`astropark.trials.c3d.read_trial_c3d`; for CSV they must stay at their defaults.
+    :func:`astropark.trials.c3d.read_trial_c3d`. For CSV, ``mass_kg``, ``position_units`` and
+    ``force_units`` apply; the C3D arguments must stay at their defaults.
     """
     p = Path(path)
     if p.suffix.lower() == ".c3d":
         from .c3d import read_trial_c3d
 
         if mass_kg is None:
-            raise ParameterError("mass_kg is required for a C3D trial (pass --mass-kg)")
+            raise ParameterError("a C3D trial needs the moving mass (--mass-kg)")
         if marker is None:
             raise ParameterError("a C3D trial needs the torso marker (--marker)")
         if (force_channel is None) == (force_platforms is None):
@@ -231,6 +263,8 @@ def read_trial(
                 "a C3D trial needs its force from an analog channel (--force-channel) or from "
                 "force platforms (--force-platform), one of the two"
             )
+        if force_units is not None:
+            raise ParameterError("--force-units applies to CSV trials; for C3D use --force-scale-n")
         return read_trial_c3d(
             p,
             force_channel=force_channel,
@@ -241,6 +275,9 @@ def read_trial(
             force_scale_n=force_scale_n,
             position_units=position_units,
         )
-    if force_channel is not None or force_platforms is not None or marker is not None or position_units is not None:
-        raise ParameterError("force_channel, force_platforms, marker and position_units apply to C3D files only")
-    return read_trial_csv(p, mass_kg=mass_kg)
+    c3d_only = {"--force-channel": force_channel, "--force-platform": force_platforms, "--marker": marker}
+    given = [k for k, v in c3d_only.items() if v is not None] + (["--axis"] if axis != "x" else [])
+    given += ["--force-scale-n"] if force_scale_n != 1.0 else []
+    if given:
+        raise ParameterError(f"{', '.join(given)} apply to C3D trials only ({p.name} is read as CSV)")
+    return read_trial_csv(p, mass_kg=mass_kg, position_units=position_units, force_units=force_units)
