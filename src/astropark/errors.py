@@ -35,12 +35,22 @@ class PhysicsError(AstroparkError, RuntimeError):
     """A simulation diverged: non-finite state, solver warning, or time not advancing."""
 
 
+def show(value: object) -> str:
+    """A value as an error message shows it: numbers to 6 significant digits (numpy scalars too),
+    anything else as its repr."""
+    import numbers
+
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return f"{float(value):.6g}"
+    return repr(value)
+
+
 def require_positive(name: str, value: float) -> None:
     """Raise :class:`ParameterError` unless ``value`` is a finite number > 0."""
     import math
 
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
-        raise ParameterError(f"{name} must be a finite number > 0, got {value!r}")
+        raise ParameterError(f"{name} must be a finite number > 0, got {show(value)}")
 
 
 def require_non_negative(name: str, value: float) -> None:
@@ -48,7 +58,7 @@ def require_non_negative(name: str, value: float) -> None:
     import math
 
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value < 0:
-        raise ParameterError(f"{name} must be a finite number >= 0, got {value!r}")
+        raise ParameterError(f"{name} must be a finite number >= 0, got {show(value)}")
 
 
 def require_whole_multiple(name: str, period: float, step: float, step_name: str = "the physics step") -> int:
@@ -56,7 +66,7 @@ def require_whole_multiple(name: str, period: float, step: float, step_name: str
     ratio = period / step
     n = round(ratio)
     if n < 1 or abs(ratio - n) > 1e-6 * ratio:
-        raise ParameterError(f"{name}={period!r} is not a whole multiple of {step_name} {step!r} s")
+        raise ParameterError(f"{name}={show(period)} s is not a whole multiple of {step_name} {show(step)} s")
     return int(n)
 
 

@@ -49,7 +49,8 @@ def test_evaluate_json_contract(tmp_path, capsys):
     code, out, err = run(["evaluate", str(run_file), "--human", str(human), "--json"], capsys)
     assert code == 0, err
     doc = json.loads(out)
-    assert set(doc) == {"gamma", "gamma_f", "gamma_t", "gamma_s", "gamma_v", "failed", "reason", "failure_kind"}
+    assert set(doc) == {"gamma", "gamma_f", "gamma_t", "gamma_s", "gamma_v", "failed", "reason", "failure_kind",
+                        "human", "s_max_m"}
     assert abs(doc["gamma"] - 1.0) < 0.02 and doc["failed"] is False
 
 
@@ -59,7 +60,7 @@ def test_evaluate_json_contract(tmp_path, capsys):
         (["fit", "--method", "magic"], "--method"),
         (["fit", "--bogus"], "No such option"),
         (["fit", "/no/such/file.csv"], "not found"),
-        (["fit", "--mass-kg", "-3"], "mass_kg"),
+        (["fit", "--mass-kg", "-3"], "--mass-kg must be > 0, got -3"),
         (["fit", "--mass-kg", "abc"], "--mass-kg"),
         (["evaluate"], "Missing argument"),
         (["frobnicate"], "No such command"),
@@ -95,6 +96,7 @@ SUMMARY_KEYS = {
 }
 ROBOT_KEYS = FEATURE_KEYS | {
     "gamma",
+    "gamma_vs_expected",
     "failed",
     "reason",
     "failure_kind",

@@ -108,3 +108,27 @@ def test_report_renders_in_headless_chromium(tmp_path):
 
     img = iio.imread(shot)
     assert img.shape[0] >= 1000 and np.std(img) > 5.0
+
+
+@pytest.mark.parametrize("renderer", ["auto", "matplotlib"])
+def test_gif_frame_delay_and_overlay(short_run, renderer):
+    """The GIF plays at the asked rate (its delay is written in ms), and frames carry a caption."""
+    from PIL import Image
+
+    from astropark.reporting.animation import caption, gif_frame_delay_ms
+
+    gif, used = animate(short_run, fmt="gif", renderer=renderer, out=short_run / f"d-{renderer}.gif", fps=20,
+                        size=(320, 240))
+    with Image.open(gif) as im:
+        assert im.info["duration"] == gif_frame_delay_ms(20) == 50
+        im.seek(0)
+        top = np.asarray(im.convert("RGB"))[:20, :160]
+    assert top.std() > 5.0  # the caption's text is drawn in the top-left corner
+    import pandas as pd
+
+    row = pd.read_parquet(short_run / "trajectory.parquet").iloc[10]
+    text = caption(row)
+    assert text.startswith("t = 0.010 s") and "left" in text and "right" in text and " N" in text
+    if shutil.which("chromium") is None:
+        return
+    assert used in ("mujoco", "matplotlib")

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
 
@@ -12,6 +14,7 @@ from rich.console import Console
 from rich.table import Table
 
 from ..constants import TABLE_IV
+from ..errors import ParameterError
 from ..trials.features import Features
 from ..trials.preprocess import PreparedTrial
 from ..trials.reference import reference_trial
@@ -26,8 +29,15 @@ app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,
 )
-out = Console(width=None if sys.stdout.isatty() else 120)
+#: Feature labels: v0 contact speed, f_max peak force, t_h peak time, t_d stabilization time,
+#: a_min most negative torso acceleration (velocity fluctuation), s parking distance.
+FEATURE_LEGEND = (
+    "v0 contact speed, f_max peak force, t_h its time, t_d stabilization time, a_min velocity "
+    "fluctuation (most negative acceleration), s parking distance"
+)
+out = Console(width=None if sys.stdout.isatty() or "COLUMNS" in os.environ else 120)
 
 MassOpt = Annotated[float | None, typer.Option("--mass-kg", help="Total moving mass, kg (overrides the file).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of tables.")]
@@ -35,42 +45,85 @@ ForceChannelOpt = Annotated[str | None, typer.Option(help="C3D: analog channel o
 MarkerOpt = Annotated[str | None, typer.Option(help="C3D: torso marker label.")]
 AxisOpt = Annotated[str, typer.Option(help="C3D: wall-normal lab axis, optionally signed (x, -y, ...).")]
 ForceScaleOpt = Annotated[float, typer.Option("--force-scale-n", help="C3D: newtons per analog unit.")]
-UnitsOpt = Annotated[str | None, typer.Option(help="C3D: marker units (mm, cm, m); default from the file.")]
+UnitsOpt = Annotated[
+    str | None, typer.Option(help="Position units (mm, cm, m); default: the file's (CSV '# position_units:').")
+]
+ForceUnitsOpt = Annotated[str | None, typer.Option(help="CSV: force units (N, kN); default '# force_units:' or N.")]
+NoCheckOpt = Annotated[
+    bool, typer.Option("--no-consistency-check", help="Accept a trial whose units or mass look wrong.")
+]
 ForcePlatformOpt = Annotated[
     list[int] | None,
     typer.Option("--force-platform", help="C3D: force platform (1-based) whose force is the hands' (repeatable)."),
 ]
 
 
-def _load(
-    path: Path | None,
+@dataclass(frozen=True)
+class TrialOptions:
+    """How to read trial files: one definition for every command that reads them."""
+
+    mass_kg: float | None = None
+    position_units: str | None = None
+    force_units: str | None = None
+    force_channel: str | None = None
+    force_platforms: tuple[int, ...] | None = None
+    marker: str | None = None
+    axis: str = "x"
+    force_scale_n: float = 1.0
+    check_consistency: bool = True
+
+    def read(self, path: Path | None) -> Trial:
+        """The trial at ``path`` (the embedded reference for ``None``), with the options that
+        apply to its format: C3D options to ``.c3d`` files, the unit options to CSV files."""
+        if path is None:
+            trial = reference_trial()
+            if self.mass_kg is not None:
+                from dataclasses import replace
+
+                if not self.mass_kg > 0:
+                    raise ParameterError(f"--mass-kg must be > 0, got {self.mass_kg:g}")
+                trial = replace(trial, mass_kg=float(self.mass_kg))
+            return trial
+        if path.suffix.lower() == ".c3d":
+            return read_trial(
+                path,
+                mass_kg=self.mass_kg,
+                force_channel=self.force_channel,
+                marker=self.marker,
+                axis=self.axis,
+                force_platforms=self.force_platforms,
+                force_scale_n=self.force_scale_n,
+                position_units=self.position_units,
+            )
+        return read_trial(path, mass_kg=self.mass_kg, position_units=self.position_units, force_units=self.force_units)
+
+    def prepare(self, path: Path | None) -> PreparedTrial:
+        from ..trials.preprocess import prepare_trial
+
+        return prepare_trial(self.read(path), check_consistency=self.check_consistency)
+
+
+def trial_options(
     mass_kg: float | None,
-    force_channel: str | None = None,
-    marker: str | None = None,
-    axis: str = "x",
-    force_scale_n: float = 1.0,
-    position_units: str | None = None,
-    force_platforms: list[int] | None = None,
-) -> Trial:
-    if path is None:
-        trial = reference_trial()
-        if mass_kg is not None:
-            from dataclasses import replace
-
-            from ..errors import require_positive
-
-            require_positive("mass_kg", mass_kg)
-            trial = replace(trial, mass_kg=float(mass_kg))
-        return trial
-    return read_trial(
-        path,
-        mass_kg=mass_kg,
-        force_channel=force_channel,
-        marker=marker,
-        axis=axis,
-        force_scale_n=force_scale_n,
-        position_units=position_units,
-        force_platforms=tuple(force_platforms) if force_platforms else None,
+    position_units: str | None,
+    force_units: str | None,
+    force_channel: str | None,
+    force_platform: list[int] | None,
+    marker: str | None,
+    axis: str,
+    force_scale_n: float,
+    no_check: bool,
+) -> TrialOptions:
+    return TrialOptions(
+        mass_kg,
+        position_units,
+        force_units,
+        force_channel,
+        tuple(force_platform) if force_platform else None,
+        marker,
+        axis,
+        force_scale_n,
+        not no_check,
     )
 
 
@@ -79,12 +132,12 @@ def _fmt(x: float, digits: int = 4) -> str:
 
 
 FEATURE_ROWS = (
-    ("v0_m_s", "contact speed v0 (m/s)", None),
-    ("peak_force_n", "peak contact force (N)", "peak_force_n"),
-    ("peak_time_s", "peak time t_h (s)", None),
-    ("stabilization_time_s", "stabilization time t_d (s)", "stabilization_time_s"),
-    ("velocity_fluctuation_m_s2", "velocity fluctuation a_min (m/s^2)", "velocity_fluctuation_m_s2"),
-    ("parking_distance_m", "parking distance s (m)", "parking_distance_m"),
+    ("v0_m_s", "v0 (m/s)", None),
+    ("peak_force_n", "f_max (N)", "peak_force_n"),
+    ("peak_time_s", "t_h (s)", None),
+    ("stabilization_time_s", "t_d (s)", "stabilization_time_s"),
+    ("velocity_fluctuation_m_s2", "a_min (m/s^2)", "velocity_fluctuation_m_s2"),
+    ("parking_distance_m", "s (m)", "parking_distance_m"),
 )
 
 

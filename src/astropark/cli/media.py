@@ -23,7 +23,9 @@ def animate(
     from ..reporting.animation import animate as _animate
 
     path, used = _animate(run_dir, fmt=fmt, out=out_path, renderer=renderer)
-    note = "" if used == "mujoco" else " (matplotlib drawing: no GL context could be made for MuJoCo)"
+    note = ""
+    if used != "mujoco" and renderer == "auto":
+        note = " (no GL context could be made for MuJoCo, so a matplotlib drawing)"
     out.print(f"wrote {path} with the {used} renderer{note}")
 
 

@@ -13,18 +13,25 @@ from rich.table import Table
 
 from ..config import REFERENCE_HUMAN, ConfigError, ParkingConfig
 from ..constants import TABLE_IV
+from ..errors import ParameterError
 from .common import EXIT_PARKING_FAILED, FEATURE_ROWS, JsonOpt, _fmt, app, out
 
-config_app = typer.Typer(help="The run configuration: every key, its default and its unit.", no_args_is_help=True)
+config_app = typer.Typer(
+    help="The run configuration: every key, its default and its unit.", no_args_is_help=True, rich_markup_mode=None
+)
 app.add_typer(config_app, name="config")
 
 ConfigOpt = Annotated[
     Path | None,
-    typer.Option("--config", help="A configuration TOML file, or a run's summary.json to reproduce that run."),
+    typer.Option(
+        "--config", metavar="FILE", help="A configuration TOML file, or a run's summary.json to reproduce that run."
+    ),
 ]
 SetOpt = Annotated[
     list[str] | None,
-    typer.Option("--set", help="KEY=VALUE with a dotted key, e.g. --set contact.mu_s=0.6 (repeatable)."),
+    typer.Option(
+        "--set", metavar="KEY=VALUE", help="KEY=VALUE with a dotted key, e.g. --set contact.mu_s=0.6 (repeatable)."
+    ),
 ]
 
 #: Shortcut options of ``run`` -> the dotted key each sets.
@@ -46,8 +53,13 @@ def resolve_config(
     origin: dict[str, str] = {}
     for option, value in (shortcuts or {}).items():
         if value is not None:
-            changes[SHORTCUTS[option]] = value
-            origin[SHORTCUTS[option]] = option
+            key = SHORTCUTS[option]
+            try:
+                cfg.replace({key: value})
+            except ParameterError as exc:  # name the option the user typed
+                raise ConfigError(str(exc).replace(key, f"{option} ({key})", 1)) from None
+            changes[key] = value
+            origin[key] = option
     for item in sets or []:
         key, sep, value = item.partition("=")
         key = key.strip()
@@ -58,6 +70,18 @@ def resolve_config(
         changes[key] = value
         origin[key] = "--set"
     return cfg.replace(changes) if changes else cfg
+
+
+#: Suffixes that make an --out folder look like a file name.
+FILE_SUFFIXES = (".txt", ".json", ".csv", ".parquet", ".toml", ".png", ".gif", ".mp4", ".html")
+
+
+def check_out_folder(folder: Path) -> None:
+    """Refuse an --out that cannot be a run folder, before any work."""
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"--out {folder} exists and is not a folder")
+    if not folder.exists() and folder.suffix.lower() in FILE_SUFFIXES:
+        raise ConfigError(f"--out names a folder for the run's files; {folder} looks like a file name")
 
 
 @config_app.command("show")
@@ -95,8 +119,7 @@ def run_cmd(
         config, sets, {"--mass-kg": mass_kg, "--v0": v0, "--vy": vy, "--duration-s": duration_s, "--scaling": scaling}
     )
     folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
-    if folder.exists() and not folder.is_dir():
-        raise ConfigError(f"--out {folder} exists and is not a folder")
+    check_out_folder(folder)
     mjcf_path(cfg.robot)  # inputs are checked before any work
     load_human(cfg.expected)
     err = Console(stderr=True)
@@ -128,9 +151,7 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
     human = "the SYNTHETIC reference human" if cfg.expected.human_trial == REFERENCE_HUMAN else cfg.expected.human_trial
     title = f"m = {sc.mass_kg:g} kg, v_x = {sc.v_x_m_s:g} m/s, v_y = {sc.v_y_m_s:g} m/s; human: {human}"
     table = Table(title=("Table IV comparison, " if paper else "") + title)
-    cols = ["feature", "human", "expected", "robot"] + (
-        ["paper human", "paper expected", "paper robot"] if paper else []
-    )
+    cols = ["feature", "human", "expected", "robot"] + (["paper: human", "expected", "robot"] if paper else [])
     for c in cols:
         table.add_column(c, justify="right")
     for key, label, paper_key in FEATURE_ROWS:
@@ -143,10 +164,15 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
     row = ["Gamma", "1", _fmt(s.expected_gamma), _fmt(s.gamma)]
     table.add_row(*(row + ([_fmt(v) for v in TABLE_IV["gamma"]] if paper else [])))
     out.print(table)
+    out.print(
+        f"Gamma of the robot against its expected model: {_fmt(s.gamma_vs_expected)} (1 = parked exactly as "
+        "the model asked)"
+    )
     if not s.at_human_case:
         out.print(
-            "Gamma compares the robot with the human at the human's own mass and speed; "
-            "away from them, compare the robot with its expected model."
+            f"This run ({sc.mass_kg:g} kg, {sc.v_x_m_s:g} m/s) is not the human's own parking "
+            f"({s.human.v0_m_s:.4g} m/s at {result.human.record.mass_kg:g} kg): Gamma against the human is shown "
+            "for reference only; the quality bar compares the robot with its expected model."
         )
     out.print(
         f"touchdown peak (first 50 ms, physics-step resolution): {s.touchdown_peak_force_n:.1f} N; hand slip "

@@ -10,25 +10,34 @@ import typer
 from rich.table import Table
 
 from ..constants import PAPER_S_MAX_M
+from ..errors import ParameterError
 from ..expected.identification import METHODS, fit_expected_model
 from ..metrics.score import score
-from ..trials.preprocess import prepare_trial
 from ..trials.reference import DEFAULT_SEED, write_reference
 from .common import (
     AxisOpt,
     ForceChannelOpt,
     ForcePlatformOpt,
     ForceScaleOpt,
+    ForceUnitsOpt,
     JsonOpt,
     MarkerOpt,
     MassOpt,
+    NoCheckOpt,
     UnitsOpt,
     _features_table,
     _fmt,
-    _load,
     _thresholds_line,
     app,
     out,
+    trial_options,
+)
+
+GAMMA_HELP = (
+    "Gamma (eqs. 24-28) is the sum of four weighted parts; a parking identical to the human's scores exactly 1. "
+    "Above 1: less human-like (a higher peak force, a slower or faster stop, more travel, a rougher velocity). "
+    "Below 1 is possible when the run travels less or moves more smoothly than the human: not better, only "
+    "different; look at the parts."
 )
 
 
@@ -45,13 +54,28 @@ def fit(
     axis: AxisOpt = "x",
     force_scale_n: ForceScaleOpt = 1.0,
     position_units: UnitsOpt = None,
+    force_units: ForceUnitsOpt = None,
     force_platform: ForcePlatformOpt = None,
+    no_consistency_check: NoCheckOpt = False,
 ) -> None:
     """Fit the expected model to a trial and compare the model with it."""
     if method not in METHODS:
         raise typer.BadParameter(f"must be one of {', '.join(METHODS)}, got {method!r}", param_hint="--method")
-    tr = _load(trial, mass_kg, force_channel, marker, axis, force_scale_n, position_units, force_platform)
-    prepared = prepare_trial(tr)
+    opts = trial_options(
+        mass_kg,
+        position_units,
+        force_units,
+        force_channel,
+        force_platform,
+        marker,
+        axis,
+        force_scale_n,
+        no_consistency_check,
+    )
+    tr = opts.read(trial)
+    from ..trials.preprocess import prepare_trial
+
+    prepared = prepare_trial(tr, check_consistency=opts.check_consistency)
     paper = fit_expected_model(prepared, method="paper")
     result = paper if method == "paper" else fit_expected_model(prepared, method="refined")
     synthetic = tr.metadata.get("synthetic", "").lower() == "true"
@@ -111,33 +135,91 @@ def fit(
     out.print(gt)
 
 
-@app.command()
+@app.command(help="Score a run against a human trial with Gamma. " + GAMMA_HELP)
 def evaluate(
-    run: Annotated[Path, typer.Argument(help="The run to score, in trial format (.csv or .c3d).")],
-    human: Annotated[Path, typer.Option("--human", help="The human trial to score against.")],
+    run: Annotated[Path, typer.Argument(help="A run folder (from 'astropark run') or a trial file (.csv, .c3d).")],
+    human: Annotated[
+        Path | None,
+        typer.Option(
+            "--human", help="The human trial; default: a run folder's own human, else the embedded synthetic reference."
+        ),
+    ] = None,
     mass_kg: MassOpt = None,
-    s_max_m: Annotated[float, typer.Option(help="Travel limit s_max, m.")] = PAPER_S_MAX_M,
+    s_max_m: Annotated[
+        float | None, typer.Option(help="Travel limit s_max, m; default: a run folder's, else the paper's 0.433.")
+    ] = None,
     json_out: JsonOpt = False,
+    force_channel: ForceChannelOpt = None,
+    marker: MarkerOpt = None,
+    axis: AxisOpt = "x",
+    force_scale_n: ForceScaleOpt = 1.0,
+    position_units: UnitsOpt = None,
+    force_units: ForceUnitsOpt = None,
+    force_platform: ForcePlatformOpt = None,
+    no_consistency_check: NoCheckOpt = False,
 ) -> None:
-    """Score one trial-format file against a human trial with Gamma (eqs. 24-28)."""
-    h = prepare_trial(_load(human, mass_kg))
-    r = prepare_trial(_load(run, mass_kg))
-    sc = score(r.record, h.record, human_features=h.features, s_max_m=s_max_m)
+    opts = trial_options(
+        mass_kg,
+        position_units,
+        force_units,
+        force_channel,
+        force_platform,
+        marker,
+        axis,
+        force_scale_n,
+        no_consistency_check,
+    )
+    run_file, human_label, run_human, run_s_max = _run_source(run)
+    if human is not None:
+        h, human_label = opts.prepare(human), str(human)
+    elif run_human is not None:
+        h = run_human
+    else:
+        h, human_label = opts.prepare(None), "the embedded SYNTHETIC reference human"
+    r = opts.prepare(run_file)
+    limit = s_max_m if s_max_m is not None else (run_s_max if run_s_max is not None else PAPER_S_MAX_M)
+    sc = score(r.record, h.record, human_features=h.features, s_max_m=limit)
     if json_out:
-        typer.echo(json.dumps(sc.to_json_dict(), indent=2))
+        typer.echo(json.dumps(sc.to_json_dict() | {"human": human_label, "s_max_m": limit}, indent=2))
         return
+    out.print(f"human: {human_label}; s_max {limit:.3f} m")
     out.print(_features_table("features", {"run": r.features, "human": h.features}))
     out.print(
         f"Gamma = {_fmt(sc.gamma)} (f {_fmt(sc.gamma_f)}, t {_fmt(sc.gamma_t)}, s {_fmt(sc.gamma_s)}, "
-        f"v {_fmt(sc.gamma_v)})" + (f"  FAILED: {sc.reason}" if sc.failed else "")
+        f"v {_fmt(sc.gamma_v)}); 1 = the human's parking" + (f"  FAILED: {sc.reason}" if sc.failed else "")
     )
+
+
+def _run_source(run: Path):  # type: ignore[no-untyped-def]
+    """(trial file, human label, the run's human, the run's s_max) for a run folder or a file."""
+    if not run.is_dir():
+        return run, "", None, None
+    trial, summary = run / "robot_trial.csv", run / "summary.json"
+    if not trial.is_file() or not summary.is_file():
+        raise ParameterError(f"{run} is not a run folder (needs robot_trial.csv and summary.json from 'astropark run')")
+    from ..config import REFERENCE_HUMAN, ParkingConfig
+    from ..expected.provenance import load_human
+
+    doc = json.loads(summary.read_text())
+    cfg = ParkingConfig.from_file(summary)
+    label = (
+        "the run's human: the embedded SYNTHETIC reference"
+        if cfg.expected.human_trial == REFERENCE_HUMAN
+        else f"the run's human: {cfg.expected.human_trial}"
+    )
+    return trial, label, load_human(cfg.expected), doc.get("s_max_m")
 
 
 @app.command("make-reference")
 def make_reference(
     out_path: Annotated[Path, typer.Option("--out", help="Where to write the CSV.")],
     seed: Annotated[int, typer.Option(help="Noise seed.")] = DEFAULT_SEED,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Regenerate the synthetic reference human trial (the embedded one uses the default seed)."""
+    if out_path.exists() and not force:
+        raise ParameterError(f"--out {out_path} exists; pass --force to overwrite it")
+    if not out_path.parent.is_dir():
+        raise ParameterError(f"--out {out_path}: folder {out_path.parent} does not exist")
     write_reference(str(out_path), seed=seed)
     out.print(f"wrote SYNTHETIC reference trial to {out_path} (seed {seed})")

@@ -23,7 +23,7 @@ from ..constants import (
     PAPER_HUMAN_V0_M_S,
     V_STOP_M_S,
 )
-from ..errors import ParameterError
+from ..errors import ParameterError, show
 
 
 def _number(value: object) -> bool:
@@ -39,7 +39,7 @@ class _Section:
         return f"{self.SECTION}.{name}" if self.SECTION else name
 
     def _fail(self, name: str, rule: str) -> None:
-        raise ParameterError(f"{self._key(name)} must be {rule}, got {getattr(self, name)!r}")
+        raise ParameterError(f"{self._key(name)} must be {rule}, got {show(getattr(self, name))}")
 
     def _positive(self, *names: str) -> None:
         for n in names:
@@ -176,9 +176,9 @@ class ContactParams(_Section):
         self._positive("k_n_per_m_e", "exponent", "depth_m", "v_stiction_m_s", "v_friction_m_s")
         self._non_negative("c_max_n_s_per_m", "mu_s", "mu_k")
         if self.mu_k > self.mu_s:
-            self._fail("mu_k", f"<= contact.mu_s = {self.mu_s!r}")
+            self._fail("mu_k", f"<= contact.mu_s = {show(self.mu_s)}")
         if self.v_friction_m_s <= self.v_stiction_m_s:
-            self._fail("v_friction_m_s", f"> contact.v_stiction_m_s = {self.v_stiction_m_s!r}")
+            self._fail("v_friction_m_s", f"> contact.v_stiction_m_s = {show(self.v_stiction_m_s)}")
 
 
 @dataclass(frozen=True)

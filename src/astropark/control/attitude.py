@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..config import ControllerConfig
-from ..errors import ParameterError, require_non_negative
+from ..errors import ParameterError, require_non_negative, show
 
 _DEFAULTS = ControllerConfig()
 
@@ -22,7 +22,7 @@ class AttitudeControl:
         require_non_negative("k_n_n_per_rad", self.k_n_n_per_rad)
         require_non_negative("k_d_n_s_per_rad", self.k_d_n_s_per_rad)
         if not 0.0 <= self.min_share < 0.5:
-            raise ParameterError(f"min_share must be in [0, 0.5), got {self.min_share!r}")
+            raise ParameterError(f"min_share must be in [0, 0.5), got {show(self.min_share)}")
 
     def split(
         self, f_x_n: float, yaw_rad: float, omega_rad_s: float, moment_ff_n_m: float, half_spacing_m: float

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..config import ControllerConfig
-from ..errors import ParameterError, require_non_negative
+from ..errors import ParameterError, require_non_negative, show
 
 _DEFAULTS = ControllerConfig()
 
@@ -38,7 +38,7 @@ class VelocityMapping:
         require_non_negative("k_d_s_per_m", self.k_d_s_per_m)
         require_non_negative("lambda_min", self.lambda_min)
         if not self.lambda_max > max(1.0, self.lambda_min):
-            raise ParameterError(f"lambda_max must exceed 1 and lambda_min, got {self.lambda_max!r}")
+            raise ParameterError(f"lambda_max must exceed 1 and lambda_min, got {show(self.lambda_max)}")
 
     def reset(self) -> None:
         self._e_prev = 0.0

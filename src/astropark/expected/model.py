@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import special
 
-from ..errors import ParameterError, checked_replace, require_non_negative, require_positive
+from ..errors import ParameterError, checked_replace, require_non_negative, require_positive, show
 from ..trials.features import Features, StopThresholds, extract_features
 from ..trials.record import ParkingRecord
 
@@ -57,7 +57,7 @@ class ExpectedModelParams:
             raise ParameterError("c_ts_n_s_per_m and s_c_n_s_per_m2 cannot both be 0 (the body would never stop)")
         if self.omega_rad_s * self.t_s_s >= math.pi / 2:
             raise ParameterError(
-                f"t_s_s={self.t_s_s!r} is past the elastic phase's maximum compression "
+                f"t_s_s={show(self.t_s_s)} is past the elastic phase's maximum compression "
                 f"(pi / 2 / w = {math.pi / 2 / self.omega_rad_s:.4g} s)"
             )
 

@@ -37,7 +37,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..constants import KAPPA_PER_S, PAPER_SCALING_TABLE
-from ..errors import ParameterError, require_positive
+from ..errors import ParameterError, require_positive, show
 from .model import ExpectedModelParams
 
 #: The paper's printed (v0, t_s) pairs, Tables V-VII (t_s does not depend on mass there).
@@ -79,7 +79,7 @@ def scale_paper(mass_kg: float, v0_m_s: float, *, growth_ratio: float | None = N
     require_positive("v0_m_s", v0_m_s)
     sigma = reference_growth_ratio() if growth_ratio is None else growth_ratio
     if not math.isfinite(sigma) or sigma < 0:
-        raise ParameterError(f"growth_ratio must be a finite number >= 0, got {sigma!r}")
+        raise ParameterError(f"growth_ratio must be a finite number >= 0, got {show(sigma)}")
     k = KAPPA_PER_S * mass_kg * v0_m_s
     w = math.sqrt(k / mass_kg)
     t_s = paper_t_s(v0_m_s)

@@ -110,6 +110,13 @@ def run_parking(
     rf = extract_features(robot_rec, th)
     robot_score = score(robot_rec, human.record, human_features=human.features, s_max_m=robot.s_max_m, failure=failure)
     expected_score = score(expected, human.record, human_features=human.features, s_max_m=robot.s_max_m)
+    # like for like at any mass and speed: the robot against the model it was asked to follow
+    # (undefined, nan, when the model itself does not stop within the record)
+    gamma_vs_expected = math.nan
+    if exp_features.stopped:
+        gamma_vs_expected = score(
+            robot_rec, expected, human_features=exp_features, thresholds=th, s_max_m=robot.s_max_m, failure=failure
+        ).gamma
     t = traj.column("time_s")
     summary = RunSummary(
         human=human.features,
@@ -117,6 +124,7 @@ def run_parking(
         robot=rf,
         gamma=robot_score.gamma,
         expected_gamma=expected_score.gamma,
+        gamma_vs_expected=gamma_vs_expected,
         failure=robot_score.failure,
         touchdown_peak_force_n=float(np.max(traj.column("fn_max_in_period_n")[t <= TOUCHDOWN_WINDOW_S])),
         final_yaw_deg=math.degrees(float(traj.column("torso_yaw_rad")[-1])),

@@ -22,6 +22,8 @@ class RunSummary:
         human, expected, robot: the three parkings' features (same stop thresholds).
         gamma: the robot's Gamma against the human (+inf if it failed).
         expected_gamma: the expected model's Gamma against the human.
+        gamma_vs_expected: the robot's Gamma against its expected model (1 = it parked exactly as
+            the model asked; comparable at any mass and speed).
         failure: why the parking failed, or ``None``.
         touchdown_peak_force_n: largest total normal force in the first 50 ms, at the physics step.
         final_yaw_deg: torso yaw at the end, degrees.
@@ -41,6 +43,7 @@ class RunSummary:
     robot: Features
     gamma: float
     expected_gamma: float
+    gamma_vs_expected: float
     failure: Failure | None
     touchdown_peak_force_n: float
     final_yaw_deg: float
@@ -66,6 +69,7 @@ class RunSummary:
         checks = quality_checks(self)
         robot = self.robot.to_json_dict() | {
             "gamma": finite_or_none(self.gamma),
+            "gamma_vs_expected": finite_or_none(self.gamma_vs_expected),
             "failed": self.failed,
             "reason": None if self.failure is None else self.failure.detail,
             "failure_kind": None if self.failure is None else self.failure.kind.name,

@@ -163,11 +163,35 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
                     xytext=(p[0], p[1]),
                     arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 2},
                 )
-        ax.set_title(f"t = {row['time_s']:.3f} s   f = {row['fn_left_n'] + row['fn_right_n']:.0f} N")
+        ax.set_title(caption(row))
         fig.canvas.draw()
         frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
     plt.close(fig)
     return frames
+
+
+def gif_frame_delay_ms(fps: float) -> int:
+    """The GIF frame delay for ``fps`` frames per second, ms (GIF stores whole centiseconds;
+    browsers play what is written)."""
+    return int(round(1000.0 / fps / 10.0)) * 10
+
+
+def caption(row: pd.Series) -> str:
+    """The overlay text of one frame: time and each hand's normal force."""
+    return f"t = {row['time_s']:.3f} s   left {row['fn_left_n']:.0f} N   right {row['fn_right_n']:.0f} N"
+
+
+def _overlay(frame: np.ndarray, row: pd.Series) -> np.ndarray:
+    """``frame`` with :func:`caption` drawn in its top-left corner."""
+    from PIL import Image, ImageDraw
+
+    img = Image.fromarray(frame)
+    draw = ImageDraw.Draw(img)
+    text = caption(row)
+    box = draw.textbbox((8, 6), text)
+    draw.rectangle((box[0] - 4, box[1] - 3, box[2] + 4, box[3] + 3), fill=(255, 255, 255))
+    draw.text((8, 6), text, fill=(0, 0, 0))
+    return np.asarray(img)
 
 
 def animate(
@@ -200,6 +224,11 @@ def animate(
     require_positive("fps", fps)
     require_positive("slowdown", slowdown)
     rd = Path(run_dir)
+    path = Path(out) if out is not None else rd / f"animation.{fmt}"
+    if path.suffix.lower() != f".{fmt}":
+        raise ParameterError(f"--out {path} does not end in .{fmt} (--format {fmt})")
+    if not path.parent.is_dir():
+        raise ParameterError(f"--out {path}: folder {path.parent} does not exist")
     df, summary = _load_run(rd)
     idx = _frames_index(df["time_s"].to_numpy(), fps, slowdown)
     used = "matplotlib"
@@ -214,11 +243,13 @@ def animate(
             frames = None
     if frames is None:
         frames = render_matplotlib(df, summary, idx, size)
-    path = Path(out) if out is not None else rd / f"animation.{fmt}"
+    else:
+        frames = [_overlay(fr, df.iloc[int(i)]) for fr, i in zip(frames, idx, strict=True)]
     if fmt == "mp4":
         with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
             for fr in frames:
                 writer.append_data(fr)
     else:
-        imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)
+        # Pillow's GIF writer takes the frame delay in milliseconds
+        imageio.mimsave(path, frames, duration=gif_frame_delay_ms(fps), loop=0)
     return path, used

@@ -26,7 +26,7 @@ def robot_trial(result: ParkingResult) -> Trial:
         force_n=r.force_n,
         position_m=r.position_m,
         mass_kg=r.mass_kg,
-        metadata={"source": "astropark run", "config_hash": result.config.hash},
+        metadata={"source": "astropark run", "contact_time_s": "0.0", "config_hash": result.config.hash},
         source="robot",
     )
 

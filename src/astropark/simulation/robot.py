@@ -46,7 +46,7 @@ import numpy as np
 
 from ..config import BUILTIN_ROBOT, ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
 from ..constants import ARMS
-from ..errors import ParameterError
+from ..errors import ParameterError, show
 
 ASSET = "robot_astronaut.xml"
 #: Name of the keyframe holding the state at first contact.
@@ -335,12 +335,12 @@ def build_robot(
     if not robot.initial_elbow_flexion_rad < geom.elbow_limit_rad:
         raise ParameterError(
             f"robot.initial_elbow_flexion_rad must be below the elbow limit "
-            f"{geom.elbow_limit_rad:.4g} rad, got {robot.initial_elbow_flexion_rad!r}"
+            f"{geom.elbow_limit_rad:.4g} rad, got {show(robot.initial_elbow_flexion_rad)}"
         )
     if not robot.hand_offset_m < 0.5 * geom.upper_arm_m:
         raise ParameterError(
             f"robot.hand_offset_m must be below half the upper arm ({0.5 * geom.upper_arm_m:g} m), "
-            f"got {robot.hand_offset_m!r}"
+            f"got {show(robot.hand_offset_m)}"
         )
     # Contact pose with the torso at the origin: the wall where the hand tips are. The passive
     # wrist is relaxed in the contact pose (hand square to the wall): a spring preloaded at

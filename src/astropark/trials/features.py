@@ -106,7 +106,7 @@ def extract_features(record: ParkingRecord, thresholds: StopThresholds | None = 
     i_peak = int(np.argmax(f))
     f_max = float(f[i_peak])
     if f_max <= th.f_stop_n:
-        raise FeatureError(f"{record.label}: no contact force above {th.f_stop_n} N")
+        raise FeatureError(f"{record.label}: no contact force above {th.f_stop_n:.3g} N")
     t_force = _crossing_time(t, f, th.f_stop_n, i_peak)
     t_speed = _crossing_time(t, np.abs(v), th.v_stop_m_s, i_peak)
     t_d = min(t_force, t_speed)

@@ -6,7 +6,8 @@ Steps (spec section 2):
    of the raw samples (for white noise, var(d2) = 6 sigma^2; the smooth signal contributes
    next to nothing at >= 100 Hz), with the median absolute deviation.
 2. **Zero-phase low-pass filtering** (Butterworth, ``scipy.signal.sosfiltfilt``).
-3. **Contact onset** by back-extrapolating the force ramp: a quadratic is fitted to the raw
+3. **Contact onset** (unless the trial's ``# contact_time_s:`` metadata gives it, as a
+   simulated record does) by back-extrapolating the force ramp: a quadratic is fitted to the raw
    force between ``onset_low_fraction`` and ``onset_high_fraction`` of the peak (well above
    the noise, on the rising edge before the peak) and its zero crossing is the onset. A bare
    threshold would be late by (threshold / ramp slope) and would move with the noise.
@@ -30,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from ..errors import FeatureError, ParameterError, require_positive
+from ..errors import FeatureError, ParameterError, require_positive, show
 from .features import Features, StopThresholds, extract_features
 from .record import ParkingRecord
 from .trial import Trial
@@ -70,7 +71,7 @@ class PreprocessOptions:
         if not 0 < self.onset_low_fraction < self.onset_high_fraction < 1:
             raise ParameterError(
                 "need 0 < onset_low_fraction < onset_high_fraction < 1, got "
-                f"{self.onset_low_fraction!r}, {self.onset_high_fraction!r}"
+                f"{show(self.onset_low_fraction)}, {show(self.onset_high_fraction)}"
             )
 
 
@@ -223,7 +224,12 @@ def prepare_trial(
     opt = options or PreprocessOptions()
     t = trial.time_s
     rate = trial.rate_hz
-    t0, offset = detect_onset(t, trial.force_n, options=opt)
+    if "contact_time_s" in trial.metadata:  # a simulated record knows its contact: no detection
+        t0, offset = float(trial.metadata["contact_time_s"]), 0.0
+        if not t[0] <= t0 < t[-1]:
+            raise FeatureError(f"{trial.source}: contact_time_s {t0:g} s lies outside the record")
+    else:
+        t0, offset = detect_onset(t, trial.force_n, options=opt)
     f_filt = _lowpass(trial.force_n - offset, opt.force_cutoff_hz, rate, opt.filter_order)
     # position (and a velocity column) are filtered extended along the free flight before
     # contact and the motion at the end: a record may start only 20 ms before contact

@@ -39,7 +39,7 @@ import numpy as np
 from scipy import integrate, optimize
 
 from ..constants import PAPER_HUMAN_MASS_KG, PAPER_HUMAN_V0_M_S, TABLE_IV
-from ..errors import ParameterError, PhysicsError, require_non_negative, require_positive
+from ..errors import ParameterError, PhysicsError, require_non_negative, require_positive, show
 from .features import Features, extract_features
 from .record import ParkingRecord
 from .trial import Trial, read_trial_csv, write_trial_csv
@@ -75,7 +75,7 @@ class ArmModelParams:
             else:
                 require_positive(name, value)
         if self.hand_mass_kg >= self.mass_kg:
-            raise ParameterError(f"hand_mass_kg={self.hand_mass_kg!r} must be below mass_kg={self.mass_kg!r}")
+            raise ParameterError(f"hand_mass_kg={show(self.hand_mass_kg)} must be below mass_kg={show(self.mass_kg)}")
 
     @property
     def trunk_mass_kg(self) -> float:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError, TrialFormatError, require_positive
+from ..errors import ParameterError, TrialFormatError, require_positive, show
 
 REQUIRED_COLUMNS = ("time_s", "force_n", "position_m")
 OPTIONAL_COLUMNS = ("velocity_m_s",)
@@ -79,7 +79,7 @@ class Trial:
         if bad.size:
             raise TrialFormatError(
                 f"{self.source}: time_s is not strictly increasing at sample {bad[0] + 1} "
-                f"({self.time_s[bad[0]]!r} then {self.time_s[bad[0] + 1]!r})"
+                f"({show(self.time_s[bad[0]])} then {show(self.time_s[bad[0] + 1])})"
             )
         rate = 1.0 / float(np.median(dt))
         if rate < MIN_RATE_HZ * 0.999:

@@ -1,0 +1,113 @@
+"""What a new user trips over: each mistake ends with one line naming it (exit 2), work is
+never done before the inputs are checked, and a run folder can be scored."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from astropark.cli import main
+
+
+def run(argv, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    cap = capsys.readouterr()
+    return exc.value.code, cap.out, cap.err
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("run") / "b1"
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "--out", str(d), "--json"])
+    assert exc.value.code == 0
+    return d
+
+
+def one_line_exit_2(argv, capsys, needle):
+    code, _, err = run(argv, capsys)
+    assert code == 2 and err.count("\n") == 1 and needle in err and "Traceback" not in err, err
+    return err
+
+
+def test_evaluate_scores_a_run_folder_against_its_own_human(run_dir, capsys):
+    code, out, err = run(["evaluate", str(run_dir), "--json"], capsys)
+    assert code == 0, err
+    doc = json.loads(out)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert doc["human"].startswith("the run's human") and doc["s_max_m"] == summary["s_max_m"]
+    # filtered like a measured trial, the run scores close to what `run` printed
+    assert doc["gamma"] == pytest.approx(summary["robot"]["gamma"], abs=0.02)
+
+
+def test_evaluate_defaults_to_the_embedded_reference(run_dir, capsys):
+    code, out, _ = run(["evaluate", str(run_dir / "robot_trial.csv")], capsys)
+    assert code == 0 and "embedded SYNTHETIC reference" in out
+
+
+def test_evaluate_not_a_run_folder(tmp_path, capsys):
+    one_line_exit_2(["evaluate", str(tmp_path)], capsys, "is not a run folder")
+
+
+def test_animate_format_and_out_must_agree(run_dir, capsys):
+    one_line_exit_2(["animate", str(run_dir), "--format", "gif", "--out", str(run_dir / "a.mp4")], capsys,
+                    "does not end in .gif")
+
+
+def test_run_out_must_be_a_folder_checked_before_work(tmp_path, capsys):
+    one_line_exit_2(["run", "--out", str(tmp_path / "x.txt")], capsys, "looks like a file name")
+    existing = tmp_path / "exists"
+    existing.write_text("")
+    one_line_exit_2(["run", "--out", str(existing)], capsys, "exists and is not a folder")
+
+
+def test_invalid_mujoco_gl_is_one_line(monkeypatch, capsys):
+    monkeypatch.setenv("MUJOCO_GL", "bogus")
+    one_line_exit_2(["config", "show"], capsys, "MUJOCO_GL='bogus' is not a value MuJoCo accepts")
+
+
+def test_make_reference_refuses_to_overwrite(tmp_path, capsys):
+    target = tmp_path / "ref.csv"
+    target.write_text("keep me")
+    one_line_exit_2(["make-reference", "--out", str(target)], capsys, "pass --force")
+    assert target.read_text() == "keep me"
+    code, _, _ = run(["make-reference", "--out", str(target), "--force"], capsys)
+    assert code == 0 and target.read_text().startswith("#")
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["run", "--v0", "-1"], "--v0 (scenario.v_x_m_s) must be a finite number > 0, got -1"),
+    (["study", "B.1", "--jobs", "0"], "--jobs must be >= 1"),
+    (["sweep", "examples/sweep_small.toml", "--workers", "0"], "--workers must be >= 1"),
+])
+def test_errors_name_the_option_typed_and_round_numbers(argv, needle, capsys):
+    err = one_line_exit_2(argv, capsys, needle)
+    assert "np.float64" not in err
+
+
+def test_c3d_with_empty_point_units(tmp_path, capsys):
+    import ezc3d
+    import numpy as np
+
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [100.0]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = ("STERNUM",)
+    c3d["parameters"]["POINT"]["UNITS"]["value"] = [""]
+    pts = np.zeros((4, 1, 200))
+    pts[3] = 1.0
+    c3d["data"]["points"] = pts
+    c3d["parameters"]["ANALOG"]["RATE"]["value"] = [1000.0]
+    c3d["parameters"]["ANALOG"]["LABELS"]["value"] = ("F",)
+    c3d["data"]["analogs"] = np.zeros((1, 1, 2000))
+    path = tmp_path / "empty_units.c3d"
+    c3d.write(str(path))
+    one_line_exit_2(["fit", str(path), "--marker", "STERNUM", "--force-channel", "F", "--mass-kg", "80"], capsys,
+                    "POINT:UNITS is empty; pass --position-units")
+
+
+def test_json_is_a_flag_in_help(capsys):
+    code, out, _ = run(["run", "--help"], capsys)
+    assert code == 0 and "--json " in out and "<bool>" not in out
