@@ -49,8 +49,18 @@ def test_evaluate_json_contract(tmp_path, capsys):
     code, out, err = run(["evaluate", str(run_file), "--human", str(human), "--json"], capsys)
     assert code == 0, err
     doc = json.loads(out)
-    assert set(doc) == {"gamma", "gamma_f", "gamma_t", "gamma_s", "gamma_v", "failed", "reason", "failure_kind",
-                        "human", "s_max_m"}
+    assert set(doc) == {
+        "gamma",
+        "gamma_f",
+        "gamma_t",
+        "gamma_s",
+        "gamma_v",
+        "failed",
+        "reason",
+        "failure_kind",
+        "human",
+        "s_max_m",
+    }
     assert abs(doc["gamma"] - 1.0) < 0.02 and doc["failed"] is False
 
 

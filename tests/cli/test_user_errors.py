@@ -53,8 +53,9 @@ def test_evaluate_not_a_run_folder(tmp_path, capsys):
 
 
 def test_animate_format_and_out_must_agree(run_dir, capsys):
-    one_line_exit_2(["animate", str(run_dir), "--format", "gif", "--out", str(run_dir / "a.mp4")], capsys,
-                    "does not end in .gif")
+    one_line_exit_2(
+        ["animate", str(run_dir), "--format", "gif", "--out", str(run_dir / "a.mp4")], capsys, "does not end in .gif"
+    )
 
 
 def test_run_out_must_be_a_folder_checked_before_work(tmp_path, capsys):
@@ -78,11 +79,14 @@ def test_make_reference_refuses_to_overwrite(tmp_path, capsys):
     assert code == 0 and target.read_text().startswith("#")
 
 
-@pytest.mark.parametrize("argv,needle", [
-    (["run", "--v0", "-1"], "--v0 (scenario.v_x_m_s) must be a finite number > 0, got -1"),
-    (["study", "B.1", "--jobs", "0"], "--jobs must be >= 1"),
-    (["sweep", "examples/sweep_small.toml", "--workers", "0"], "--workers must be >= 1"),
-])
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["run", "--v0", "-1"], "--v0 (scenario.v_x_m_s) must be a finite number > 0, got -1"),
+        (["study", "B.1", "--jobs", "0"], "--jobs must be >= 1"),
+        (["sweep", "examples/sweep_small.toml", "--workers", "0"], "--workers must be >= 1"),
+    ],
+)
 def test_errors_name_the_option_typed_and_round_numbers(argv, needle, capsys):
     err = one_line_exit_2(argv, capsys, needle)
     assert "np.float64" not in err
@@ -104,8 +108,11 @@ def test_c3d_with_empty_point_units(tmp_path, capsys):
     c3d["data"]["analogs"] = np.zeros((1, 1, 2000))
     path = tmp_path / "empty_units.c3d"
     c3d.write(str(path))
-    one_line_exit_2(["fit", str(path), "--marker", "STERNUM", "--force-channel", "F", "--mass-kg", "80"], capsys,
-                    "POINT:UNITS is empty; pass --position-units")
+    one_line_exit_2(
+        ["fit", str(path), "--marker", "STERNUM", "--force-channel", "F", "--mass-kg", "80"],
+        capsys,
+        "POINT:UNITS is empty; pass --position-units",
+    )
 
 
 def test_json_is_a_flag_in_help(capsys):

@@ -118,11 +118,60 @@ def test_resume_skips_finished_and_refuses_changed_spec(tmp_path):
     assert run_sweep(spec, out) == (3, 0)
     df = read_results(out)
     assert sorted(df["key"]) == sorted(r.hash for r in spec.runs())
-    other = load_spec(_spec(tmp_path, samples=4, duration=0.1, name="other.toml"))
-    with pytest.raises(SweepSpecError, match="different sweep"):
+    other_path = _spec(tmp_path, samples=4, duration=0.1, name="other.toml")
+    other_path.write_text(other_path.read_text().replace("seed = 5", "seed = 6"))
+    other = load_spec(other_path)
+    with pytest.raises(SweepSpecError, match="different sweep.*3 stored runs are not runs of this spec"):
         run_sweep(other, out)
     assert run_sweep(other, out, restart=True) == (0, 4)
     assert summarize(read_results(out))["runs"] == 4
+
+
+def test_growing_a_sweep_keeps_the_stored_runs(tmp_path):
+    """Raising samples from 3 to 5 runs only the 2 new draws; the first 3 keep their keys."""
+    out = tmp_path / "grow"
+    small = load_spec(_spec(tmp_path, samples=3, duration=0.1))
+    big = load_spec(_spec(tmp_path, samples=5, duration=0.1, name="big.toml"))
+    assert [r.hash for r in big.runs()[:3]] == [r.hash for r in small.runs()]
+    assert run_sweep(small, out) == (0, 3)
+    assert run_sweep(big, out) == (3, 2)
+    assert len(read_results(out)) == 5
+
+
+def test_code_fingerprint_ignores_comments_docstrings_and_reporting(tmp_path):
+    from astropark.experiments.sweep_store import RESULT_CODE, _code_text
+
+    a, b, c = (tmp_path / n for n in ("a.py", "b.py", "c.py"))
+    a.write_text('"""Doc."""\n\ndef f(x):\n    return 2 * x\n')
+    b.write_text('"""Other doc."""\n# a comment\n\ndef f(x):\n    """Twice."""\n    return 2 * x  # why\n')
+    c.write_text("def f(x):\n    return 3 * x\n")
+    assert _code_text(a) == _code_text(b) != _code_text(c)
+    assert not any(part.startswith(("reporting", "cli")) for part in RESULT_CODE)
+
+
+@pytest.mark.slow
+def test_unreachable_dask_scheduler_leaves_nothing_behind(tmp_path):
+    spec = load_spec(_spec(tmp_path, samples=1, duration=0.05))
+    out = tmp_path / "nowhere"
+    with pytest.raises(OSError):
+        run_sweep(spec, out, cluster="tcp://127.0.0.1:9")
+    assert not out.exists()
+
+
+@pytest.mark.slow
+def test_interrupted_sweep_says_how_to_resume(tmp_path):
+    spec_path = _spec(tmp_path, samples=6, duration=0.3)
+    out = tmp_path / "int"
+    cmd = [sys.executable, "-m", "astropark", "sweep", str(spec_path), "--out", str(out), "--workers", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(stored_keys(out)) < 1:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    assert "interrupted:" in err and "runs are stored in" in err and "again to resume" in err
+    assert "Traceback" not in err
 
 
 @pytest.mark.slow

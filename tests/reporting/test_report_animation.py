@@ -117,8 +117,9 @@ def test_gif_frame_delay_and_overlay(short_run, renderer):
 
     from astropark.reporting.animation import caption, gif_frame_delay_ms
 
-    gif, used = animate(short_run, fmt="gif", renderer=renderer, out=short_run / f"d-{renderer}.gif", fps=20,
-                        size=(320, 240))
+    gif, used = animate(
+        short_run, fmt="gif", renderer=renderer, out=short_run / f"d-{renderer}.gif", fps=20, size=(320, 240)
+    )
     with Image.open(gif) as im:
         assert im.info["duration"] == gif_frame_delay_ms(20) == 50
         im.seek(0)

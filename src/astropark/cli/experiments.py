@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import sys
 import time
 from pathlib import Path
 from typing import Annotated, Any
@@ -100,13 +101,17 @@ def _print_study(rows: list[dict[str, Any]]) -> None:
 
 @app.command()
 def sweep(
-    spec_path: Annotated[Path, typer.Argument(metavar="SPEC.toml", help="Sweep spec (see astropark.sweep).")],
+    spec_path: Annotated[
+        Path, typer.Argument(metavar="SPEC.toml", help="Sweep spec (see astropark.experiments.sweep_spec).")
+    ],
     out_dir: Annotated[Path | None, typer.Option("--out", help="Results folder (default runs/sweep-<name>).")] = None,
     workers: Annotated[int, typer.Option("--workers", help="Local worker processes.")] = 2,
     cluster: Annotated[
         str | None, typer.Option("--cluster", help="tcp://HOST:PORT (Dask), ray://HOST:PORT or ray.")
     ] = None,
-    restart: Annotated[bool, typer.Option("--restart", help="Discard results of a different spec in --out.")] = False,
+    restart: Annotated[
+        bool, typer.Option("--restart", help="Discard stored runs that are not runs of this spec, or of other code.")
+    ] = False,
 ) -> None:
     """Run a parameter sweep; rerunning resumes where it stopped."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
@@ -138,7 +143,18 @@ def sweep(
             rate = done / max(time.perf_counter() - t0, 1e-9)
             prog.update(task, advance=1, failed=counts["failed"], rate=f"{rate:.2f}")
 
-        had, ran = run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, on_row=on_row)
+        try:
+            had, ran = run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, on_row=on_row)
+        except KeyboardInterrupt:
+            prog.stop()
+            keys = {r.hash for r in spec.runs()}
+            stored = len(stored_keys(folder) & keys)
+            print(
+                f"astropark: interrupted: {stored} of {len(keys)} runs are stored in {folder}; run the same command "
+                "again to resume",
+                file=sys.stderr,
+            )
+            raise typer.Exit(130) from None
     out.print(
         f"{spec.name}: {had} runs were already stored, {ran} run now ({counts['failed']} failed); results in {folder}"
     )

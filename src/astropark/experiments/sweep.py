@@ -10,7 +10,9 @@ already stored (by configuration hash) and runs the rest; a changed spec is refu
 
 from __future__ import annotations
 
+import logging
 import time
+import warnings
 from collections.abc import Callable, Iterator
 from importlib.metadata import version
 from pathlib import Path
@@ -78,7 +80,7 @@ def _backend(cluster: str | None) -> tuple[str, dict[str, Any], Callable[[], Non
     if cluster.startswith("tcp://"):
         from dask.distributed import Client
 
-        client = Client(cluster)
+        client = Client(cluster, timeout="10s")
         return "dask", {}, client.close
     if cluster == "ray" or cluster.startswith("ray://"):
         import ray
@@ -89,25 +91,40 @@ def _backend(cluster: str | None) -> tuple[str, dict[str, Any], Callable[[], Non
             ignore_reinit_error=True,
             runtime_env=None,
             log_to_driver=False,
+            logging_level=logging.ERROR,
+            include_dashboard=False,
         )
         register_ray()
         return "ray", {}, ray.shutdown
     raise ParameterError(f"cluster must be tcp://HOST:PORT (Dask), ray://HOST:PORT or ray, got {cluster!r}")
 
 
-def iter_results(runs: list[ParkingConfig], *, workers: int, cluster: str | None) -> Iterator[dict[str, Any]]:
-    """Execute ``runs`` and yield their rows as they finish."""
+def iter_results(
+    runs: list[ParkingConfig],
+    *,
+    workers: int,
+    cluster: str | None,
+    backend: tuple[str, dict[str, Any], Callable[[], None]] | None = None,
+) -> Iterator[dict[str, Any]]:
+    """Execute ``runs`` and yield their rows as they finish (on ``backend`` if already connected)."""
     from joblib import Parallel, delayed, parallel_config
 
     if not runs:
+        if backend is not None:
+            backend[2]()
         return
     if workers == 1 and cluster is None:
         for r in runs:
             yield execute_run(r)
         return
-    backend, kwargs, cleanup = _backend(cluster)
+    name, kwargs, cleanup = backend or _backend(cluster)
     try:
-        with parallel_config(backend=backend, n_jobs=workers if cluster is None else -1, **kwargs):
+        with (
+            warnings.catch_warnings(),
+            parallel_config(backend=name, n_jobs=workers if cluster is None else -1, **kwargs),
+        ):
+            # joblib's Ray back end warns that it ignores a multiprocessing context: nothing to act on
+            warnings.filterwarnings("ignore", message=".*'context' argument is not supported.*")
             try:
                 gen = Parallel(return_as="generator_unordered")(delayed(execute_run)(r) for r in runs)
             except ValueError:
@@ -136,11 +153,19 @@ def run_sweep(
     if not isinstance(workers, int) or workers < 1:
         raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
     out_p = Path(out)
-    prepare_output(spec, out_p, restart=restart)
-    done = stored_keys(out_p)
-    todo = [r for r in spec.runs(base) if r.hash not in done]
+    runs = spec.runs(base)
+    # connect to a cluster first: an unreachable one fails before anything is written
+    backend = _backend(cluster) if cluster is not None else None
+    try:
+        prepare_output(spec, out_p, restart=restart, keys={r.hash for r in runs})
+    except BaseException:
+        if backend is not None:
+            backend[2]()
+        raise
+    done = stored_keys(out_p) & {r.hash for r in runs}
+    todo = [r for r in runs if r.hash not in done]
     n = 0
-    for row in iter_results(todo, workers=workers, cluster=cluster):
+    for row in iter_results(todo, workers=workers, cluster=cluster, backend=backend):
         write_row(out_p, row)
         n += 1
         if on_row is not None:

@@ -7,9 +7,11 @@ code fingerprint, so results of a different spec or different code are not mixed
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import json
 import os
+import re
 from functools import lru_cache
 from importlib import resources
 from importlib.metadata import version
@@ -52,32 +54,82 @@ def read_results(out: str | Path) -> pd.DataFrame:
     return pd.DataFrame.from_records([rec for f in files for rec in pd.read_parquet(f).to_dict("records")])
 
 
+#: The parts of the package whose code decides a run's result (reporting, the CLI and the
+#: templates do not).
+RESULT_CODE = (
+    "config",
+    "trials",
+    "metrics",
+    "expected",
+    "control",
+    "simulation",
+    "constants.py",
+    "errors.py",
+    "experiments/parking.py",
+    "experiments/sweep.py",
+)
+
+
+def _code_text(path: Path) -> bytes:
+    """What of a file can change a result: Python without comments and docstrings (its AST),
+    XML without comments, data as is."""
+    if path.suffix == ".py":
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            body = getattr(node, "body", None)
+            if (
+                isinstance(body, list)
+                and body
+                and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)
+            ):
+                body[:] = body[1:] or [ast.Pass()]
+        return ast.dump(tree).encode()
+    if path.suffix == ".xml":
+        return re.sub(rb"<!--.*?-->", b"", path.read_bytes(), flags=re.S)
+    return path.read_bytes()
+
+
 @lru_cache(maxsize=1)
 def code_fingerprint() -> str:
-    """Hash of the package's code, assets and data: results of different code are not mixed."""
+    """Hash of the code, assets and data that decide a run's result (:data:`RESULT_CODE`):
+    results of different code are not mixed, and an edit to a comment, a docstring, the report
+    or the CLI does not throw stored runs away."""
     h = hashlib.sha256(version("mujoco").encode())
     root = resources.files("astropark")
     with resources.as_file(root) as base:
-        for f in sorted(Path(base).rglob("*")):
-            if f.is_file() and f.suffix in {".py", ".xml", ".toml", ".csv", ".j2"}:
-                h.update(str(f.relative_to(base)).encode())
-                h.update(f.read_bytes())
+        base = Path(base)
+        for f in sorted(base.rglob("*")):
+            rel = f.relative_to(base).as_posix()
+            if f.is_file() and f.suffix in {".py", ".xml", ".csv"} and rel.startswith(RESULT_CODE):
+                h.update(rel.encode())
+                h.update(_code_text(f))
     return h.hexdigest()[:20]
 
 
-def prepare_output(spec: SweepSpec, out: Path, *, restart: bool) -> None:
-    """Create or check ``out``'s manifest; refuse a different spec, or results of different
-    code, unless ``restart`` (which discards the stored runs)."""
+def prepare_output(spec: SweepSpec, out: Path, *, restart: bool, keys: set[str] | None = None) -> None:
+    """Create or check ``out``'s manifest.
+
+    A changed spec whose runs include every stored run (e.g. more ``samples``) keeps them; a spec
+    that would leave stored runs outside it, or results of different code, is refused unless
+    ``restart`` (which discards the stored runs). ``keys`` are the spec's run keys.
+    """
     out.mkdir(parents=True, exist_ok=True)
     manifest = out / "manifest.json"
     code = code_fingerprint()
+    spec_keys = keys if keys is not None else {r.hash for r in spec.runs()}
     if manifest.exists():
         old = json.loads(manifest.read_text())
         problem = None
-        if old.get("fingerprint") != spec.fingerprint:
-            problem = f"a different sweep (fingerprint {old.get('fingerprint')}, this spec {spec.fingerprint})"
-        elif old.get("code") != code:
+        foreign = stored_keys(out) - spec_keys
+        if old.get("code") != code:
             problem = f"results of different code (code {old.get('code')}, now {code})"
+        elif old.get("fingerprint") != spec.fingerprint and foreign:
+            problem = (
+                f"a different sweep ({len(foreign)} stored runs are not runs of this spec; fingerprint "
+                f"{old.get('fingerprint')}, this spec {spec.fingerprint})"
+            )
         if problem is not None:
             if not restart:
                 raise SweepSpecError(f"{out} holds {problem}; use --restart to discard them or choose another --out")
@@ -90,7 +142,7 @@ def prepare_output(spec: SweepSpec, out: Path, *, restart: bool) -> None:
                 "name": spec.name,
                 "fingerprint": spec.fingerprint,
                 "seed": spec.seed,
-                "runs": len(spec.runs()),
+                "runs": len(spec_keys),
                 "code": code,
             },
             indent=2,
