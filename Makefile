@@ -3,18 +3,26 @@
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.astropark-installed
+# The main job needs only the runtime dependencies; the tests add pytest, Dask, Ray and ruff.
+RUNTIME := $(VENV)/.astropark-runtime
+STAMP   := $(VENV)/.astropark-test
 
 .PHONY: install test lint demo bench report system-deps clean
 
-$(STAMP): pyproject.toml
+$(VENV)/bin/python:
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "astropark needs Python >= 3.11, found " + sys.version.split()[0])'
-	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
-	@touch $(STAMP)
 
-install: $(STAMP)
+$(RUNTIME): pyproject.toml | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -e .
+	@touch $(RUNTIME)
+
+$(STAMP): pyproject.toml | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	@touch $(STAMP) $(RUNTIME)
+
+install: $(RUNTIME)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
@@ -22,7 +30,7 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 
-demo: $(STAMP)
+demo: $(RUNTIME)
 	$(BIN)/astropark fit
 	$(BIN)/astropark run --out runs/demo-b1
 
@@ -37,7 +45,7 @@ system-deps:
 	    (apt-get install -y --no-install-recommends $$missing || (apt-get update && apt-get install -y --no-install-recommends $$missing)) >/dev/null; fi; \
 	else echo "system-deps: cannot install $(SYSTEM_PACKAGES) here (needs apt-get as root); animations fall back to matplotlib and the Chromium check is skipped"; fi
 
-report: $(STAMP) system-deps
+report: $(RUNTIME) system-deps
 	$(BIN)/astropark report --out runs/report
 
 bench: $(STAMP)

@@ -56,47 +56,46 @@ def study(
         raise typer.Exit(EXIT_PARKING_FAILED)
 
 
+def _fixed(x: object, digits: int) -> str:
+    return f"{x:+.{digits}f}" if isinstance(x, (int, float)) else "-"
+
+
 def _print_study(rows: list[dict[str, Any]]) -> None:
-    table = Table(title="studies: robot vs its expected model")
-    for c in (
-        "study",
-        "case",
-        "scaling",
-        "exp. travel (m)",
-        "f_max r/e (N)",
-        "t_d r/e (s)",
-        "s r/e (m)",
-        "Gamma",
-        "yaw (deg)",
-        "v_y end",
-        "bar",
-        "reason",
-    ):
-        table.add_column(c)
+    """The studies as one table; failures are numbered in it, with their full reasons below it."""
+    table = Table(title="studies: robot (top) and its expected model (below)")
+    for c in ("case", "scaling", "f_max (N)", "t_d (s)", "s (m)", "Gamma", "yaw end (deg)", "v_y end (m/s)", "bar"):
+        table.add_column(c, justify="left" if c in ("case", "scaling", "bar") else "right", overflow="fold")
+    notes: list[str] = []
     for row in rows:
         r, e = row.get("robot") or {}, row.get("expected") or {}
 
         def pair(k: str, r: dict = r, e: dict = e) -> str:
             a, b = r.get(k), e.get(k)
-            return f"{_fmt(a) if a is not None else '-'} / {_fmt(b) if b is not None else '-'}"
+            return f"{_fmt(a) if a is not None else '-'}\n{_fmt(b) if b is not None else '-'}"
 
-        failed_checks = [c["check"] for c in row.get("quality_bar", []) if not c["passed"]]
-        verdict = "pass" if row.get("bar_passed") else "FAIL: " + ", ".join(failed_checks or ["diverged"])
+        if row.get("bar_passed"):
+            verdict = "pass"
+        else:
+            failed = [c["check"] for c in row.get("quality_bar", []) if not c["passed"]]
+            kind = row.get("failure_kind")
+            verdict = f"FAIL [{len(notes) + 1}]"
+            why = f"({kind.lower().replace('_', ' ')}) {row['reason']}" if kind else "missed " + ", ".join(failed)
+            notes.append(f"[{len(notes) + 1}] {row['study']} {row['case']} {row['scaling']}: {why}")
         table.add_row(
-            str(row["study"]),
-            str(row["case"]),
+            f"{row['study']} {row['case']}",
             str(row["scaling"]),
-            _fmt(row["expected_travel_m"]) if row.get("expected_travel_m") is not None else "-",
             pair("peak_force_n"),
             pair("stabilization_time_s"),
             pair("parking_distance_m"),
             _fmt(row["gamma"]) if row["gamma"] is not None else "inf",
-            _fmt(row["final_yaw_deg"]) if row["final_yaw_deg"] is not None else "-",
-            _fmt(row["final_vy_m_s"]) if row["final_vy_m_s"] is not None else "-",
+            _fixed(row.get("final_yaw_deg"), 3),
+            _fixed(row.get("final_vy_m_s"), 4),
             verdict,
-            str(row["reason"] or ""),
         )
     out.print(table)
+    out.print("Gamma: the robot's against the human (1 = the human's parking). yaw and v_y: the robot's at the end.")
+    for note in notes:
+        out.print(note)
 
 
 @app.command()

@@ -89,8 +89,9 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
         c=gamma[ok],
         cmap="viridis",
         s=28,
-        vmin=1.0,
-        vmax=max(1.2, np.nanmax(gamma[ok]) if ok.any() else 1.2),
+        # the scale spans the data: Gamma below 1 (less travel or a smoother stop than the human) shows
+        vmin=min(1.0, float(np.nanmin(gamma[ok]))) if ok.any() else 1.0,
+        vmax=max(1.2, float(np.nanmax(gamma[ok]))) if ok.any() else 1.2,
     )
     ax.scatter(vx[~ok], mass[~ok], marker="x", color="r", s=28, label="failed")
     fig.colorbar(sc, ax=ax, label="Gamma (1 = human)")
