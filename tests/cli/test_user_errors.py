@@ -118,3 +118,32 @@ def test_c3d_with_empty_point_units(tmp_path, capsys):
 def test_json_is_a_flag_in_help(capsys):
     code, out, _ = run(["run", "--help"], capsys)
     assert code == 0 and "--json " in out and "<bool>" not in out
+
+
+def test_explicit_matplotlib_renderer_is_not_called_a_fallback(run_dir, capsys):
+    code, out, _ = run(
+        ["animate", str(run_dir), "--renderer", "matplotlib", "--format", "gif", "--out", str(run_dir / "m.gif")],
+        capsys,
+    )
+    assert code == 0 and "matplotlib renderer" in out and "no GL context" not in out
+
+
+def test_table_iv_fits_80_columns(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, COLUMNS="80")
+    done = subprocess.run(
+        [sys.executable, "-m", "astropark", "run", "--out", str(tmp_path / "r")],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert max(len(line) for line in lines) <= 80
+    assert "…" not in done.stdout
+    for label in ("f_max (N)", "t_d (s)", "s (m)", "Gamma"):
+        assert any(label in line for line in lines), label

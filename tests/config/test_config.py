@@ -86,7 +86,7 @@ def test_replace_forms_and_coercion():
         ({"scenario.mass": 1.0}, "unknown configuration key 'scenario.mass'; scenario keys: mass_kg"),
         ({"warp.x": 1.0}, "unknown configuration key 'warp.x': sections are"),
         ({"mass_kg": 1.0}, "keys are section.field"),
-        ({"scenario.mass_kg": 0.0}, "scenario.mass_kg must be a finite number > 0, got 0.0"),
+        ({"scenario.mass_kg": 0.0}, "scenario.mass_kg must be a finite number > 0, got 0$"),
         ({"scenario.mass_kg": True}, "scenario.mass_kg must be a number"),
         ({"sensing.seed": 1.5}, "sensing.seed must be an integer"),
         ({"contact.v_friction_m_s": 0.01}, "contact.v_friction_m_s must be > contact.v_stiction_m_s"),
