@@ -326,24 +326,41 @@ class ExpectedConfig(_Section):
 
 
 INTEGRATORS = ("euler", "implicitfast")
+PHYSICS_MODES = ("implicit", "reference")
+#: The explicit reference: the contact law as applied forces at a 10 us Euler step.
+REFERENCE_TIMESTEP_S = 1e-5
 
 
 @dataclass(frozen=True)
 class PhysicsConfig(_Section):
-    """The physics step.
+    """The physics step and how the contact law is integrated.
 
     Attributes:
+        mode: ``implicit`` (default): the contact law's stiff terms, the IMPACT damping and the
+            friction slope near zero slip, are carried by actuators at the hand tips whose
+            velocity derivatives MuJoCo's ``implicitfast`` integrates implicitly, so the step can
+            be large. ``reference``: the whole law applied explicitly as forces, the check
+            (use ``timestep_s = 1e-5``, see :meth:`reference`).
         timestep_s: physics step, s.
-        integrator: ``euler`` (MuJoCo's semi-implicit Euler) or ``implicitfast``. RK4 cannot be
-            split into ``mj_step1``/``mj_step2``, where the contact law is applied.
+        integrator: ``implicitfast`` (needed by ``implicit`` mode) or ``euler`` (MuJoCo's
+            semi-implicit Euler). RK4 cannot be split into ``mj_step1``/``mj_step2``.
     """
 
     SECTION: ClassVar[str] = "physics"
-    timestep_s: float = 1e-5
-    integrator: str = "euler"
+    mode: str = "implicit"
+    timestep_s: float = 5e-4
+    integrator: str = "implicitfast"
 
     def __post_init__(self) -> None:
+        self._choice("mode", PHYSICS_MODES)
         self._positive("timestep_s")
         if self.integrator == "rk4":
             self._fail("integrator", "euler or implicitfast (rk4 cannot be split into mj_step1/mj_step2)")
         self._choice("integrator", INTEGRATORS)
+        if self.mode == "implicit" and self.integrator != "implicitfast":
+            self._fail("integrator", "implicitfast in physics.mode = 'implicit' (the contact damping is implicit)")
+
+    @classmethod
+    def reference(cls) -> PhysicsConfig:
+        """The explicit reference physics: Euler at 1e-5 s, the contact law as applied forces."""
+        return cls(mode="reference", timestep_s=REFERENCE_TIMESTEP_S, integrator="euler")

@@ -11,11 +11,10 @@ and its rate:
 with ADAMS's cubic STEP(x, x0, h0, x1, h1) = h0 + (h1 - h0) u^2 (3 - 2u),
 u = clip((x - x0)/(x1 - x0), 0, 1).
 
-Tangential force (eqs. 14-15) with ADAMS's regularised stiction on the slip speed |v_t|:
-below the stiction transition speed v_s the coefficient ramps from 0 to mu_s with STEP
-(a stiff viscous-like region that holds a stuck hand), between v_s and the friction
-transition speed v_d it steps from mu_s to mu_k, above v_d it is mu_k; the force opposes the
-slip. Transition speeds (engineering choice): v_s = 0.02 m/s, v_d = 0.05 m/s. The stiction
+Tangential force (eqs. 14-15): ADAMS's contact friction, mu(v) f_n with the signed
+coefficient of :func:`friction_coefficient`: through zero slip with a slope (-1.5 mu_s / v_s,
+a stiff viscous region that holds a stuck hand), -mu_s at the stiction transition speed v_s,
+stepping to -mu_k at the friction transition speed v_d and beyond (signs for positive slip). Transition speeds (engineering choice): v_s = 0.02 m/s, v_d = 0.05 m/s. The stiction
 ramp acts like a tangential damper of mu_s f_n / v_s at the tip; with ADAMS's usual 1e-3 m/s
 that is 1.6e5 N s/m at 200 N, which explicit integration of a 0.5 kg hand at a 5e-5 s step
 cannot hold (stable only below 2 m / c = 6e-6 s): the hands chattered in stick-slip at the
@@ -48,22 +47,50 @@ def normal_force(delta_m: float, delta_rate_m_s: float, p: ContactParams) -> flo
     return f if f > 0.0 else 0.0
 
 
-def friction_coefficient(slip_speed_m_s: float, p: ContactParams) -> float:
-    """ADAMS regularised friction coefficient for a slip speed >= 0."""
-    v = abs(slip_speed_m_s)
-    if v < p.v_stiction_m_s:
-        return step(v, 0.0, 0.0, p.v_stiction_m_s, p.mu_s)
-    if v < p.v_friction_m_s:
-        return step(v, p.v_stiction_m_s, p.mu_s, p.v_friction_m_s, p.mu_k)
-    return p.mu_k
-
-
-def tangential_force(slip_m_s: float, f_n: float, p: ContactParams) -> float:
-    """Friction force along the wall on the hand, N: opposes the slip velocity ``slip_m_s``."""
-    if f_n <= 0.0 or slip_m_s == 0.0:
+def _step_slope(x: float, x0: float, h0: float, x1: float, h1: float) -> float:
+    """d STEP / dx."""
+    if x <= x0 or x >= x1:
         return 0.0
-    mu = friction_coefficient(slip_m_s, p)
-    return -math.copysign(mu * f_n, slip_m_s)
+    u = (x - x0) / (x1 - x0)
+    return (h1 - h0) * 6.0 * u * (1.0 - u) / (x1 - x0)
+
+
+def friction_coefficient(slip_m_s: float, contact: ContactParams) -> float:
+    """ADAMS's signed friction coefficient mu(v) of the slip velocity ``slip_m_s``, m/s.
+
+    The tangential force on the hand is mu(v) f_n along the slip axis:
+
+    - ``STEP(v, -v_s, mu_s, v_s, -mu_s)`` for |v| < v_s: through zero with a slope, so
+      mu(v_s) = -mu_s and mu(-v_s) = +mu_s;
+    - ``-sign(v) STEP(|v|, v_s, mu_s, v_d, mu_k)`` for v_s <= |v| < v_d;
+    - ``-sign(v) mu_k`` beyond v_d.
+    """
+    v, vs, vd = slip_m_s, contact.v_stiction_m_s, contact.v_friction_m_s
+    a = abs(v)
+    if a < vs:
+        return step(v, -vs, contact.mu_s, vs, -contact.mu_s)
+    sign = 1.0 if v > 0 else -1.0
+    if a < vd:
+        return -sign * step(a, vs, contact.mu_s, vd, contact.mu_k)
+    return -sign * contact.mu_k
+
+
+def friction_slope(slip_m_s: float, contact: ContactParams) -> float:
+    """d mu / d v of :func:`friction_coefficient`, s/m (-1.5 mu_s / v_s at zero slip)."""
+    v, vs, vd = slip_m_s, contact.v_stiction_m_s, contact.v_friction_m_s
+    a = abs(v)
+    if a < vs:
+        return _step_slope(v, -vs, contact.mu_s, vs, -contact.mu_s)
+    if a < vd:
+        return -_step_slope(a, vs, contact.mu_s, vd, contact.mu_k)
+    return 0.0
+
+
+def tangential_force(slip_m_s: float, f_n: float, contact: ContactParams) -> float:
+    """Friction force along the wall on the hand, N: mu(v) f_n, opposing the slip."""
+    if f_n <= 0.0:
+        return 0.0
+    return friction_coefficient(slip_m_s, contact) * f_n
 
 
 def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
@@ -89,12 +116,10 @@ def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
         if f_n <= 0.0:
             return 0.0, 0.0
         v = slip if slip >= 0.0 else -slip
-        if v == 0.0:
-            return f_n, 0.0
-        if v < v_s:
-            u = v / v_s
-            mu = mu_s * u * u * (3.0 - 2.0 * u)
-        elif v < v_d:
+        if v < v_s:  # STEP(slip, -v_s, mu_s, v_s, -mu_s): through zero with a slope
+            u = (slip + v_s) / (2.0 * v_s)
+            return f_n, (mu_s - 2.0 * mu_s * u * u * (3.0 - 2.0 * u)) * f_n
+        if v < v_d:
             u = (v - v_s) / (v_d - v_s)
             mu = mu_s + (mu_k - mu_s) * u * u * (3.0 - 2.0 * u)
         else:

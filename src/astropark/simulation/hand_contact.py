@@ -82,3 +82,91 @@ class HandContact:
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n`."""
         self.peak_total_normal_n = 0.0
+
+
+class ImplicitHandContact:
+    """The same law through the hand-contact actuators of ``physics.mode = "implicit"``.
+
+    Each physics step, after ``mj_step1`` (which computes the actuators' lengths and
+    velocities: the tip's penetration delta, its rate and its slip velocity in the wall frame):
+
+    - normal actuator: ``ctrl = -k delta^e`` and velocity bias ``-(c + h K)`` with
+      c = STEP(delta, 0, 0, d, c_max) and K = e k delta^(e-1) the spring's stiffness: its force
+      on the hand is -(k delta^e + c delta_rate), the IMPACT law, with the damping integrated
+      implicitly by ``implicitfast`` and the spring by backward Euler (evaluated at the end of
+      the step, k(delta + h v) ~ k(delta) + h K v);
+    - tangential actuator: the friction law linearised about the current slip v0,
+      mu(v) f_n ~ mu(v0) f_n + mu'(v0) f_n (v - v0): ``ctrl = mu(v0) f_n + D v0`` and velocity
+      bias ``-D`` with D = -mu'(v0) f_n >= 0 (the stiff slope through zero slip, implicit; the
+      destabilising negative slope between v_s and v_d stays explicit);
+    - unilateral: a tip out of the wall, or whose law would pull (k delta^e + c delta_rate <= 0 at
+      the start of the step), gets no force at all.
+
+    ``normal_force_n`` and ``tangential_force_n`` hold the forces applied over the step just
+    integrated, evaluated with its end-of-step velocities as the implicit integrator used them.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, actuator_ids: dict[str, int],
+                 params: ContactParams) -> None:
+        from .contact import friction_coefficient, friction_slope
+
+        self.normal_force_n = {a: 0.0 for a in ARMS}
+        self.tangential_force_n = {a: 0.0 for a in ARMS}
+        self.peak_total_normal_n = 0.0
+        length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
+        k, e, c_max, depth = params.k_n_per_m_e, params.exponent, params.c_max_n_s_per_m, params.depth_m
+        h = float(model.opt.timestep)
+        hands = [(a, actuator_ids[f"contact_normal_{a}"], actuator_ids[f"contact_tangential_{a}"]) for a in ARMS]
+        fn, ft = self.normal_force_n, self.tangential_force_n
+        mu_of, slope_of = friction_coefficient, friction_slope
+
+        # the law as set for the step under way: per hand (spring, normal damping, friction
+        # offset, friction damping); the force applied over that step is known only at its end
+        applied = {a: (0.0, 0.0, 0.0, 0.0) for a in ARMS}
+
+        def apply() -> None:
+            total = 0.0
+            for arm, n, t in hands:
+                # the forces of the step just integrated, at its end-of-step velocities (implicit)
+                spring0, damp0, off0, fdamp0 = applied[arm]
+                f_prev = spring0 + damp0 * velocity[n]
+                fn[arm] = f_prev if f_prev > 0.0 else 0.0
+                ft[arm] = off0 - fdamp0 * velocity[t] if f_prev > 0.0 else 0.0
+                total += fn[arm]
+                delta = length[n]
+                f = 0.0
+                if delta > 0.0:
+                    if delta >= depth:
+                        c = c_max
+                    else:
+                        u = delta / depth
+                        c = c_max * u * u * (3.0 - 2.0 * u)
+                    spring = k * delta**e
+                    f = spring + c * velocity[n]
+                    # backward Euler on the spring too: k(delta_next) ~ k(delta) + K h v_next with
+                    # K = e k delta^(e-1), i.e. an extra implicit damping h K
+                    stiff_damping = h * e * spring / delta
+                if f <= 0.0:
+                    ctrl[n] = ctrl[t] = 0.0
+                    bias[n, 2] = bias[t, 2] = 0.0
+                    applied[arm] = (0.0, 0.0, 0.0, 0.0)
+                    continue
+                ctrl[n] = -spring
+                bias[n, 2] = -(c + stiff_damping)
+                v0 = velocity[t]
+                mu = mu_of(v0, params)
+                damping = -slope_of(v0, params) * f
+                if damping < 0.0:
+                    damping = 0.0
+                ctrl[t] = mu * f + damping * v0
+                bias[t, 2] = -damping
+                applied[arm] = (spring, c + stiff_damping, mu * f + damping * v0, damping)
+            if total > self.peak_total_normal_n:
+                self.peak_total_normal_n = total
+
+        #: Set the actuators from the current kinematics (call after ``mj_step1``).
+        self.apply = apply
+
+    def reset_peak(self) -> None:
+        """Start a new window for :attr:`peak_total_normal_n`."""
+        self.peak_total_normal_n = 0.0

@@ -307,6 +307,29 @@ def _ensure_sensors_and_wall(spec: mujoco.MjSpec) -> None:
         )
 
 
+#: The hand-contact actuators of ``physics.mode = "implicit"``: name -> (hand tip site, gear).
+#: Site transmission at the tip with the wall surface as ``refsite``: their length is the tip's
+#: position in the wall frame (x: penetration, y: along the wall) and their velocity its rate.
+def contact_actuators() -> dict[str, tuple[str, list[float]]]:
+    return {f"contact_{axis}_{side}": (f"hand_tip_{side}", gear)
+            for side in ARMS for axis, gear in (("normal", [1.0, 0, 0, 0, 0, 0]), ("tangential", [0, 1.0, 0, 0, 0, 0]))}
+
+
+def _add_contact_actuators(spec: mujoco.MjSpec) -> None:
+    """Affine actuators force = ctrl - c v: the contact law's spring and rest in ``ctrl``, its
+    stiff damping in the velocity bias, which ``implicitfast`` integrates implicitly."""
+    for name, (site, gear) in contact_actuators().items():
+        if spec.actuator(name) is not None:
+            raise RobotModelError(f"the actuator name {name!r} is reserved for the hand contact")
+        act = spec.add_actuator(name=name, target=site, refsite="wall_surface", gear=gear)
+        act.trntype = mujoco.mjtTrn.mjTRN_SITE
+        act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+        act.gainprm[0] = 1.0
+        act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+        act.ctrllimited = False
+        act.forcelimited = False
+
+
 def build_robot(
     robot: RobotConfig | None = None, scenario: ScenarioConfig | None = None, physics: PhysicsConfig | None = None
 ) -> Robot:
@@ -330,6 +353,8 @@ def build_robot(
     spec.option.integrator = INTEGRATORS[physics.integrator]
     _apply_overrides(spec, model, robot, scale)
     _ensure_sensors_and_wall(spec)
+    if physics.mode == "implicit":
+        _add_contact_actuators(spec)
     model = spec.compile()
     geom = _geometry(model, source)
     if not robot.initial_elbow_flexion_rad < geom.elbow_limit_rad:
@@ -381,6 +406,8 @@ def _ids(model: mujoco.MjModel) -> dict[str, int]:
             ids[f"{j}_{side}_dof"] = int(model.jnt_dofadr[jid])
         for j in ("shoulder", "elbow"):
             ids[f"{j}_{side}_motor"] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, f"{j}_{side}_motor")
+    for name in contact_actuators():
+        ids[name] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, name)  # -1 in reference mode
     for j in ("torso_x", "torso_y", "torso_yaw"):
         jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, j)
         ids[f"{j}_qpos"] = int(model.jnt_qposadr[jid])

@@ -22,7 +22,7 @@ from ..constants import ARMS
 from ..control.controller import ParkingController
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, torso_hit_wall
-from .hand_contact import HandContact
+from .hand_contact import HandContact, ImplicitHandContact
 from .log import Trajectory, TrajectoryLog
 from .robot import JOINTS, Robot
 from .sensing import SensorReader
@@ -67,7 +67,7 @@ class Simulator:
         mujoco.mj_forward(model, data)
         return data
 
-    def step_control_period(self, data: mujoco.MjData, hands: HandContact) -> None:
+    def step_control_period(self, data: mujoco.MjData, hands: HandContact | ImplicitHandContact) -> None:
         """Advance one control period: ``substeps`` physics steps with the contact law.
 
         Raises:
@@ -97,7 +97,10 @@ class Simulator:
         wall = robot.wall_x_m
         tips = (ids["hand_tip_left"], ids["hand_tip_right"])
         front = ids["torso_front"]
-        hands = HandContact(model, data, tips, wall, self.contact)
+        if ids.get("contact_normal_left", -1) >= 0:
+            hands: HandContact | ImplicitHandContact = ImplicitHandContact(model, data, ids, self.contact)
+        else:
+            hands = HandContact(model, data, tips, wall, self.contact)
         sensors = SensorReader(model, self.sensing)
         n_ctrl = int(math.floor(duration_s / self.control_period_s + 1e-9))
         log = TrajectoryLog(n_ctrl + 1)
