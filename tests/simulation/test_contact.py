@@ -38,15 +38,62 @@ def test_normal_force_is_impact_law_and_non_negative():
 def test_friction_opposes_slip_in_every_regime(slip):
     f = tangential_force(slip, 100.0, P)
     assert np.sign(f) == -np.sign(slip)
+    assert f == pytest.approx(friction_coefficient(slip, P) * 100.0)
     assert abs(f) <= P.mu_s * 100.0 + 1e-12
 
 
-def test_friction_coefficient_regimes():
-    assert friction_coefficient(0.0, P) == 0.0
-    assert friction_coefficient(P.v_stiction_m_s, P) == pytest.approx(P.mu_s)
-    assert friction_coefficient(1.0, P) == pytest.approx(P.mu_k)
-    mid = friction_coefficient(0.5 * (P.v_stiction_m_s + P.v_friction_m_s), P)
-    assert P.mu_k < mid < P.mu_s
+def _adams_mu(v: float, mu_s: float, mu_k: float, vs: float, vd: float) -> float:
+    """ADAMS's contact friction coefficient, written out independently of the package's STEP."""
+
+    def step3(x, x0, h0, x1, h1):
+        if x <= x0:
+            return h0
+        if x >= x1:
+            return h1
+        r = (x - x0) / (x1 - x0)
+        return h0 + (h1 - h0) * r * r * (3 - 2 * r)
+
+    if abs(v) < vs:
+        return step3(v, -vs, mu_s, vs, -mu_s)
+    if abs(v) < vd:
+        return -np.sign(v) * step3(abs(v), vs, mu_s, vd, mu_k)
+    return -np.sign(v) * mu_k
+
+
+@pytest.mark.parametrize("vs,vd", [(0.02, 0.05), (1e-3, 1e-2), (0.1, 1.0)])
+def test_friction_is_adams_point_by_point(vs, vd):
+    p = ContactParams(v_stiction_m_s=vs, v_friction_m_s=vd)
+    for v in np.concatenate((np.linspace(-3 * vd, 3 * vd, 2001), [-vd, -vs, 0.0, vs, vd])):
+        assert friction_coefficient(float(v), p) == pytest.approx(_adams_mu(v, p.mu_s, p.mu_k, vs, vd), abs=1e-12)
+    assert friction_coefficient(vs, p) == pytest.approx(-p.mu_s)
+    assert friction_coefficient(-vs, p) == pytest.approx(p.mu_s)
+    assert friction_coefficient(2 * vd, p) == pytest.approx(-p.mu_k)
+
+
+def test_friction_slope_at_zero_and_continuity():
+    from astropark.simulation.contact import friction_slope
+
+    vs, vd = P.v_stiction_m_s, P.v_friction_m_s
+    eps = 1e-7
+    # through zero with a slope: -1.5 mu_s / v_s (ADAMS), not flat as a ramp on |v| would be
+    numeric = (friction_coefficient(eps, P) - friction_coefficient(-eps, P)) / (2 * eps)
+    assert numeric == pytest.approx(-1.5 * P.mu_s / vs, rel=1e-6)
+    assert friction_slope(0.0, P) == pytest.approx(-1.5 * P.mu_s / vs, rel=1e-12)
+    for v in (vs, vd, -vs, -vd):  # continuous across the transitions
+        assert friction_coefficient(v - 1e-12, P) == pytest.approx(friction_coefficient(v + 1e-12, P), abs=1e-9)
+    for v in np.linspace(-0.1, 0.1, 401):
+        if min(abs(abs(v) - vs), abs(abs(v) - vd)) < 1e-6:
+            continue
+        num = (friction_coefficient(v + 1e-8, P) - friction_coefficient(v - 1e-8, P)) / 2e-8
+        assert friction_slope(float(v), P) == pytest.approx(num, rel=1e-5, abs=1e-6)
+
+
+def test_friction_coefficient_is_exported():
+    import astropark
+
+    assert astropark.friction_coefficient is friction_coefficient
+    assert astropark.ContactParams is ContactParams
+    assert {"mu_s", "mu_k", "v_stiction_m_s", "v_friction_m_s"} <= set(ContactParams.__dataclass_fields__)
 
 
 @pytest.mark.parametrize(

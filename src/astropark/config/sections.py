@@ -341,14 +341,16 @@ class PhysicsConfig(_Section):
             velocity derivatives MuJoCo's ``implicitfast`` integrates implicitly, so the step can
             be large. ``reference``: the whole law applied explicitly as forces, the check
             (use ``timestep_s = 1e-5``, see :meth:`reference`).
-        timestep_s: physics step, s.
+        timestep_s: physics step, s. The default 1e-4 s keeps B.1, B.2 at 3.5 m/s and B.4 within
+            0.4 % of the converged reference in peak force, t_d and s
+            (``benchmarks/step_convergence.py``); 2e-4 s is unstable for B.4.
         integrator: ``implicitfast`` (needed by ``implicit`` mode) or ``euler`` (MuJoCo's
             semi-implicit Euler). RK4 cannot be split into ``mj_step1``/``mj_step2``.
     """
 
     SECTION: ClassVar[str] = "physics"
     mode: str = "implicit"
-    timestep_s: float = 5e-4
+    timestep_s: float = 1e-4
     integrator: str = "implicitfast"
 
     def __post_init__(self) -> None:

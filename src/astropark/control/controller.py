@@ -34,8 +34,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from ..config import ControllerConfig
 from ..constants import ARMS
 from ..expected.model import ExpectedModelParams
@@ -104,7 +102,7 @@ class ParkingController:
     yaw_budget: float = _DEFAULTS.yaw_budget
     _rest_since: float | None = field(default=None, init=False)
     _elastic_phase_over: bool = field(default=False, init=False)
-    _anchors: dict[str, np.ndarray] = field(default_factory=dict, init=False)
+    _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _mapping_start_s: float | None = field(default=None, init=False)
 
     def reset(self) -> None:
@@ -132,16 +130,18 @@ class ParkingController:
         if self._rest_since is not None:
             w = max(0.0, 1.0 - (s.time_s - self._rest_since) / self.rest_ramp_s)
             total = w * total + (1.0 - w) * self.rest_damping_n_s_per_m * max(v_x, 0.0)
-        kin = self.kinematics
-        tips = {a: kin.tip_world(a, s.torso_position_m, s.torso_yaw_rad, s.q_rad[a]) for a in ARMS}
+        kin, hold = self.kinematics, self.hold
+        xy, vxy, yaw, omega = s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad, s.torso_omega_rad_s
+        states = {a: kin.arm_state(a, xy, vxy, yaw, omega, s.q_rad[a], s.qd_rad_s[a]) for a in ARMS}
+        left, right = states["left"], states["right"]
         # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
-        d_x = max(0.5 * (tips["left"][0] + tips["right"][0]) - s.torso_position_m[0], 1e-3)
-        d_y = max(0.5 * (tips["left"][1] - tips["right"][1]), 1e-3)
+        d_x = max(0.5 * (left[0] + right[0]) - xy[0], 1e-3)
+        d_y = max(0.5 * (left[1] - right[1]), 1e-3)
         f_y_total = self.tangential.force_y(
             total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x
         )
         # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
-        per_arm = self.attitude.split(total, s.torso_yaw_rad, s.torso_omega_rad_s, -d_x * f_y_total, d_y)
+        per_arm = self.attitude.split(total, yaw, omega, -d_x * f_y_total, d_y)
         torques: dict[str, tuple[float, float]] = {}
         for arm in ARMS:
             fx = per_arm[arm]
@@ -149,22 +149,15 @@ class ParkingController:
             # arm), so neither exceeds k_f < mu of its own load; the total and its moment about
             # the torso (both hands d_x ahead) are the same as for an even split
             fy = f_y_total * (fx / total) if total > 0 else 0.0
-            tip = tips[arm]
+            tip_x, tip_y, vx, vy, j11, j12, j21, j22 = states[arm]
             if arm not in self._anchors:
-                self._anchors[arm] = tip
-            tip_v = kin.tip_velocity(
-                arm,
-                s.torso_position_m,
-                s.torso_velocity_m_s,
-                s.torso_yaw_rad,
-                s.torso_omega_rad_s,
-                s.q_rad[arm],
-                s.qd_rad_s[arm],
-            )
-            f_hold = self.hold.force(tip, tip_v, self._anchors[arm])
-            jac = kin.tip_jacobian(s.torso_yaw_rad, s.q_rad[arm])
-            tau = jac.T @ (np.array([fx, fy]) + f_hold)
-            torques[arm] = (float(tau[0]), float(tau[1]))
+                self._anchors[arm] = (tip_x, tip_y)
+            ax, ay = self._anchors[arm]
+            # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
+            hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * vx
+            hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_n_s_per_m * vy
+            gx, gy = fx + hx, fy + hy
+            torques[arm] = (j11 * gx + j21 * gy, j12 * gx + j22 * gy)  # tau = J^T F
         return ControlOutput(torques, f_x, v_d, lam)
 
 

@@ -85,3 +85,38 @@ class ArmKinematics:
         j2 = np.array([-l2 * math.sin(a2) - l3 * math.sin(a3), l2 * math.cos(a2) + l3 * math.cos(a3)])
         j1 = j2 + np.array([-l1 * math.sin(a1), l1 * math.cos(a1)])
         return np.column_stack((j1, j2))
+
+    def arm_state(
+        self,
+        arm: str,
+        xy: tuple[float, float],
+        v_xy: tuple[float, float],
+        yaw_rad: float,
+        omega: float,
+        q: tuple[float, float, float],
+        qd: tuple[float, float, float],
+    ) -> tuple[float, float, float, float, float, float, float, float]:
+        """Tip position (x, y), tip velocity (vx, vy) and the 2x2 Jacobian (j11, j12, j21, j22)
+        over (shoulder, elbow), all in the world frame, in one pass with shared trigonometry.
+
+        The same quantities as :meth:`tip_world`, :meth:`tip_velocity` and :meth:`tip_jacobian`
+        (the tests check them equal), as plain floats for the controller's per-tick use.
+        """
+        a1 = yaw_rad + q[0]
+        a2 = a1 + q[1]
+        a3 = a2 + q[2]
+        c1, s1, c2, s2, c3, s3 = math.cos(a1), math.sin(a1), math.cos(a2), math.sin(a2), math.cos(a3), math.sin(a3)
+        l1, l2, l3 = self.upper_arm_m, self.forearm_m, self.hand_m
+        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
+        cy, syaw = math.cos(yaw_rad), math.sin(yaw_rad)
+        rx, ry = -sy * syaw, sy * cy  # shoulder relative to the torso centre
+        l1x, l1y, l2x, l2y, l3x, l3y = l1 * c1, l1 * s1, l2 * c2, l2 * s2, l3 * c3, l3 * s3
+        w1 = omega + qd[0]
+        w2 = w1 + qd[1]
+        w3 = w2 + qd[2]
+        tip_x = xy[0] + rx + l1x + l2x + l3x
+        tip_y = xy[1] + ry + l1y + l2y + l3y
+        vx = v_xy[0] - omega * ry - w1 * l1y - w2 * l2y - w3 * l3y
+        vy = v_xy[1] + omega * rx + w1 * l1x + w2 * l2x + w3 * l3x
+        j12, j22 = -l2y - l3y, l2x + l3x
+        return tip_x, tip_y, vx, vy, j12 - l1y, j12, j22 + l1x, j22

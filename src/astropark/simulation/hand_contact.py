@@ -78,63 +78,95 @@ class HandContact:
 
         #: Apply the law at the current kinematics (call after ``mj_step1``).
         self.apply = apply
+        #: Nothing to record after the step: the forces above are the ones applied.
+        self.after_step = lambda: None
 
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n`."""
         self.peak_total_normal_n = 0.0
 
 
+#: Weight of the end-of-step velocity in the IMPACT damping and spring (0.5: the trapezoidal
+#: rule, second order; 1.0: backward Euler, first order, which lags the touchdown by about two
+#: steps and cost 1.2 % of B.1's peak force at 1e-4 s, against 0.4 % for 0.5). The friction
+#: slope stays backward Euler: its stiffness needs L-stability (the trapezoidal rule rang there).
+NORMAL_DAMPING_THETA = 0.5
+
+
 class ImplicitHandContact:
     """The same law through the hand-contact actuators of ``physics.mode = "implicit"``.
 
     Each physics step, after ``mj_step1`` (which computes the actuators' lengths and
-    velocities: the tip's penetration delta, its rate and its slip velocity in the wall frame):
+    velocities: the tip's penetration delta, its rate v and its slip velocity w in the wall
+    frame), with c = STEP(delta, 0, 0, d, c_max), K = e k delta^(e-1) and theta =
+    :data:`NORMAL_DAMPING_THETA`:
 
-    - normal actuator: ``ctrl = -k delta^e`` and velocity bias ``-(c + h K)`` with
-      c = STEP(delta, 0, 0, d, c_max) and K = e k delta^(e-1) the spring's stiffness: its force
-      on the hand is -(k delta^e + c delta_rate), the IMPACT law, with the damping integrated
-      implicitly by ``implicitfast`` and the spring by backward Euler (evaluated at the end of
-      the step, k(delta + h v) ~ k(delta) + h K v);
-    - tangential actuator: the friction law linearised about the current slip v0,
-      mu(v) f_n ~ mu(v0) f_n + mu'(v0) f_n (v - v0): ``ctrl = mu(v0) f_n + D v0`` and velocity
-      bias ``-D`` with D = -mu'(v0) f_n >= 0 (the stiff slope through zero slip, implicit; the
-      destabilising negative slope between v_s and v_d stays explicit);
-    - unilateral: a tip out of the wall, or whose law would pull (k delta^e + c delta_rate <= 0 at
-      the start of the step), gets no force at all.
+    - normal actuator: force on the hand -(k delta^e + c v_theta) with v_theta = theta v_end +
+      (1 - theta) v_start, the IMPACT law with its damping on the trapezoidal rule, carried as
+      ``ctrl = -(k delta^e + (1 - theta) c v)`` and a velocity bias ``-(theta c + theta h K)``
+      that ``implicitfast`` integrates implicitly (the h K term evaluates the spring at the end
+      of the step, k(delta + h v) ~ k(delta) + h K v);
+    - tangential actuator: the ADAMS friction linearised about the current slip w0,
+      mu(w) f_n ~ mu(w0) f_n - D (w - w0) with D = -mu'(w0) f_n >= 0: ``ctrl = mu(w0) f_n + D w0``
+      and velocity bias ``-D`` (backward Euler; the slope through zero slip is the stiff part;
+      the destabilising negative slope between v_s and v_d stays explicit, D = 0 there);
+    - unilateral: a tip out of the wall, or whose law would pull (k delta^e + c v <= 0 at the
+      start of the step), gets no force at all.
 
-    ``normal_force_n`` and ``tangential_force_n`` hold the forces applied over the step just
-    integrated, evaluated with its end-of-step velocities as the implicit integrator used them.
+    After :meth:`after_step` (call it after ``mj_step2``), ``normal_force_n`` and
+    ``tangential_force_n`` hold the forces the step applied, as the implicit integrator used them.
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, actuator_ids: dict[str, int],
-                 params: ContactParams) -> None:
-        from .contact import friction_coefficient, friction_slope
-
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, actuator_ids: dict[str, int], params: ContactParams
+    ) -> None:
         self.normal_force_n = {a: 0.0 for a in ARMS}
         self.tangential_force_n = {a: 0.0 for a in ARMS}
         self.peak_total_normal_n = 0.0
         length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
         k, e, c_max, depth = params.k_n_per_m_e, params.exponent, params.c_max_n_s_per_m, params.depth_m
-        h = float(model.opt.timestep)
+        theta = NORMAL_DAMPING_THETA
+        h_e_theta = theta * float(model.opt.timestep) * e
+        mu_s, mu_k, vs, vd = params.mu_s, params.mu_k, params.v_stiction_m_s, params.v_friction_m_s
+        # the zero-slip STEP(w, -vs, mu_s, vs, -mu_s) = mu_s - 2 mu_s u^2 (3 - 2 u), u = (w + vs) / (2 vs)
+        two_vs, d_mu = 2.0 * vs, mu_k - mu_s
         hands = [(a, actuator_ids[f"contact_normal_{a}"], actuator_ids[f"contact_tangential_{a}"]) for a in ARMS]
         fn, ft = self.normal_force_n, self.tangential_force_n
-        mu_of, slope_of = friction_coefficient, friction_slope
-
-        # the law as set for the step under way: per hand (spring, normal damping, friction
-        # offset, friction damping); the force applied over that step is known only at its end
+        # per hand, the law as set for the step under way: (explicit normal force, normal implicit
+        # damping, friction offset, friction damping); its applied value is known at the step's end
         applied = {a: (0.0, 0.0, 0.0, 0.0) for a in ARMS}
+        # The implicit step uses the start-of-step Jacobian: the force it applied is the law at
+        # J(q_start) v_end, not at the next step's J(q_end) v_end (their difference, the arm's
+        # curvature times h, is worth several newtons through the contact damping).
+        jac6 = np.zeros((6, model.nv))
+        jac_rows = (jac6[0:3], jac6[3:6])
+        vel6 = np.zeros(6)
+        qvel = data.qvel
+        tips = [actuator_ids[f"tip_{a}"] for a in ARMS]
+        jac_site, dot = mujoco.mj_jacSite, np.dot
+
+        def after_step() -> None:
+            dot(jac6, qvel, out=vel6)
+            vel = vel6.tolist()
+            total = 0.0
+            for (arm, _, _), off in zip(hands, (0, 3), strict=True):
+                f_exp0, c_imp0, off0, d_imp0 = applied[arm]
+                if c_imp0 == 0.0 and f_exp0 == 0.0:
+                    fn[arm] = ft[arm] = 0.0
+                    continue
+                f_prev = f_exp0 + c_imp0 * vel[off]
+                fn[arm] = f_prev if f_prev > 0.0 else 0.0
+                ft[arm] = off0 - d_imp0 * vel[off + 1]
+                total += fn[arm]
+            if total > self.peak_total_normal_n:
+                self.peak_total_normal_n = total
 
         def apply() -> None:
-            total = 0.0
-            for arm, n, t in hands:
-                # the forces of the step just integrated, at its end-of-step velocities (implicit)
-                spring0, damp0, off0, fdamp0 = applied[arm]
-                f_prev = spring0 + damp0 * velocity[n]
-                fn[arm] = f_prev if f_prev > 0.0 else 0.0
-                ft[arm] = off0 - fdamp0 * velocity[t] if f_prev > 0.0 else 0.0
-                total += fn[arm]
-                delta = length[n]
-                f = 0.0
+            vel, lengths = velocity.tolist(), length.tolist()
+            for (arm, n, t), tip, rows in zip(hands, tips, jac_rows, strict=True):
+                v = vel[n]
+                w = vel[t]
+                delta = lengths[n]
                 if delta > 0.0:
                     if delta >= depth:
                         c = c_max
@@ -142,30 +174,43 @@ class ImplicitHandContact:
                         u = delta / depth
                         c = c_max * u * u * (3.0 - 2.0 * u)
                     spring = k * delta**e
-                    f = spring + c * velocity[n]
-                    # backward Euler on the spring too: k(delta_next) ~ k(delta) + K h v_next with
-                    # K = e k delta^(e-1), i.e. an extra implicit damping h K
-                    stiff_damping = h * e * spring / delta
+                    f = spring + c * v
+                else:
+                    f = 0.0
                 if f <= 0.0:
                     ctrl[n] = ctrl[t] = 0.0
                     bias[n, 2] = bias[t, 2] = 0.0
                     applied[arm] = (0.0, 0.0, 0.0, 0.0)
                     continue
-                ctrl[n] = -spring
-                bias[n, 2] = -(c + stiff_damping)
-                v0 = velocity[t]
-                mu = mu_of(v0, params)
-                damping = -slope_of(v0, params) * f
-                if damping < 0.0:
-                    damping = 0.0
-                ctrl[t] = mu * f + damping * v0
-                bias[t, 2] = -damping
-                applied[arm] = (spring, c + stiff_damping, mu * f + damping * v0, damping)
-            if total > self.peak_total_normal_n:
-                self.peak_total_normal_n = total
+                jac_site(model, data, rows, None, tip)
+                f_exp = spring + (1.0 - theta) * c * v
+                c_imp = theta * c + h_e_theta * spring / delta
+                ctrl[n] = -f_exp
+                bias[n, 2] = -c_imp
+                # ADAMS friction and its slope at the current slip w
+                a = w if w >= 0.0 else -w
+                if a < vs:
+                    u = (w + vs) / two_vs
+                    mu = mu_s - 2.0 * mu_s * u * u * (3.0 - 2.0 * u)
+                    d_imp = 6.0 * mu_s * u * (1.0 - u) / vs * f  # -mu'(w) f_n >= 0
+                elif a < vd:
+                    u = (a - vs) / (vd - vs)
+                    mu = mu_s + d_mu * u * u * (3.0 - 2.0 * u)
+                    if w > 0.0:
+                        mu = -mu
+                    d_imp = 0.0  # negative damping: explicit
+                else:
+                    mu = -mu_k if w > 0.0 else mu_k
+                    d_imp = 0.0
+                off = mu * f + d_imp * w
+                ctrl[t] = off
+                bias[t, 2] = -d_imp
+                applied[arm] = (f_exp, c_imp, off, d_imp)
 
         #: Set the actuators from the current kinematics (call after ``mj_step1``).
         self.apply = apply
+        #: Record the forces the step applied (call after ``mj_step2``).
+        self.after_step = after_step
 
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n`."""

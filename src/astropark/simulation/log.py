@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -60,6 +60,16 @@ class TrajectoryLog:
     def set(self, row: int, name: str, value: float) -> None:
         """Write one value by column name."""
         self.data[row, self._index[name]] = value
+
+    def row_writer(self, names: Iterable[str]) -> Callable[[int, Iterable[float]], None]:
+        """A writer of ``names``' values into a row in one assignment (for per-tick logging)."""
+        group = self.group(names)
+        data = self.data
+
+        def write(row: int, values: Iterable[float]) -> None:
+            data[row, group] = values
+
+        return write
 
 
 @dataclass(frozen=True, eq=False)

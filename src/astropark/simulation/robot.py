@@ -311,8 +311,11 @@ def _ensure_sensors_and_wall(spec: mujoco.MjSpec) -> None:
 #: Site transmission at the tip with the wall surface as ``refsite``: their length is the tip's
 #: position in the wall frame (x: penetration, y: along the wall) and their velocity its rate.
 def contact_actuators() -> dict[str, tuple[str, list[float]]]:
-    return {f"contact_{axis}_{side}": (f"hand_tip_{side}", gear)
-            for side in ARMS for axis, gear in (("normal", [1.0, 0, 0, 0, 0, 0]), ("tangential", [0, 1.0, 0, 0, 0, 0]))}
+    return {
+        f"contact_{axis}_{side}": (f"hand_tip_{side}", gear)
+        for side in ARMS
+        for axis, gear in (("normal", [1.0, 0, 0, 0, 0, 0]), ("tangential", [0, 1.0, 0, 0, 0, 0]))
+    }
 
 
 def _add_contact_actuators(spec: mujoco.MjSpec) -> None:

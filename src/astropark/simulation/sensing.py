@@ -27,21 +27,30 @@ class SensorReader:
             name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SENSOR, sid)
             sl[name] = slice(int(model.sensor_adr[sid]), int(model.sensor_adr[sid] + model.sensor_dim[sid]))
         self._sl = sl
+        # scalar positions in sensordata, read from one list per tick (faster than slicing)
+        self._idx = {
+            "yaw": sl["torso_yaw_pos"].start,
+            "omega": sl["torso_angvel"].start + 2,
+            "px": sl["torso_pos"].start,
+            "py": sl["torso_pos"].start + 1,
+            "vx": sl["torso_linvel"].start,
+            "vy": sl["torso_linvel"].start + 1,
+            **{f"{j}_{a}_pos": sl[f"{j}_{a}_pos"].start for a in ARMS for j in _J},
+            **{f"{j}_{a}_vel": sl[f"{j}_{a}_vel"].start for a in ARMS for j in _J},
+        }
         self.noise = noise if noise is not None and noise.active else None
         self._rng = np.random.default_rng(noise.seed) if self.noise is not None else None
 
     def read(self, sensordata: np.ndarray, time_s: float) -> SensorReadings:
-        sd, sl = sensordata, self._sl
-        lin = sd[sl["torso_linvel"]]
-        pos = sd[sl["torso_pos"]]
-        q = {a: tuple(float(sd[sl[f"{j}_{a}_pos"]][0]) for j in _J) for a in ARMS}
-        qd = {a: tuple(float(sd[sl[f"{j}_{a}_vel"]][0]) for j in _J) for a in ARMS}
+        sd, i = sensordata.tolist(), self._idx
+        q = {a: tuple(sd[i[f"{j}_{a}_pos"]] for j in _J) for a in ARMS}
+        qd = {a: tuple(sd[i[f"{j}_{a}_vel"]] for j in _J) for a in ARMS}
         readings = SensorReadings(
             time_s=time_s,
-            torso_yaw_rad=float(sd[sl["torso_yaw_pos"]][0]),
-            torso_omega_rad_s=float(sd[sl["torso_angvel"]][2]),
-            torso_position_m=(float(pos[0]), float(pos[1])),
-            torso_velocity_m_s=(float(lin[0]), float(lin[1])),
+            torso_yaw_rad=sd[i["yaw"]],
+            torso_omega_rad_s=sd[i["omega"]],
+            torso_position_m=(sd[i["px"]], sd[i["py"]]),
+            torso_velocity_m_s=(sd[i["vx"]], sd[i["vy"]]),
             q_rad=q,  # type: ignore[arg-type]
             qd_rad_s=qd,  # type: ignore[arg-type]
         )

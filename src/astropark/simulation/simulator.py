@@ -75,12 +75,13 @@ class Simulator:
                 unstable accelerations.
         """
         model = self.robot.model
-        step1, step2, apply = mujoco.mj_step1, mujoco.mj_step2, hands.apply
+        step1, step2, apply, after = mujoco.mj_step1, mujoco.mj_step2, hands.apply, hands.after_step
         before = data.time
         for _ in range(self.substeps):
             step1(model, data)
             apply()
             step2(model, data)
+            after()
         if not data.time > before:
             raise PhysicsError(f"simulation time did not advance at t = {before:.6f} s")
         if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
@@ -98,17 +99,44 @@ class Simulator:
         tips = (ids["hand_tip_left"], ids["hand_tip_right"])
         front = ids["torso_front"]
         if ids.get("contact_normal_left", -1) >= 0:
-            hands: HandContact | ImplicitHandContact = ImplicitHandContact(model, data, ids, self.contact)
+            hands: HandContact | ImplicitHandContact = ImplicitHandContact(
+                model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact
+            )
         else:
             hands = HandContact(model, data, tips, wall, self.contact)
         sensors = SensorReader(model, self.sensing)
         n_ctrl = int(math.floor(duration_s / self.control_period_s + 1e-9))
         log = TrajectoryLog(n_ctrl + 1)
-        g_base_q = log.group(("torso_x_m", "torso_y_m", "torso_yaw_rad"))
-        g_base_v = log.group(("torso_vx_m_s", "torso_vy_m_s", "torso_omega_rad_s"))
-        g_q = log.group(f"q_{j}_{a}_rad" for a in ARMS for j in JOINTS)
-        g_qd = log.group(f"qd_{j}_{a}_rad_s" for a in ARMS for j in JOINTS)
-        g_tau = log.group(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow"))
+        write_scalars = log.row_writer(
+            (
+                "time_s",
+                "fn_left_n",
+                "ft_left_n",
+                "fn_right_n",
+                "ft_right_n",
+                "gap_left_m",
+                "tip_y_left_m",
+                "gap_right_m",
+                "tip_y_right_m",
+                "fn_max_in_period_n",
+                "expected_force_n",
+                "expected_velocity_m_s",
+                "lambda",
+            )
+        )
+        write_state = log.row_writer(
+            (
+                "torso_x_m",
+                "torso_y_m",
+                "torso_yaw_rad",
+                "torso_vx_m_s",
+                "torso_vy_m_s",
+                "torso_omega_rad_s",
+                *(f"q_{j}_{a}_rad" for a in ARMS for j in JOINTS),
+                *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in JOINTS),
+            )
+        )
+        write_tau = log.row_writer(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow"))
         base_q = [ids["torso_x_qpos"], ids["torso_y_qpos"], ids["torso_yaw_qpos"]]
         base_v = [ids["torso_x_dof"], ids["torso_y_dof"], ids["torso_yaw_dof"]]
         qadr = [ids[f"{j}_{a}_qpos"] for a in ARMS for j in JOINTS]
@@ -125,21 +153,29 @@ class Simulator:
             out = self.controller.compute(sensors.read(data.sensordata, t))
             for a in ARMS:
                 data.ctrl[motors[a][0]], data.ctrl[motors[a][1]] = out.torque_n_m[a]
-            log.set(k, "time_s", t)
-            log.put(k, g_base_q, data.qpos[base_q])
-            log.put(k, g_base_v, data.qvel[base_v])
-            log.put(k, g_q, data.qpos[qadr])
-            log.put(k, g_qd, data.qvel[dadr])
-            log.put(k, g_tau, (*out.torque_n_m["left"], *out.torque_n_m["right"]))
-            for a, tip in zip(ARMS, tips, strict=False):
-                log.set(k, f"fn_{a}_n", hands.normal_force_n[a])
-                log.set(k, f"ft_{a}_n", hands.tangential_force_n[a])
-                log.set(k, f"gap_{a}_m", wall - site_xpos[tip, 0])
-                log.set(k, f"tip_y_{a}_m", site_xpos[tip, 1])
-            log.set(k, "fn_max_in_period_n", hands.peak_total_normal_n)
-            log.set(k, "expected_force_n", out.expected_force_n)
-            log.set(k, "expected_velocity_m_s", out.expected_velocity_m_s)
-            log.set(k, "lambda", out.lam)
+            qpos, qvel = data.qpos, data.qvel
+            write_state(k, (*qpos[base_q], *qvel[base_v], *qpos[qadr], *qvel[dadr]))
+            write_tau(k, (*out.torque_n_m["left"], *out.torque_n_m["right"]))
+            fn, ft = hands.normal_force_n, hands.tangential_force_n
+            tl, tr = tips
+            write_scalars(
+                k,
+                (
+                    t,
+                    fn["left"],
+                    ft["left"],
+                    fn["right"],
+                    ft["right"],
+                    wall - site_xpos[tl, 0],
+                    site_xpos[tl, 1],
+                    wall - site_xpos[tr, 0],
+                    site_xpos[tr, 1],
+                    hands.peak_total_normal_n,
+                    out.expected_force_n,
+                    out.expected_velocity_m_s,
+                    out.lam,
+                ),
+            )
             rows = k + 1
             hands.reset_peak()
             if k == n_ctrl:
