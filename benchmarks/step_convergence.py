@@ -1,6 +1,7 @@
-"""Physics-step convergence of the B.1 parking: peak force, t_d and s at dt and dt/5.
+"""Physics-step convergence of B.1, B.2 at 3.5 m/s and B.4 (travel-limited): the default
+physics against a converged explicit reference (astropark.experiments.convergence).
 
-Prints one JSON line per step and, last, the relative differences between dt and dt/5.
+Prints a table, then one JSON line per case and step, the last line a JSON summary.
 """
 
 from __future__ import annotations
@@ -8,37 +9,42 @@ from __future__ import annotations
 import json
 import sys
 
-from astropark import ParkingConfig, run_parking
+from astropark import builtin_studies
+from astropark.experiments.convergence import BAR, step_study
 
 
-def main(dt: float = 1e-5) -> None:
-    rows = {}
-    for step in (dt, dt / 5):
-        res = run_parking(ParkingConfig().replace({"physics.timestep_s": step, "scenario.duration_s": 1.2}))
-        f = res.summary.robot
-        rows[step] = (f.peak_force_n, f.stabilization_time_s, f.parking_distance_m)
+def main(extra_steps: tuple[float, ...] = (5e-5, 2e-4)) -> None:
+    studies = builtin_studies()
+    cases = {
+        "B.1": studies["B.1"].cases[0].config("travel-limited"),
+        "B.2 3.5 m/s": studies["B.2"].cases[2].config("travel-limited"),
+        "B.4": studies["B.4"].cases[0].config("travel-limited"),
+    }
+    rows = step_study(cases, extra_steps)
+    print(
+        f"{'case':12} {'dt (s)':>8} {'ref dt':>8} {'f_max':>8} {'t_d':>8} {'s':>8} {'dt_h ms':>8} {'dt_d ms':>8} "
+        f"{'yaw deg':>8} {'v_y m/s':>8}  bar"
+    )
+    for r in rows:
         print(
-            json.dumps(
-                {
-                    "timestep_s": step,
-                    "peak_force_n": rows[step][0],
-                    "stabilization_time_s": rows[step][1],
-                    "parking_distance_m": rows[step][2],
-                    "touchdown_peak_force_n": res.summary.touchdown_peak_force_n,
-                }
-            )
+            f"{r['case']:12} {r['timestep_s']:8.1e} {r['reference_timestep_s']:8.1e} {r['peak_force_rel']:+8.4f} "
+            f"{r['stabilization_time_rel']:+8.4f} {r['parking_distance_rel']:+8.4f} "
+            f"{1e3 * r['peak_time_diff_s']:+8.2f} {1e3 * r['stabilization_time_diff_s']:+8.2f} "
+            f"{r['final_yaw_diff_deg']:+8.4f} {r['final_vy_diff_m_s']:+8.5f}  {'pass' if r['within_bar'] else 'FAIL'}"
         )
-    a, b = rows[dt], rows[dt / 5]
+    for r in rows:
+        print(json.dumps(r))
+    default = [r for r in rows if r["timestep_s"] == rows[0]["timestep_s"]]
     print(
         json.dumps(
             {
-                "rel_diff_peak_force": abs(a[0] / b[0] - 1),
-                "rel_diff_t_d": abs(a[1] / b[1] - 1),
-                "rel_diff_s": abs(a[2] / b[2] - 1),
+                "default_timestep_s": rows[0]["timestep_s"],
+                "bar": BAR,
+                "all_cases_within_bar": all(r["within_bar"] for r in default),
             }
         )
     )
 
 
 if __name__ == "__main__":
-    main(float(sys.argv[1]) if len(sys.argv) > 1 else 1e-5)
+    main(tuple(float(a) for a in sys.argv[1:]) or (5e-5, 2e-4))

@@ -1,4 +1,5 @@
-"""Sweep throughput: runs per second with 1 and 2 local workers, same runs, same machine.
+"""Sweep throughput: runs per second with 1 and 2 local workers, same runs, same machine. The
+runs are drawn as in examples/sweep_mc200.toml: 1.2 s of simulated time each.
 
 Last line: {"runs_per_s_1": ..., "runs_per_s_2": ..., "ratio": ...}.
 """
@@ -19,12 +20,13 @@ seed = 11
 samples = {n}
 
 [fixed]
-scenario.duration_s = 0.6
+scenario.duration_s = 1.2
 expected.scaling = "travel-limited"
 
 [random]
-scenario.v_x_m_s = {{ uniform = [0.8, 1.4] }}
-scenario.mass_kg = {{ uniform = [70.0, 90.0] }}
+scenario.v_x_m_s = {{ uniform = [0.5, 2.0] }}
+scenario.v_y_m_s = {{ uniform = [0.0, 0.5] }}
+scenario.mass_kg = {{ uniform = [60.0, 100.0] }}
 """
 
 
@@ -42,7 +44,7 @@ def rate(workers: int, n: int) -> float:
 
 def _warm(d: str, workers: int) -> Path:
     p = Path(d) / "warm.toml"
-    p.write_text(SPEC.format(n=2 * workers).replace("scenario.duration_s = 0.6", "scenario.duration_s = 0.05"))
+    p.write_text(SPEC.format(n=2 * workers).replace("scenario.duration_s = 1.2", "scenario.duration_s = 0.05"))
     return p
 
 

@@ -89,7 +89,7 @@ def test_replace_forms_and_coercion():
         ({"scenario.mass_kg": 0.0}, "scenario.mass_kg must be a finite number > 0, got 0$"),
         ({"scenario.mass_kg": True}, "scenario.mass_kg must be a number"),
         ({"sensing.seed": 1.5}, "sensing.seed must be an integer"),
-        ({"contact.v_friction_m_s": 0.01}, "contact.v_friction_m_s must be > contact.v_stiction_m_s"),
+        ({"contact.v_friction_m_s": 0.001}, "contact.v_friction_m_s must be > contact.v_stiction_m_s"),
         ({"expected.identification": "magic"}, "expected.identification must be one of refined, paper"),
         ({"scenario.mass_kg": None}, "cannot be unset"),
     ],

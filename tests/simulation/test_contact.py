@@ -98,7 +98,7 @@ def test_friction_coefficient_is_exported():
 
 @pytest.mark.parametrize(
     "kwargs,match",
-    [({"mu_k": 0.9}, "mu_k"), ({"k_n_per_m_e": -1.0}, "k_n_per_m_e"), ({"v_friction_m_s": 1e-3}, "v_friction_m_s")],
+    [({"mu_k": 0.9}, "mu_k"), ({"k_n_per_m_e": -1.0}, "k_n_per_m_e"), ({"v_friction_m_s": 1e-4}, "v_friction_m_s")],
 )
 def test_bad_contact_params(kwargs, match):
     with pytest.raises(ParameterError, match=match):

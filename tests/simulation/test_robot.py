@@ -128,8 +128,12 @@ def test_energy_drift_shrinks_with_step(integrator):
     drifts = []
     for dt in (2e-4, 5e-5):
         steps = int(0.2 / dt)
-        _, out = _free_run({}, {"timestep_s": dt, "integrator": integrator, "mode": "reference" if integrator == "euler" else "implicit"},
-                           steps, damping_off=True)
+        _, out = _free_run(
+            {},
+            {"timestep_s": dt, "integrator": integrator, "mode": "reference" if integrator == "euler" else "implicit"},
+            steps,
+            damping_off=True,
+        )
         e = np.array([o[1] for o in out])
         drifts.append(np.max(np.abs(e - e[0])) / abs(e[0]))
     assert drifts[1] < drifts[0] / 2

@@ -84,8 +84,9 @@ def b1():
 
 @pytest.mark.slow
 def test_b1_trajectory_unchanged(b1):
-    """B.1 is bit for bit the recorded trajectory (recorded after the lead-in filtering fix; the
-    configuration redesign before it was checked bit-identical to astropark 0.1)."""
+    """B.1 is bit for bit the recorded trajectory (recorded with the implicit contact physics and
+    the ADAMS friction law; the configuration redesign before them was checked bit-identical to
+    astropark 0.1)."""
     before = pd.read_parquet(DATA / "b1_trajectory.parquet")
     assert list(before.columns) == list(b1.trajectory.columns)
     np.testing.assert_array_equal(before.to_numpy(), b1.trajectory.to_numpy())

@@ -158,8 +158,9 @@ class ContactParams(_Section):
         c_max_n_s_per_m: maximum damping c_a, N s/m.
         depth_m: penetration d at which the damping is full, m.
         mu_s, mu_k: static and kinetic friction coefficients.
-        v_stiction_m_s: stiction transition speed v_s, m/s.
-        v_friction_m_s: friction transition speed v_d, m/s.
+        v_stiction_m_s: stiction transition speed v_s, m/s (3e-3: chosen from the v_s study in the
+            README; below it B.4 holds its hands with less creep, and 1e-3 still parks).
+        v_friction_m_s: friction transition speed v_d, m/s (the rule v_d = 2.5 v_s).
     """
 
     SECTION: ClassVar[str] = "contact"
@@ -169,8 +170,8 @@ class ContactParams(_Section):
     depth_m: float = CONTACT_DEPTH_M
     mu_s: float = FRICTION_MU_S
     mu_k: float = FRICTION_MU_K
-    v_stiction_m_s: float = 2e-2
-    v_friction_m_s: float = 5e-2
+    v_stiction_m_s: float = 3e-3
+    v_friction_m_s: float = 7.5e-3
 
     def __post_init__(self) -> None:
         self._positive("k_n_per_m_e", "exponent", "depth_m", "v_stiction_m_s", "v_friction_m_s")

@@ -159,29 +159,17 @@ def _study_runs(cache: Path, reuse: bool) -> dict[tuple[str, str, str], CaseRun]
     return runs
 
 
-def _convergence(b1: ParkingResult) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """B.1 and B.2 at 3.5 m/s at the default physics step and a fifth of it."""
-    conv = []
-    dt0 = ParkingConfig().physics.timestep_s
-    fast = {"scenario.v_x_m_s": 3.5, "expected.scaling": "travel-limited", "scenario.duration_s": 1.0}
-    for name, base in (("B.1", ParkingConfig()), ("B.2 3.5 m/s travel-limited", ParkingConfig().replace(fast))):
-        for dt in (dt0, dt0 / 5):
-            r = b1 if (name == "B.1" and dt == dt0) else run_parking(base.replace({"physics.timestep_s": dt}))
-            f = r.summary.robot
-            conv.append(
-                {
-                    "case": name,
-                    "dt": dt,
-                    "f": f.peak_force_n,
-                    "td": f.stabilization_time_s,
-                    "s": f.parking_distance_m,
-                    "touch": r.summary.touchdown_peak_force_n,
-                }
-            )
-    rel = [
-        {"case": conv[i]["case"], **{k: abs(conv[i][k] / conv[i + 1][k] - 1) for k in ("f", "td", "s")}} for i in (0, 2)
-    ]
-    return conv, rel
+def _convergence() -> list[dict[str, Any]]:
+    """The step-convergence study of B.1, B.2 at 3.5 m/s and B.4 (travel-limited)."""
+    from ..experiments.convergence import step_study
+
+    studies = builtin_studies()
+    cases = {
+        "B.1": studies["B.1"].cases[0].config("travel-limited"),
+        "B.2 3.5 m/s": studies["B.2"].cases[2].config("travel-limited"),
+        "B.4": studies["B.4"].cases[0].config("travel-limited"),
+    }
+    return step_study(cases)
 
 
 def _table_iv(b1: ParkingResult) -> list[dict[str, Any]]:
@@ -298,7 +286,10 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
         [v for k, v in tl.items() if k[0] == "B.3"], "mass_kg", "Figs. 21-22 (B.3)", s_max
     )
     figs |= _b4_figs(next(v for k, v in tl.items() if k[0] == "B.4"))
-    conv, conv_rel = _convergence(b1)
+    conv = _convergence()
+    from ..experiments.stiction_study import stiction_study
+
+    stiction = stiction_study()
     anims, anim_note = _animations(out_p, b1_dir) if animations else ({}, "")
     scaling_rows = _scaling_rows()
     facts = _facts(b1, scaling_rows)
@@ -307,6 +298,7 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
     )
     env.filters["f"] = _fmt
     env.filters["pct"] = lambda x: f"{100 * x:+.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"
+    env.filters["pct2"] = lambda x: f"{100 * x:+.2f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     html = env.get_template("report.html.j2").render(
         version=__version__,
         generated=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
@@ -317,7 +309,7 @@ def build_report(out: str | Path, *, reuse: bool = True, animations: bool = True
         scaling_rows=scaling_rows,
         figs=figs,
         conv=conv,
-        conv_rel=conv_rel,
+        stiction=stiction,
         anims=anims,
         anim_note=anim_note,
         human=b1.human,

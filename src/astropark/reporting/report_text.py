@@ -53,13 +53,15 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
         "would push the tip along the wall from the first instant.",
     ),
     (
-        "Friction transition speeds v_s = 0.02 m/s, v_d = 0.05 m/s",
-        "The stiction damper mu_s f_n/v_s must stay stable for the explicit step.",
+        "ADAMS contact friction, v_s = 3e-3 m/s, v_d = 2.5 v_s",
+        "The coefficient passes through zero slip with a slope, as ADAMS documents it. The stiction-speed study "
+        "below shows a smaller v_s holding the hands with less creep; its stiff slope is integrated implicitly.",
     ),
     (
-        "MuJoCo Euler at 1e-5 s, contact applied between mj_step1 and mj_step2",
-        "Coarser steps chatter at touchdown at the highest forces (B.2 at 3.5 m/s, travel-limited). The "
-        "convergence table measures dt against dt/5 for this report's runs.",
+        "Physics step 1e-4 s: the contact law's IMPACT damping (trapezoidal) and friction slope (backward Euler) "
+        "integrated implicitly by MuJoCo's implicitfast, through actuators at the hand tips",
+        "Explicit Euler needed 1e-5 s. The forces are recorded at the step's own Jacobian, as the integrator "
+        "applied them. The convergence table measures the default step against a converged explicit reference.",
     ),
     (
         "Damping law c(t) v in the damping phase",

@@ -14,12 +14,13 @@ u = clip((x - x0)/(x1 - x0), 0, 1).
 Tangential force (eqs. 14-15): ADAMS's contact friction, mu(v) f_n with the signed
 coefficient of :func:`friction_coefficient`: through zero slip with a slope (-1.5 mu_s / v_s,
 a stiff viscous region that holds a stuck hand), -mu_s at the stiction transition speed v_s,
-stepping to -mu_k at the friction transition speed v_d and beyond (signs for positive slip). Transition speeds (engineering choice): v_s = 0.02 m/s, v_d = 0.05 m/s. The stiction
-ramp acts like a tangential damper of mu_s f_n / v_s at the tip; with ADAMS's usual 1e-3 m/s
-that is 1.6e5 N s/m at 200 N, which explicit integration of a 0.5 kg hand at a 5e-5 s step
-cannot hold (stable only below 2 m / c = 6e-6 s): the hands chattered in stick-slip at the
-control rate. At 0.02 m/s the damper is 8e3 N s/m (stable below 1.2e-4 s) and a stuck hand
-creeps at F_t / (mu_s f_n / v_s), a few mm/s at most.
+stepping to -mu_k at the friction transition speed v_d and beyond (signs for positive slip).
+
+Transition speeds (engineering choice, from a study of v_s in 1e-3..1e-1 m/s with v_d = 2.5 v_s
+at the default physics step): v_s = 3e-3 m/s, v_d = 7.5e-3 m/s. The slope through zero slip
+acts like a tangential damper of 1.5 mu_s f_n / v_s at the tip, 4e4 N s/m at 100 N: far too
+stiff for an explicit step, it is integrated implicitly (:mod:`.hand_contact`). A smaller v_s
+holds a stuck hand with less creep (B.4: 6.8 mm of hand slip at 3e-3 m/s, 16.5 mm at 0.1 m/s).
 """
 
 from __future__ import annotations
