@@ -1,0 +1,116 @@
+"""The implicit hand contact (the default physics) against the explicit reference law."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from astropark.config import ContactParams, ParkingConfig, PhysicsConfig
+from astropark.errors import ParameterError
+from astropark.simulation import build_robot_for
+from astropark.simulation.hand_contact import HandContact, ImplicitHandContact
+
+
+def test_implicit_mode_needs_implicitfast_and_reference_is_explicit():
+    with pytest.raises(ParameterError, match="physics.integrator must be implicitfast"):
+        PhysicsConfig(mode="implicit", integrator="euler")
+    ref = PhysicsConfig.reference()
+    assert (ref.mode, ref.timestep_s, ref.integrator) == ("reference", 1e-5, "euler")
+    implicit = build_robot_for(ParkingConfig())
+    explicit = build_robot_for(
+        ParkingConfig().replace(
+            {"physics.mode": "reference", "physics.integrator": "euler", "physics.timestep_s": 1e-5}
+        )
+    )
+    assert implicit.model.nu == explicit.model.nu + 4  # normal and tangential contact actuators per hand
+    for name in ("contact_normal_left", "contact_tangential_right"):
+        assert implicit.ids[name] >= 0 and explicit.ids[name] == -1
+
+
+def _pressed(mode: str, integrator: str, h: float, mu: float, t_end: float = 0.2):
+    """Both hands pressed against the wall by constant joint torques, no controller."""
+    cfg = ParkingConfig().replace({"physics.mode": mode, "physics.timestep_s": h, "physics.integrator": integrator})
+    robot = build_robot_for(cfg)
+    m, d = robot.model, mujoco.MjData(robot.model)
+    mujoco.mj_resetDataKeyframe(m, d, robot.ids["contact_key"])
+    mujoco.mj_forward(m, d)
+    params = ContactParams(mu_s=mu, mu_k=min(mu, 0.76))
+    tips = (robot.ids["hand_tip_left"], robot.ids["hand_tip_right"])
+    if mode == "implicit":
+        hands = ImplicitHandContact(m, d, robot.ids | {"tip_left": tips[0], "tip_right": tips[1]}, params)
+    else:
+        hands = HandContact(m, d, tips, robot.wall_x_m, params)
+    for arm, sign in (("left", 1.0), ("right", -1.0)):
+        d.ctrl[robot.ids[f"shoulder_{arm}_motor"]] = 3.0 * sign
+        d.ctrl[robot.ids[f"elbow_{arm}_motor"]] = 8.0 * sign
+    marks, out = (0.05, 0.1, 0.2), {}
+    for _ in range(int(round(t_end / h))):
+        mujoco.mj_step1(m, d)
+        hands.apply()
+        mujoco.mj_step2(m, d)
+        hands.after_step()
+        for t in marks:
+            if abs(d.time - t) < h / 2:
+                out[t] = (hands.normal_force_n["left"], float(d.qpos[robot.ids["torso_x_qpos"]]))
+    return out
+
+
+def test_implicit_contact_at_ten_times_the_step_matches_the_explicit_law():
+    """Without friction, 1e-4 s implicit against 1e-5 s explicit: forces within 1 %, torso within 10 um."""
+    ref = _pressed("reference", "euler", 1e-5, 0.0)
+    imp = _pressed("implicit", "implicitfast", 1e-4, 0.0)
+    for t in (0.05, 0.1, 0.2):
+        assert imp[t][0] == pytest.approx(ref[t][0], rel=0.01, abs=0.2), t
+        assert imp[t][1] == pytest.approx(ref[t][1], abs=1e-5), t
+
+
+def test_implicit_contact_with_friction_converges_to_the_explicit_law():
+    """With friction the implicit law approaches the explicit one as the step shrinks (hands
+    pushed sideways by constant torques: a harder case than a parking, see the README)."""
+    ref = _pressed("reference", "euler", 2.5e-6, 0.8)
+    errors = []
+    for h in (1e-4, 1e-5):
+        imp = _pressed("implicit", "implicitfast", h, 0.8)
+        errors.append(max(abs(imp[t][0] / ref[t][0] - 1) for t in (0.05, 0.1, 0.2)))
+        assert all(imp[t][1] == pytest.approx(ref[t][1], abs=2e-4) for t in (0.05, 0.1, 0.2))
+    assert errors[1] < 0.05 and errors[1] < errors[0] / 3  # measured: 12 % at 1e-4 s, 3 % at 1e-5 s
+
+
+def test_implicit_contact_never_pulls():
+    """A hand moving away from the wall gets no force (unilateral), and friction stays in its cone."""
+    cfg = ParkingConfig()
+    robot = build_robot_for(cfg)
+    m, d = robot.model, mujoco.MjData(robot.model)
+    mujoco.mj_resetDataKeyframe(m, d, robot.ids["contact_key"])
+    tips = (robot.ids["hand_tip_left"], robot.ids["hand_tip_right"])
+    hands = ImplicitHandContact(m, d, robot.ids | {"tip_left": tips[0], "tip_right": tips[1]}, ContactParams())
+    d.qvel[robot.ids["torso_x_dof"]] = -0.5  # the robot recoils from the wall
+    forces = []
+    for _ in range(200):
+        mujoco.mj_step1(m, d)
+        hands.apply()
+        mujoco.mj_step2(m, d)
+        hands.after_step()
+        for arm in ("left", "right"):
+            fn, ft = hands.normal_force_n[arm], hands.tangential_force_n[arm]
+            assert fn >= 0.0 and abs(ft) <= ContactParams().mu_s * fn + 1e-9
+            forces.append(fn)
+    assert max(forces) == 0.0
+
+
+@pytest.mark.slow
+def test_b1_default_physics_converged_against_the_reference():
+    from astropark.experiments.parking import run_parking
+
+    ref = run_parking(
+        ParkingConfig().replace(
+            {"physics.mode": "reference", "physics.timestep_s": 5e-6, "physics.integrator": "euler"}
+        )
+    ).summary.robot
+    new = run_parking(ParkingConfig()).summary.robot
+    assert new.peak_force_n == pytest.approx(ref.peak_force_n, rel=5e-3)
+    assert new.stabilization_time_s == pytest.approx(ref.stabilization_time_s, rel=5e-3)
+    assert new.parking_distance_m == pytest.approx(ref.parking_distance_m, rel=5e-3)
+    assert abs(new.peak_time_s - ref.peak_time_s) <= 1e-3 + 1e-9
+    assert np.isfinite(new.velocity_fluctuation_m_s2)
