@@ -158,8 +158,9 @@ class ContactParams(_Section):
         c_max_n_s_per_m: maximum damping c_a, N s/m.
         depth_m: penetration d at which the damping is full, m.
         mu_s, mu_k: static and kinetic friction coefficients.
-        v_stiction_m_s: stiction transition speed v_s, m/s.
-        v_friction_m_s: friction transition speed v_d, m/s.
+        v_stiction_m_s: stiction transition speed v_s, m/s (3e-3: chosen from the v_s study in the
+            README; below it B.4 holds its hands with less creep, and 1e-3 still parks).
+        v_friction_m_s: friction transition speed v_d, m/s (the rule v_d = 2.5 v_s).
     """
 
     SECTION: ClassVar[str] = "contact"
@@ -169,8 +170,8 @@ class ContactParams(_Section):
     depth_m: float = CONTACT_DEPTH_M
     mu_s: float = FRICTION_MU_S
     mu_k: float = FRICTION_MU_K
-    v_stiction_m_s: float = 2e-2
-    v_friction_m_s: float = 5e-2
+    v_stiction_m_s: float = 3e-3
+    v_friction_m_s: float = 7.5e-3
 
     def __post_init__(self) -> None:
         self._positive("k_n_per_m_e", "exponent", "depth_m", "v_stiction_m_s", "v_friction_m_s")
@@ -326,24 +327,43 @@ class ExpectedConfig(_Section):
 
 
 INTEGRATORS = ("euler", "implicitfast")
+PHYSICS_MODES = ("implicit", "reference")
+#: The explicit reference: the contact law as applied forces at a 10 us Euler step.
+REFERENCE_TIMESTEP_S = 1e-5
 
 
 @dataclass(frozen=True)
 class PhysicsConfig(_Section):
-    """The physics step.
+    """The physics step and how the contact law is integrated.
 
     Attributes:
-        timestep_s: physics step, s.
-        integrator: ``euler`` (MuJoCo's semi-implicit Euler) or ``implicitfast``. RK4 cannot be
-            split into ``mj_step1``/``mj_step2``, where the contact law is applied.
+        mode: ``implicit`` (default): the contact law's stiff terms, the IMPACT damping and the
+            friction slope near zero slip, are carried by actuators at the hand tips whose
+            velocity derivatives MuJoCo's ``implicitfast`` integrates implicitly, so the step can
+            be large. ``reference``: the whole law applied explicitly as forces, the check
+            (use ``timestep_s = 1e-5``, see :meth:`reference`).
+        timestep_s: physics step, s. The default 1e-4 s keeps B.1, B.2 at 3.5 m/s and B.4 within
+            0.4 % of the converged reference in peak force, t_d and s
+            (``benchmarks/step_convergence.py``); 2e-4 s is unstable for B.4.
+        integrator: ``implicitfast`` (needed by ``implicit`` mode) or ``euler`` (MuJoCo's
+            semi-implicit Euler). RK4 cannot be split into ``mj_step1``/``mj_step2``.
     """
 
     SECTION: ClassVar[str] = "physics"
-    timestep_s: float = 1e-5
-    integrator: str = "euler"
+    mode: str = "implicit"
+    timestep_s: float = 1e-4
+    integrator: str = "implicitfast"
 
     def __post_init__(self) -> None:
+        self._choice("mode", PHYSICS_MODES)
         self._positive("timestep_s")
         if self.integrator == "rk4":
             self._fail("integrator", "euler or implicitfast (rk4 cannot be split into mj_step1/mj_step2)")
         self._choice("integrator", INTEGRATORS)
+        if self.mode == "implicit" and self.integrator != "implicitfast":
+            self._fail("integrator", "implicitfast in physics.mode = 'implicit' (the contact damping is implicit)")
+
+    @classmethod
+    def reference(cls) -> PhysicsConfig:
+        """The explicit reference physics: Euler at 1e-5 s, the contact law as applied forces."""
+        return cls(mode="reference", timestep_s=REFERENCE_TIMESTEP_S, integrator="euler")
