@@ -72,6 +72,84 @@ class TrajectoryLog:
         return write
 
 
+_JOINTS = ("shoulder", "elbow", "wrist")
+_STATE_COLUMNS = (
+    "torso_x_m",
+    "torso_y_m",
+    "torso_yaw_rad",
+    "torso_vx_m_s",
+    "torso_vy_m_s",
+    "torso_omega_rad_s",
+    *(f"q_{j}_{a}_rad" for a in ARMS for j in _JOINTS),
+    *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in _JOINTS),
+)
+_TORQUE_COLUMNS = tuple(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow"))
+_CONTACT_COLUMNS = (
+    "time_s",
+    "fn_left_n",
+    "ft_left_n",
+    "fn_right_n",
+    "ft_right_n",
+    "gap_left_m",
+    "tip_y_left_m",
+    "gap_right_m",
+    "tip_y_right_m",
+    "fn_max_in_period_n",
+    "expected_force_n",
+    "expected_velocity_m_s",
+    "lambda",
+)
+
+
+class TickLogger:
+    """Writes one control tick of a run into a :class:`TrajectoryLog`, by column name.
+
+    Args:
+        log: the table to fill.
+        ids: the robot's ids by name (qpos and dof addresses, hand-tip sites).
+        wall_x_m: the wall's position, m (the gaps are measured from it).
+    """
+
+    def __init__(self, log: TrajectoryLog, ids: dict[str, int], wall_x_m: float) -> None:
+        self._state = log.row_writer(_STATE_COLUMNS)
+        self._torque = log.row_writer(_TORQUE_COLUMNS)
+        self._contact = log.row_writer(_CONTACT_COLUMNS)
+        self._q = [ids[f"{j}_qpos"] for j in ("torso_x", "torso_y", "torso_yaw")] + [
+            ids[f"{j}_{a}_qpos"] for a in ARMS for j in _JOINTS
+        ]
+        self._v = [ids[f"{j}_dof"] for j in ("torso_x", "torso_y", "torso_yaw")] + [
+            ids[f"{j}_{a}_dof"] for a in ARMS for j in _JOINTS
+        ]
+        self._tips = (ids["hand_tip_left"], ids["hand_tip_right"])
+        self._wall = wall_x_m
+
+    def write(self, row: int, time_s: float, data, out, hands) -> None:  # type: ignore[no-untyped-def]
+        """Log ``data`` (MuJoCo state), ``out`` (the controller's output) and ``hands`` (the contact)."""
+        q, v = data.qpos[self._q].tolist(), data.qvel[self._v].tolist()
+        self._state(row, (*q[:3], *v[:3], *q[3:], *v[3:]))
+        self._torque(row, (*out.torque_n_m["left"], *out.torque_n_m["right"]))
+        fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall
+        tl, tr = self._tips
+        self._contact(
+            row,
+            (
+                time_s,
+                fn["left"],
+                ft["left"],
+                fn["right"],
+                ft["right"],
+                wall - xpos[tl, 0],
+                xpos[tl, 1],
+                wall - xpos[tr, 0],
+                xpos[tr, 1],
+                hands.peak_total_normal_n,
+                out.expected_force_n,
+                out.expected_velocity_m_s,
+                out.lam,
+            ),
+        )
+
+
 @dataclass(frozen=True, eq=False)
 class Trajectory:
     """A simulated parking, one row per control tick (columns in :data:`LOG_COLUMNS`).

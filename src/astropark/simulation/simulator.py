@@ -23,8 +23,8 @@ from ..control.controller import ParkingController
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, torso_hit_wall
 from .hand_contact import HandContact, ImplicitHandContact
-from .log import Trajectory, TrajectoryLog
-from .robot import JOINTS, Robot
+from .log import TickLogger, Trajectory, TrajectoryLog
+from .robot import Robot
 from .sensing import SensorReader
 
 
@@ -107,40 +107,7 @@ class Simulator:
         sensors = SensorReader(model, self.sensing)
         n_ctrl = int(math.floor(duration_s / self.control_period_s + 1e-9))
         log = TrajectoryLog(n_ctrl + 1)
-        write_scalars = log.row_writer(
-            (
-                "time_s",
-                "fn_left_n",
-                "ft_left_n",
-                "fn_right_n",
-                "ft_right_n",
-                "gap_left_m",
-                "tip_y_left_m",
-                "gap_right_m",
-                "tip_y_right_m",
-                "fn_max_in_period_n",
-                "expected_force_n",
-                "expected_velocity_m_s",
-                "lambda",
-            )
-        )
-        write_state = log.row_writer(
-            (
-                "torso_x_m",
-                "torso_y_m",
-                "torso_yaw_rad",
-                "torso_vx_m_s",
-                "torso_vy_m_s",
-                "torso_omega_rad_s",
-                *(f"q_{j}_{a}_rad" for a in ARMS for j in JOINTS),
-                *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in JOINTS),
-            )
-        )
-        write_tau = log.row_writer(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow"))
-        base_q = [ids["torso_x_qpos"], ids["torso_y_qpos"], ids["torso_yaw_qpos"]]
-        base_v = [ids["torso_x_dof"], ids["torso_y_dof"], ids["torso_yaw_dof"]]
-        qadr = [ids[f"{j}_{a}_qpos"] for a in ARMS for j in JOINTS]
-        dadr = [ids[f"{j}_{a}_dof"] for a in ARMS for j in JOINTS]
+        logger = TickLogger(log, ids, wall)
         motors = {a: (ids[f"shoulder_{a}_motor"], ids[f"elbow_{a}_motor"]) for a in ARMS}
         site_xpos = data.site_xpos
         failure: Failure | None = None
@@ -153,29 +120,7 @@ class Simulator:
             out = self.controller.compute(sensors.read(data.sensordata, t))
             for a in ARMS:
                 data.ctrl[motors[a][0]], data.ctrl[motors[a][1]] = out.torque_n_m[a]
-            qpos, qvel = data.qpos, data.qvel
-            write_state(k, (*qpos[base_q], *qvel[base_v], *qpos[qadr], *qvel[dadr]))
-            write_tau(k, (*out.torque_n_m["left"], *out.torque_n_m["right"]))
-            fn, ft = hands.normal_force_n, hands.tangential_force_n
-            tl, tr = tips
-            write_scalars(
-                k,
-                (
-                    t,
-                    fn["left"],
-                    ft["left"],
-                    fn["right"],
-                    ft["right"],
-                    wall - site_xpos[tl, 0],
-                    site_xpos[tl, 1],
-                    wall - site_xpos[tr, 0],
-                    site_xpos[tr, 1],
-                    hands.peak_total_normal_n,
-                    out.expected_force_n,
-                    out.expected_velocity_m_s,
-                    out.lam,
-                ),
-            )
+            logger.write(k, t, data, out, hands)
             rows = k + 1
             hands.reset_peak()
             if k == n_ctrl:
