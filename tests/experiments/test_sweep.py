@@ -160,7 +160,7 @@ def test_unreachable_dask_scheduler_leaves_nothing_behind(tmp_path):
 
 @pytest.mark.slow
 def test_interrupted_sweep_says_how_to_resume(tmp_path):
-    spec_path = _spec(tmp_path, samples=20, duration=0.3)  # ~10 s of runs: the signal lands mid-sweep
+    spec_path = _spec(tmp_path, samples=60, duration=1.0)  # ~10 s of runs: the signal lands mid-sweep
     out = tmp_path / "int"
     cmd = [sys.executable, "-m", "astropark", "sweep", str(spec_path), "--out", str(out), "--workers", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -169,7 +169,7 @@ def test_interrupted_sweep_says_how_to_resume(tmp_path):
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
-    assert len(stored_keys(out)) < 20, "the sweep finished before the signal: the test did not interrupt it"
+    assert len(stored_keys(out)) < 60, "the sweep finished before the signal: the test did not interrupt it"
     assert proc.returncode == 130
     assert "interrupted:" in err and "runs are stored in" in err and "again to resume" in err
     assert "Traceback" not in err
@@ -177,7 +177,7 @@ def test_interrupted_sweep_says_how_to_resume(tmp_path):
 
 @pytest.mark.slow
 def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path):
-    spec_path = _spec(tmp_path, samples=8, duration=0.3)
+    spec_path = _spec(tmp_path, samples=40, duration=1.0)
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "astropark", "sweep", str(spec_path), "--out", str(out), "--workers", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
