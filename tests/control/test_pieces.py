@@ -61,17 +61,3 @@ def test_velocity_mapping_defaults_are_the_papers_and_start_resets():
     assert vm.update(0.96, 1.0) == pytest.approx(1.0 + 20 * 0.01 + 0.01 * 0.01)
     vm.start(0.95, 1.0)
     assert vm.update(0.02, 0.0) == pytest.approx(1.0 + 20 * 0.02 + 0.01 * 0.02)  # lagging at the end: brake
-
-
-def test_arm_state_equals_the_separate_kinematics():
-    kin = ArmKinematics(0.34, 0.33, 0.08, 0.2)
-    rng = np.random.default_rng(3)
-    for arm in ("left", "right"):
-        for _ in range(20):
-            xy, vxy = tuple(rng.normal(0, 0.3, 2)), tuple(rng.normal(0, 1, 2))
-            yaw, omega = float(rng.normal(0, 0.2)), float(rng.normal(0, 1))
-            q, qd = tuple(rng.normal(0, 0.8, 3)), tuple(rng.normal(0, 2, 3))
-            tx, ty, vx, vy, j11, j12, j21, j22 = kin.arm_state(arm, xy, vxy, yaw, omega, q, qd)
-            np.testing.assert_allclose((tx, ty), kin.tip_world(arm, xy, yaw, q), atol=1e-12)
-            np.testing.assert_allclose((vx, vy), kin.tip_velocity(arm, xy, vxy, yaw, omega, q, qd), atol=1e-12)
-            np.testing.assert_allclose([[j11, j12], [j21, j22]], kin.tip_jacobian(yaw, q), atol=1e-12)

@@ -114,3 +114,34 @@ def test_b1_default_physics_converged_against_the_reference():
     assert new.parking_distance_m == pytest.approx(ref.parking_distance_m, rel=5e-3)
     assert abs(new.peak_time_s - ref.peak_time_s) <= 1e-3 + 1e-9
     assert np.isfinite(new.velocity_fluctuation_m_s2)
+
+
+@pytest.mark.parametrize("slip", [-0.2, -0.005, -0.002, -1e-4, 0.0, 1e-4, 0.002, 0.005, 0.2])
+def test_implicit_actuators_carry_the_adams_law(slip):
+    """The inlined law of the hot path sets the actuators as friction_coefficient / friction_slope say."""
+    from astropark.simulation.contact import friction_coefficient, friction_slope
+    from astropark.simulation.hand_contact import NORMAL_DAMPING_THETA
+
+    cfg = ParkingConfig()
+    robot = build_robot_for(cfg)
+    m, d = robot.model, mujoco.MjData(robot.model)
+    mujoco.mj_resetDataKeyframe(m, d, robot.ids["contact_key"])
+    mujoco.mj_forward(m, d)
+    p = ContactParams()
+    tips = (robot.ids["hand_tip_left"], robot.ids["hand_tip_right"])
+    hands = ImplicitHandContact(m, d, robot.ids | {"tip_left": tips[0], "tip_right": tips[1]}, p)
+    n, t = robot.ids["contact_normal_left"], robot.ids["contact_tangential_left"]
+    delta, rate = 4e-4, 2e-3
+    d.actuator_length[n], d.actuator_velocity[n], d.actuator_velocity[t] = delta, rate, slip
+    hands.apply()
+    f = p.k_n_per_m_e * delta**p.exponent + p.c_max_n_s_per_m * rate
+    damping = max(0.0, -friction_slope(slip, p) * f)
+    assert d.ctrl[t] == pytest.approx(friction_coefficient(slip, p) * f + damping * slip, rel=1e-12, abs=1e-12)
+    assert m.actuator_biasprm[t, 2] == pytest.approx(-damping, rel=1e-12, abs=1e-12)
+    theta = NORMAL_DAMPING_THETA
+    spring = p.k_n_per_m_e * delta**p.exponent
+    assert d.ctrl[n] == pytest.approx(-(spring + (1 - theta) * p.c_max_n_s_per_m * rate), rel=1e-12)
+    h = m.opt.timestep
+    assert m.actuator_biasprm[n, 2] == pytest.approx(
+        -(theta * p.c_max_n_s_per_m + theta * h * p.exponent * spring / delta), rel=1e-12
+    )

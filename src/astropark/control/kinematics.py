@@ -28,15 +28,10 @@ class ArmKinematics:
         for name in ("upper_arm_m", "forearm_m", "hand_m", "shoulder_y_m"):
             require_positive(name, getattr(self, name))
 
-    def _shoulder(self, arm: str, xy: tuple[float, float], yaw_rad: float) -> tuple[float, float]:
-        sy = self.shoulder_y_m if arm == "left" else -self.shoulder_y_m
-        return xy[0] - sy * math.sin(yaw_rad), xy[1] + sy * math.cos(yaw_rad)
-
     def tip_world(self, arm: str, xy: tuple[float, float], yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
         """Hand tip position in the world frame, m."""
-        sx, sy = self._shoulder(arm, xy, yaw_rad)
-        ox, oy = self.tip_offset(yaw_rad, q)
-        return np.array([sx + ox, sy + oy])
+        state = self.arm_state(arm, xy, (0.0, 0.0), yaw_rad, 0.0, q, (0.0, 0.0, 0.0))
+        return np.array(state[0:2])
 
     def tip_velocity(
         self,
@@ -49,42 +44,12 @@ class ArmKinematics:
         qd: tuple[float, float, float],
     ) -> np.ndarray:
         """Hand tip velocity in the world frame, m/s (rigid-body kinematics of the chain)."""
-        a1 = yaw_rad + q[0]
-        a2 = a1 + q[1]
-        a3 = a2 + q[2]
-        # link vectors, and the absolute rate of each link
-        l1x, l1y = self.upper_arm_m * math.cos(a1), self.upper_arm_m * math.sin(a1)
-        l2x, l2y = self.forearm_m * math.cos(a2), self.forearm_m * math.sin(a2)
-        l3x, l3y = self.hand_m * math.cos(a3), self.hand_m * math.sin(a3)
-        sx, sy = self._shoulder(arm, xy, yaw_rad)
-        w1 = omega + qd[0]
-        w2 = w1 + qd[1]
-        w3 = w2 + qd[2]
-        rx, ry = sx - xy[0], sy - xy[1]  # shoulder relative to the torso centre
-        vx = v_xy[0] - omega * ry - w1 * l1y - w2 * l2y - w3 * l3y
-        vy = v_xy[1] + omega * rx + w1 * l1x + w2 * l2x + w3 * l3x
-        return np.array([vx, vy])
-
-    def tip_offset(self, yaw_rad: float, q: tuple[float, float, float]) -> tuple[float, float]:
-        """Hand tip position relative to the shoulder, world frame, m."""
-        a1 = yaw_rad + q[0]
-        a2 = a1 + q[1]
-        a3 = a2 + q[2]
-        return (
-            self.upper_arm_m * math.cos(a1) + self.forearm_m * math.cos(a2) + self.hand_m * math.cos(a3),
-            self.upper_arm_m * math.sin(a1) + self.forearm_m * math.sin(a2) + self.hand_m * math.sin(a3),
-        )
+        return np.array(self.arm_state(arm, xy, v_xy, yaw_rad, omega, q, qd)[2:4])
 
     def tip_jacobian(self, yaw_rad: float, q: tuple[float, float, float]) -> np.ndarray:
         """2x2 Jacobian of the hand tip (x, y) over (shoulder, elbow) in the world frame."""
-        a1 = yaw_rad + q[0]
-        a2 = a1 + q[1]
-        a3 = a2 + q[2]
-        l1, l2, l3 = self.upper_arm_m, self.forearm_m, self.hand_m
-        # d tip / d q2 = rotation of links 2 and 3; d tip / d q1 adds link 1
-        j2 = np.array([-l2 * math.sin(a2) - l3 * math.sin(a3), l2 * math.cos(a2) + l3 * math.cos(a3)])
-        j1 = j2 + np.array([-l1 * math.sin(a1), l1 * math.cos(a1)])
-        return np.column_stack((j1, j2))
+        j11, j12, j21, j22 = self.arm_state("left", (0.0, 0.0), (0.0, 0.0), yaw_rad, 0.0, q, (0.0, 0.0, 0.0))[4:]
+        return np.array([[j11, j12], [j21, j22]])
 
     def arm_state(
         self,
@@ -97,10 +62,8 @@ class ArmKinematics:
         qd: tuple[float, float, float],
     ) -> tuple[float, float, float, float, float, float, float, float]:
         """Tip position (x, y), tip velocity (vx, vy) and the 2x2 Jacobian (j11, j12, j21, j22)
-        over (shoulder, elbow), all in the world frame, in one pass with shared trigonometry.
-
-        The same quantities as :meth:`tip_world`, :meth:`tip_velocity` and :meth:`tip_jacobian`
-        (the tests check them equal), as plain floats for the controller's per-tick use.
+        over (shoulder, elbow), all in the world frame, in one pass with shared trigonometry, as
+        plain floats for the controller's per-tick use (the tests check them against MuJoCo).
         """
         a1 = yaw_rad + q[0]
         a2 = a1 + q[1]
