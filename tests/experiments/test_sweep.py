@@ -160,16 +160,24 @@ def test_unreachable_dask_scheduler_leaves_nothing_behind(tmp_path):
 
 @pytest.mark.slow
 def test_interrupted_sweep_says_how_to_resume(tmp_path):
-    spec_path = _spec(tmp_path, samples=60, duration=1.0)  # ~10 s of runs: the signal lands mid-sweep
+    spec_path = _spec(tmp_path, samples=40, duration=1.0)  # several seconds of runs: the signal lands mid-sweep
     out = tmp_path / "int"
     cmd = [sys.executable, "-m", "astropark", "sweep", str(spec_path), "--out", str(out), "--workers", "1"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # as a terminal's Ctrl-C: a process started in the background of a non-interactive shell (as
+    # CI may start the tests) inherits SIGINT ignored, and Python then never raises KeyboardInterrupt
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.time() + 120
     while time.time() < deadline and len(stored_keys(out)) < 1:
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
-    assert len(stored_keys(out)) < 60, "the sweep finished before the signal: the test did not interrupt it"
+    assert len(stored_keys(out)) < 40, "the sweep finished before the signal: the test did not interrupt it"
     assert proc.returncode == 130
     assert "interrupted:" in err and "runs are stored in" in err and "again to resume" in err
     assert "Traceback" not in err
