@@ -124,6 +124,29 @@ def flatten(doc: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+def read_text_file(path: Path, what: str, error: type[Exception]) -> str:
+    """A UTF-8 file's text; a missing or unreadable file raises ``error`` naming ``what``."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{what} not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(f"cannot read {what} {path}: {exc}") from None
+
+
+def parse_toml(text: str, source: str, error: type[Exception]) -> dict[str, Any]:
+    """TOML text as a dict; invalid TOML raises ``error`` naming ``source``."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{source}: not valid TOML ({exc})") from None
+
+
+def read_toml_file(path: Path, what: str, error: type[Exception]) -> dict[str, Any]:
+    """:func:`read_text_file` then :func:`parse_toml`: the one way the package reads TOML files."""
+    return parse_toml(read_text_file(path, what, error), path.name, error)
+
+
 @dataclass(frozen=True)
 class ParkingConfig:
     """Everything that defines one parking run (SI units; see :func:`keys` for the names).
@@ -205,11 +228,7 @@ class ParkingConfig:
     @classmethod
     def from_toml(cls, text: str, *, source: str = "configuration") -> ParkingConfig:
         """From TOML text (tables named as the sections, or dotted keys)."""
-        try:
-            doc = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError(f"{source}: not valid TOML ({exc})") from None
-        return cls.from_dict(doc)
+        return cls.from_dict(parse_toml(text, source, ConfigError))
 
     @classmethod
     def from_file(cls, path: str | Path) -> ParkingConfig:
@@ -217,12 +236,7 @@ class ParkingConfig:
         p = Path(path)
         if p.is_dir() and (p / "summary.json").is_file():
             p = p / "summary.json"
-        try:
-            text = p.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ConfigError(f"configuration file not found: {p}") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError(f"cannot read configuration file {p}: {exc}") from None
+        text = read_text_file(p, "configuration file", ConfigError)
         if p.suffix.lower() == ".json":
             try:
                 doc = json.loads(text)

@@ -20,13 +20,13 @@ on top of a base configuration (default: all defaults).
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from ..config import SCALINGS, ConfigError, ParkingConfig, flatten
+from ..config.tree import read_toml_file
 from ..errors import AstroparkError, ParameterError, PhysicsError
 from ..metrics.failure import diverged
 from .parking import ParkingResult, run_parking
@@ -59,12 +59,7 @@ class Study:
 def load_study(path: str | Path) -> Study:
     """Load and validate one study TOML file (every case must make a valid configuration)."""
     p = Path(path)
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise StudyFormatError(f"study file not found: {p}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise StudyFormatError(f"{p.name}: not valid TOML ({exc})") from None
+    doc = read_toml_file(p, "study file", StudyFormatError)
     head = doc.get("study")
     if not isinstance(head, dict) or not isinstance(head.get("name"), str):
         raise StudyFormatError(f"{p.name}: needs a [study] table with a string 'name'")

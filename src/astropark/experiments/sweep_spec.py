@@ -30,7 +30,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -38,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..config import ParkingConfig, flatten
+from ..config.tree import read_toml_file
 from ..errors import AstroparkError, ParameterError
 
 
@@ -146,12 +146,7 @@ def _flat_table(table: str, entries: Any, where: str) -> dict[str, Any]:
 def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
     """Load and validate a sweep spec; every resolved run is checked before returning."""
     p = Path(path)
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise SweepSpecError(f"sweep spec not found: {p}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepSpecError(f"{p.name}: not valid TOML ({exc})") from None
+    doc = read_toml_file(p, "sweep spec", SweepSpecError)
     unknown = set(doc) - {"sweep", "fixed", "grid", "random"}
     if unknown:
         raise SweepSpecError(f"{p.name}: unknown table(s) {', '.join(sorted(unknown))}")
