@@ -21,6 +21,9 @@ KEYS = {
     "peak_force_n_median",
     "touchdown_peak_force_n_median",
     "max_joint_torque_n_m_median",
+    "peak_force_n_median_no_failure",
+    "t_d_s_median",
+    "travel_m_median",
     "failures",
 }
 

@@ -7,7 +7,7 @@ import pytest
 
 from astropark.config import ParkingConfig
 from astropark.expected.model import model_state_at
-from astropark.experiments.parking import run_parking
+from astropark.experiments.parking import build_simulator, run_parking
 
 
 def test_loop_delay_delays_the_contact_detection():
@@ -19,6 +19,33 @@ def test_loop_delay_delays_the_contact_detection():
     for arm in ("left", "right"):
         crossing = float(traj.time_s[traj[f"fn_{arm}_n"] > threshold].iloc[0])
         assert td.detected_contact_time_s[arm] == pytest.approx(crossing + 0.005, abs=1e-9)
+
+
+@pytest.mark.parametrize("delay_s", [0.0, 0.003])
+def test_actuation_delay_applies_each_command_that_much_later(delay_s):
+    """Every torque the drives give is the command computed ``delay_s`` earlier (whole control
+    periods); before the first one arrives they give none. Unlimited drives, so nothing clips."""
+    cfg = ParkingConfig().replace(
+        {"scenario.duration_s": 0.03, "actuators.set": "unlimited", "actuators.delay_s": delay_s}
+    )
+    sim, _ = build_simulator(cfg)
+    commands = []
+    compute = sim.controller.compute
+
+    def recording(readings):
+        out = compute(readings)
+        commands.append((*out.torque_n_m["left"], *out.torque_n_m["right"]))
+        return out
+
+    sim.controller.compute = recording  # type: ignore[method-assign]
+    traj = sim.run(cfg.scenario.duration_s)
+    given = traj.to_dataframe()[[f"tau_{j}_{a}_n_m" for a in ("left", "right") for j in ("shoulder", "elbow")]]
+    lag = round(delay_s / cfg.controller.control_period_s)
+    assert traj.meta["actuation_delay_s"] == pytest.approx(lag * cfg.controller.control_period_s)
+    sent = np.array(commands)
+    np.testing.assert_array_equal(given.to_numpy()[lag:], sent[: len(sent) - lag])
+    np.testing.assert_array_equal(given.to_numpy()[:lag], 0.0)
+    assert np.abs(sent).max() > 1.0  # the commands are not all zero
 
 
 @pytest.mark.parametrize("error", [0.0, 0.1])

@@ -32,8 +32,9 @@ def compare(
     cases and a Monte Carlo over speed, v_y, mass, friction, sensor noise, loop delay and the
     controller's model error, on the sweep engine.
 
-    Prints, per controller, the share that parked, Gamma (median, q90), the median peak force,
-    touchdown peak and largest joint torque, and the failures by what limited them. Rerunning
+    Prints, per controller, the share that parked, Gamma (median, q90), the median peak force
+    (over all runs and over those that did not fail, "ok"), t_d and s (ok), touchdown peak and
+    largest joint torque, and the failures by what limited them. Rerunning
     the same command resumes.
     """
     from ..experiments.compare import run_compare, summarize_controllers
@@ -59,6 +60,9 @@ def compare(
         "Gamma median",
         "Gamma q90",
         "f_max (N)",
+        "f_max ok (N)",
+        "t_d ok (s)",
+        "s ok (m)",
         "touchdown (N)",
         "max torque (N m)",
     )
@@ -71,9 +75,17 @@ def compare(
             f"{100 * r['parked_fraction']:.0f} %",
             _fmt(r["gamma_median"]) if r["gamma_median"] is not None else "-",
             _fmt(r["gamma_q90"]) if r["gamma_q90"] is not None else "-",
-            _fmt(r["peak_force_n_median"]) if r["peak_force_n_median"] is not None else "-",
-            _fmt(r["touchdown_peak_force_n_median"]) if r["touchdown_peak_force_n_median"] is not None else "-",
-            _fmt(r["max_joint_torque_n_m_median"]) if r["max_joint_torque_n_m_median"] is not None else "-",
+            *(
+                _fmt(r[k]) if r[k] is not None else "-"
+                for k in (
+                    "peak_force_n_median",
+                    "peak_force_n_median_no_failure",
+                    "t_d_s_median",
+                    "travel_m_median",
+                    "touchdown_peak_force_n_median",
+                    "max_joint_torque_n_m_median",
+                )
+            ),
             ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "-",
         )
     out.print(table)

@@ -44,6 +44,10 @@ class ActuatorConfig(_Section):
         set: ``robot-arm``, ``human`` or ``unlimited`` (see the module docstring).
         shoulder_torque_n_m, elbow_torque_n_m: peak torque, N m; unset: the set's.
         shoulder_speed_rad_s, elbow_speed_rad_s: no-load speed, rad/s; unset: the set's.
+        delay_s: actuation delay, s (0 to 0.1, rounded down to whole control periods): each
+            torque command reaches the drives this long after the controller computed it (bus
+            and drive latency); until the first one arrives the drives give no torque. The
+            sensing delay is ``sensing.delay_s``; the loop's delay is their sum.
     """
 
     SECTION: ClassVar[str] = "actuators"
@@ -52,9 +56,13 @@ class ActuatorConfig(_Section):
     elbow_torque_n_m: float | None = None
     shoulder_speed_rad_s: float | None = None
     elbow_speed_rad_s: float | None = None
+    delay_s: float = 0.0
 
     def __post_init__(self) -> None:
         self._choice("set", tuple(ACTUATOR_SETS))
+        self._non_negative("delay_s")
+        if self.delay_s > 0.1:
+            self._fail("delay_s", "at most 0.1 s")
         self._optional_positive("shoulder_torque_n_m", "elbow_torque_n_m", "shoulder_speed_rad_s", "elbow_speed_rad_s")
 
     def torque_limit_n_m(self, joint: str) -> float:

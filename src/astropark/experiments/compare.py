@@ -116,9 +116,14 @@ def _median(x: pd.Series) -> float | None:
 
 
 def summarize_controllers(df: pd.DataFrame) -> list[dict[str, Any]]:
-    """Per policy: runs, the share that parked (``limit_reason == "parked"``), Gamma median and
-    90th percentile over the runs that did not fail, median peak force, touchdown peak and
-    largest joint torque, and the failures by limiting reason."""
+    """Per policy: runs, the share that parked (``limit_reason == "parked"``), the failures by
+    limiting reason, and two kinds of medians.
+
+    Over the runs that did not fail (a typed failure: bounce, no contact, torso on the wall,
+    hand off the wall): Gamma (median and 90th percentile), peak force, stopping time t_d and
+    torso travel s (``*_no_failure`` and ``t_d_s_median``, ``travel_m_median``). Over every run:
+    peak force, touchdown peak and largest joint torque (a failed run's spike counts: it is what
+    a robot would feel)."""
     rows = []
     for kind in CONTROLLER_KINDS:
         d = df[df["controller.kind"] == kind]
@@ -126,6 +131,7 @@ def summarize_controllers(df: pd.DataFrame) -> list[dict[str, Any]]:
             continue
         reasons = d["limit_reason"].astype(str)
         gamma = pd.to_numeric(d["gamma"], errors="coerce")
+        ok = d[np.isfinite(gamma)]
         gamma = gamma[np.isfinite(gamma)]
         torque = (
             d[["max_shoulder_torque_n_m", "max_elbow_torque_n_m"]].max(axis=1) if "max_elbow_torque_n_m" in d else None
@@ -140,6 +146,9 @@ def summarize_controllers(df: pd.DataFrame) -> list[dict[str, Any]]:
                 "peak_force_n_median": _median(d["robot_peak_force_n"]),
                 "touchdown_peak_force_n_median": _median(d["touchdown_peak_force_n"]),
                 "max_joint_torque_n_m_median": _median(torque) if torque is not None else None,
+                "peak_force_n_median_no_failure": _median(ok["robot_peak_force_n"]),
+                "t_d_s_median": _median(ok["robot_stabilization_time_s"]),
+                "travel_m_median": _median(ok["robot_parking_distance_m"]),
                 "failures": {str(k): int(v) for k, v in reasons[reasons != "parked"].value_counts().items()},
             }
         )

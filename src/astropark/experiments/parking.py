@@ -188,6 +188,7 @@ def build_simulator(
         contact=cfg.contact,
         control_period_s=cfg.controller.control_period_s,
         sensing=cfg.sensing,
+        actuation_delay_s=cfg.actuators.delay_s,
         on_step=on_step,
     )
     return sim, params

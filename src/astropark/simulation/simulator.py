@@ -39,6 +39,8 @@ class Simulator:
         contact: contact-law constants.
         control_period_s: controller period, a whole multiple of the physics step, s.
         sensing: noise on the controller's readings (none by default).
+        actuation_delay_s: time from a torque command to the drives, s (rounded down to whole
+            control periods; the drives give no torque until the first command arrives).
         on_step: called with the state after every physics step (for checks and probes).
     """
 
@@ -50,9 +52,12 @@ class Simulator:
         contact: ContactParams | None = None,
         control_period_s: float = 1e-3,
         sensing: SensingConfig | None = None,
+        actuation_delay_s: float = 0.0,
         on_step: Callable[[mujoco.MjData], None] | None = None,
     ) -> None:
         require_positive("control_period_s", control_period_s)
+        if not (math.isfinite(actuation_delay_s) and actuation_delay_s >= 0.0):
+            raise ParameterError(f"actuation_delay_s must be >= 0, got {actuation_delay_s!r}")
         dt = float(robot.model.opt.timestep)
         self.substeps = require_whole_multiple("control_period_s", control_period_s, dt)
         if robot.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
@@ -62,6 +67,7 @@ class Simulator:
         self.contact = contact or ContactParams()
         self.control_period_s = control_period_s
         self.sensing = sensing
+        self.actuation_delay_s = actuation_delay_s
         self.on_step = on_step
 
     def reset(self) -> mujoco.MjData:
@@ -133,6 +139,9 @@ class Simulator:
             int(math.floor(self.sensing.delay_s / self.control_period_s + 1e-9)) if self.sensing is not None else 0
         )
         past: deque[SensorReadings] = deque(maxlen=delay_ticks + 1)
+        act_ticks = int(math.floor(self.actuation_delay_s / self.control_period_s + 1e-9))
+        # the commands on their way to the drives, oldest first; none has arrived at the start
+        in_flight: deque[dict[str, tuple[float, float]]] = deque([_NO_TORQUE] * act_ticks)
         n_max = (
             self._max_ticks(duration_s)
             if self.approaching
@@ -158,7 +167,11 @@ class Simulator:
                 past.append(readings)
                 readings = replace(past[0], time_s=t)
             out = self.controller.compute(readings)
-            applied = drives.set(out.torque_n_m)
+            if act_ticks:
+                in_flight.append(out.torque_n_m)
+                applied = drives.set(in_flight.popleft())
+            else:
+                applied = drives.set(out.torque_n_m)
             logger.write(k, t, data, out, hands, applied, readings)
             rows = k + 1
             if bounce is None:
@@ -188,6 +201,7 @@ class Simulator:
         meta: dict[str, object] = {
             "timestep_s": float(model.opt.timestep),
             "control_period_s": self.control_period_s,
+            "actuation_delay_s": act_ticks * self.control_period_s,
             "wall_x_m": wall,
             "start": "approach" if self.approaching else "catch",
             "first_contact_time_s": min(touched.values()) if touched else (0.0 if not self.approaching else math.nan),
@@ -206,6 +220,9 @@ class Simulator:
             failure=failure,
             meta=meta,  # type: ignore[arg-type]
         )
+
+
+_NO_TORQUE = {a: (0.0, 0.0) for a in ARMS}
 
 
 class _Drives:
