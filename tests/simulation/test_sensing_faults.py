@@ -74,7 +74,9 @@ def test_force_pad_bias_is_seen_by_the_controller_only():
 @pytest.mark.slow
 def test_b1_parks_on_an_estimated_velocity():
     """B.1 with the torso's velocity estimated by the Kalman filter from a biased, noisy
-    accelerometer and a noisy pose sensor: still a soft touchdown, no bounce, and it parks."""
+    accelerometer and a noisy pose sensor (after a 2 s pre-roll of the drift, and with the
+    pressed hands' kinematics fused): still a soft touchdown, no bounce, and it parks; the
+    velocity the controller has is within 1 cm/s of the torso's throughout."""
     res = run_parking(
         ParkingConfig().replace(
             {
@@ -89,3 +91,5 @@ def test_b1_parks_on_an_estimated_velocity():
     assert not s.failed, s.failure
     assert not s.touchdown.bounced and s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
     assert s.robot.peak_force_n == pytest.approx(s.expected.peak_force_n, rel=0.1)
+    err = (res.trajectory.sensed_vx_m_s - res.trajectory.torso_vx_m_s).abs()
+    assert err.max() < 0.01

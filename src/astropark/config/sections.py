@@ -311,6 +311,10 @@ class SensingConfig(_Section):
             ``kalman`` (it is estimated from the IMU's accelerometer and the pose sensor by
             :class:`astropark.control.estimator.VelocityEstimator`).
         accel_noise_m_s2, accel_bias_m_s2: the accelerometer's white noise and constant bias.
+        hand_kinematics: with the ``kalman`` estimator, also fuse the torso's velocity toward
+            the wall that the arm's kinematics give while a hand's pad reads it pressed.
+        preroll_s: with the ``kalman`` estimator, how long the robot has tracked its drift
+            before the run starts, s (the filter runs over that drift's readings first).
         seed: noise seed (same seed, same run).
     """
 
@@ -326,6 +330,8 @@ class SensingConfig(_Section):
     estimator: str = "truth"
     accel_noise_m_s2: float = 0.0
     accel_bias_m_s2: float = 0.0
+    hand_kinematics: bool = True
+    preroll_s: float = 2.0
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -337,9 +343,11 @@ class SensingConfig(_Section):
             "force_noise_n",
             "delay_s",
             "accel_noise_m_s2",
+            "preroll_s",
         )
-        self._finite("velocity_bias_m_s", "force_bias_n", "accel_bias_m_s2")
+        self._finite("velocity_bias_m_s", "force_bias_n", "accel_bias_m_s2", "preroll_s")
         self._choice("estimator", ("truth", "kalman"))
+        self._flag("hand_kinematics")
         if self.delay_s > 0.1:
             self._fail("delay_s", "at most 0.1 s")
         if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:

@@ -25,6 +25,7 @@ _CONTROL_COLUMNS = (
     *(f"power_{j}_{a}_w" for a in ARMS for j in ("shoulder", "elbow")),
     "com_x_m",
     "com_vx_m_s",
+    "sensed_vx_m_s",
 )
 #: The columns of a trajectory, SI units in the names.
 LOG_COLUMNS: tuple[str, ...] = (
@@ -160,6 +161,8 @@ class TickLogger:
                 # last step's kinematics
                 data.subtree_com[self._torso, 0],
                 data.subtree_linvel[self._torso, 0],
+                # the torso's velocity toward the wall as the controller had it (read or estimated)
+                readings.torso_velocity_m_s[0],
             ),
         )
         fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall

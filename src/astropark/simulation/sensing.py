@@ -19,15 +19,35 @@ import numpy as np
 from ..config import SensingConfig
 from ..constants import ARMS
 from ..control.controller import SensorReadings
-from ..control.estimator import VelocityEstimator
+from ..control.estimator import HAND_VELOCITY_STD_FLOOR_M_S, VelocityEstimator
+from ..control.kinematics import ArmKinematics
 
 _J = ("shoulder", "elbow", "wrist")
+#: Time a hand must have been pressed on the wall before its kinematics are fused, s.
+HAND_SETTLE_S = 0.02
 
 
 class SensorReader:
-    """Reads the controller's sensors of one model by name, with optional noise."""
+    """Reads the controller's sensors of one model by name, with optional noise.
 
-    def __init__(self, model: mujoco.MjModel, noise: SensingConfig | None = None) -> None:
+    Args:
+        model: the robot's compiled model.
+        noise: the sensing faults and the estimator (None: exact readings).
+        kinematics: the controller's model of its arms, for the estimator's hand-kinematics
+            velocity (``noise.hand_kinematics``; None: not fused).
+        contact_force_n: a hand whose pad reads more than this is taken as pressed on the wall, N.
+        period_s: time between reads (the control period), s: the estimator's pre-roll step.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        noise: SensingConfig | None = None,
+        *,
+        kinematics: ArmKinematics | None = None,
+        contact_force_n: float = 3.0,
+        period_s: float = 1e-3,
+    ) -> None:
         sl = {}
         for sid in range(model.nsensor):
             name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SENSOR, sid)
@@ -63,6 +83,16 @@ class SensorReader:
             if noise is not None and noise.estimator == "kalman"
             else None
         )
+        self._kinematics = kinematics if noise is not None and noise.hand_kinematics else None
+        self._contact_force_n = contact_force_n
+        self._period_s = period_s
+        self._primed = False
+        self._pressed_since: dict[str, float] = {}
+        if kinematics is not None:
+            # a joint-rate error moves the tip by about the rate times the arm's length
+            reach = kinematics.upper_arm_m + kinematics.forearm_m + kinematics.hand_m
+            rate = noise.angular_rate_noise_rad_s if noise is not None else 0.0
+            self._hand_std_m_s = max(HAND_VELOCITY_STD_FLOOR_M_S, math.sqrt(3.0) * rate * reach)
 
     def read(self, sensordata: np.ndarray, time_s: float, hand_force_n: dict[str, float]) -> SensorReadings:
         """The readings at ``time_s``; ``hand_force_n``: each hand's force pad, N (the contact
@@ -97,15 +127,60 @@ class SensorReader:
             acc = [
                 a + n.accel_bias_m_s2 + (rng.normal(0, n.accel_noise_m_s2) if n.accel_noise_m_s2 else 0.0) for a in acc
             ]  # type: ignore[union-attr]
-        v_est = self._estimator.update(time_s, (acc[0], acc[1]), readings.torso_position_m)
+        if not self._primed:
+            self._primed = True
+            if n.preroll_s > 0.0:  # type: ignore[union-attr]
+                # the drift before the run, with its own noise stream (the run's is unchanged)
+                self._estimator.preroll(
+                    duration_s=n.preroll_s,  # type: ignore[union-attr]
+                    period_s=self._period_s,
+                    velocity_m_s=(sd[i["vx"]], sd[i["vy"]]),
+                    position_m=(sd[i["px"]], sd[i["py"]]),
+                    accel_bias_m_s2=n.accel_bias_m_s2,  # type: ignore[union-attr]
+                    accel_noise_m_s2=n.accel_noise_m_s2,  # type: ignore[union-attr]
+                    position_noise_m=n.position_noise_m,  # type: ignore[union-attr]
+                    rng=np.random.default_rng([n.seed, 1]),  # type: ignore[union-attr]
+                )
+        v_est = self._estimator.update(
+            time_s,
+            (acc[0], acc[1]),
+            readings.torso_position_m,
+            wall_vx_m_s=self._wall_vx(readings),
+            wall_vx_std_m_s=self._hand_std_m_s if self._kinematics is not None else HAND_VELOCITY_STD_FLOOR_M_S,
+        )
         # the centre of mass moves relative to the torso by the arms' motion: a kinematic
         # quantity of the robot's own model, added to the estimate
         rel = (sd[i["com_vx"]] - sd[i["vx"]], sd[i["com_vy"]] - sd[i["vy"]])
         return replace(
             readings,
+            torso_position_m=self._estimator.position_m,
             torso_velocity_m_s=v_est,
             com_velocity_m_s=(v_est[0] + rel[0], v_est[1] + rel[1]),
         )
+
+    def _wall_vx(self, r: SensorReadings) -> float | None:
+        """The torso's velocity toward the wall from the pressed hands' kinematics: minus the
+        mean tip velocity relative to the torso, from the (sensed) joints and yaw rate; None if
+        no pad reads a hand pressed on the wall."""
+        kin = self._kinematics
+        if kin is None:
+            return None
+        for a in ARMS:
+            if r.hand_force_n[a] > self._contact_force_n:
+                self._pressed_since.setdefault(a, r.time_s)
+            else:
+                self._pressed_since.pop(a, None)
+        # a hand that has just landed still rings on its passive wrist: trust it after a settle time
+        pressed = [a for a, t in self._pressed_since.items() if r.time_s - t >= HAND_SETTLE_S - 1e-9]
+        if not pressed:
+            return None
+        rel = [
+            kin.arm_state(
+                a, r.torso_position_m, (0.0, 0.0), r.torso_yaw_rad, r.torso_omega_rad_s, r.q_rad[a], r.qd_rad_s[a]
+            )[2]
+            for a in pressed
+        ]
+        return -sum(rel) / len(rel)
 
 
 def _noisy(s: SensorReadings, n: SensingConfig, rng: np.random.Generator) -> SensorReadings:

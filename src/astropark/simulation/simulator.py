@@ -19,7 +19,7 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from ..config import ContactParams, SensingConfig
+from ..config import ContactParams, SensingConfig, TouchdownConfig
 from ..constants import ARMS
 from ..control.controller import ParkingController, SensorReadings
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
@@ -134,7 +134,14 @@ class Simulator:
             )
         else:
             hands = HandContact(model, data, tips, wall, self.contact)
-        sensors = SensorReader(model, self.sensing)
+        td = self.controller.touchdown
+        sensors = SensorReader(
+            model,
+            self.sensing,
+            kinematics=self.controller.kinematics,
+            contact_force_n=td.contact_force_n if td is not None else TouchdownConfig().contact_force_n,
+            period_s=self.control_period_s,
+        )
         delay_ticks = (
             int(math.floor(self.sensing.delay_s / self.control_period_s + 1e-9)) if self.sensing is not None else 0
         )
@@ -196,7 +203,6 @@ class Simulator:
             names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         touched = {a: v - t0 for a, v in hands.touched_at_s.items()}
-        td = self.controller.touchdown
         detected = dict(td.contact_time_s) if td is not None and self.approaching else {}
         meta: dict[str, object] = {
             "timestep_s": float(model.opt.timestep),
