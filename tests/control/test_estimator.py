@@ -46,7 +46,8 @@ def test_preroll_enters_the_run_converged():
     assert abs(v[0] - 1.0716) < 5e-3 and abs(v[1] + 0.12) < 5e-3
     assert abs(est.position_m[0] - 0.3) < 2e-3 and abs(est.position_m[1] - 0.05) < 2e-3
     assert abs(est.axes[0].x[2] - 0.1) < 0.05
-    assert VelocityEstimator(accel_std_m_s2=0.05, position_std_m=2e-3).update(0.0, (0.0, 0.0), (0.3, 0.05)) == (0.0, 0.0)
+    cold = VelocityEstimator(accel_std_m_s2=0.05, position_std_m=2e-3)
+    assert cold.update(0.0, (0.0, 0.0), (0.3, 0.05)) == (0.0, 0.0)
 
 
 def test_a_velocity_measurement_is_a_kalman_correction():
