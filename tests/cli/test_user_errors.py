@@ -86,6 +86,8 @@ def test_make_reference_refuses_to_overwrite(tmp_path, capsys):
         (["run", "--v0", "-1"], "--v0 (scenario.v_x_m_s) must be a finite number > 0, got -1"),
         (["study", "B.1", "--jobs", "0"], "--jobs must be >= 1"),
         (["sweep", "examples/sweep_small.toml", "--workers", "0"], "--workers must be >= 1"),
+        (["compare", "--fault-draws", "-1"], "--fault-draws must be >= 0, got -1"),
+        (["compare", "--samples", "0"], "--samples must be >= 1, got 0"),
     ],
 )
 def test_errors_name_the_option_typed_and_round_numbers(argv, needle, capsys):

@@ -67,3 +67,55 @@ def test_the_fault_free_comparison_is_built_in():
     assert len(runs) == 100 * len(CONTROLLER_KINDS)
     assert all(r.sensing.estimator == "truth" and not r.sensing.active and r.sensing.delay_s == 0.0 for r in runs)
     assert all(r.controller.mass_error == 0.0 and r.controller.length_error == 0.0 for r in runs)
+
+
+def test_one_fault_at_a_time_on_shared_draws(tmp_path):
+    """The fault-by-fault specs: a fault-free spec and one per fault; within and across them
+    every controller and level meets the same physical draws with the same noise seed."""
+    from astropark.experiments.compare import FAULTS, write_fault_specs
+
+    paths = write_fault_specs(tmp_path, draws=2)
+    assert list(paths) == ["none", *FAULTS]
+    physical = None
+    for name, p in paths.items():
+        runs = load_spec(p).runs()
+        levels = FAULTS[name][1] if name in FAULTS else (None,)
+        assert len(runs) == 2 * len(CONTROLLER_KINDS) * len(levels)
+        draws = {
+            (r.scenario.v_x_m_s, r.scenario.v_y_m_s, r.scenario.mass_kg, r.contact.mu_s, r.sensing.seed) for r in runs
+        }
+        assert len(draws) == 2
+        physical = physical or draws
+        assert draws == physical, name
+        if name in FAULTS:
+            key = FAULTS[name][0]
+            assert {r.get(key) for r in runs} == set(levels)
+        else:  # no fault at all
+            assert all(not r.sensing.active and r.sensing.delay_s == 0 and r.actuators.delay_s == 0 for r in runs)
+
+
+def test_fault_summary_counts_each_cell():
+    import pandas as pd
+
+    from astropark.experiments.compare import summarize_faults
+
+    df = pd.DataFrame(
+        {
+            "fault": ["none"] * 4 + ["sensing delay (s)"] * 4,
+            "level": [0.0] * 4 + [0.005] * 4,
+            "controller.kind": ["humanoid", "humanoid", "paper", "paper"] * 2,
+            "limit_reason": ["parked", "parked", "parked", "bounce", "bounce", "parked", "bounce", "touchdown"],
+        }
+    )
+    rows = {(r["fault"], r["controller"]): r for r in summarize_faults(df)}
+    assert rows[("none", "humanoid")]["parked_fraction"] == 1.0
+    assert rows[("none", "paper")]["failures"] == {"bounce": 1}
+    assert rows[("sensing delay (s)", "humanoid")]["parked_fraction"] == 0.5
+    assert rows[("sensing delay (s)", "paper")] == {
+        "fault": "sensing delay (s)",
+        "level": 0.005,
+        "controller": "paper",
+        "runs": 2,
+        "parked_fraction": 0.0,
+        "failures": {"bounce": 1, "touchdown": 1},
+    }

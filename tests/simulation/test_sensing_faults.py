@@ -93,3 +93,27 @@ def test_b1_parks_on_an_estimated_velocity():
     assert s.robot.peak_force_n == pytest.approx(s.expected.peak_force_n, rel=0.1)
     err = (res.trajectory.sensed_vx_m_s - res.trajectory.torso_vx_m_s).abs()
     assert err.max() < 0.01
+
+
+def test_servo_rate_fits_the_loop_latency():
+    from astropark.config import TouchdownConfig
+    from astropark.control.touchdown import servo_rate_per_s
+
+    s = TouchdownConfig()
+    assert servo_rate_per_s(s, 0.0, 1e-3) == s.servo_rate_per_s  # 0.6 / 0.5 ms = 1200 > 800
+    assert servo_rate_per_s(s, 0.002, 1e-3) == pytest.approx(0.6 / 0.0025)
+    assert servo_rate_per_s(s, 0.0, 0.01) == pytest.approx(0.6 / 0.005)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", ["sensing.delay_s", "actuators.delay_s"])
+def test_a_latency_aware_touchdown_survives_2_ms_of_delay(key):
+    """With 2 ms of delay the 800 1/s approach servo lags 2 rad at its bandwidth: designed for
+    the latency it knows (rate capped, gap predicted) B.1 touches down softly and parks;
+    designed for none (``controller.latency_s = 0``) its hands slam and bounce."""
+    aware = run_parking(ParkingConfig().replace({key: 0.002}))
+    s = aware.summary
+    assert not s.failed, s.failure
+    assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
+    naive = run_parking(ParkingConfig().replace({key: 0.002, "controller.latency_s": 0.0}))
+    assert naive.summary.failed and naive.summary.touchdown_peak_force_n > 5 * s.expected.peak_force_n

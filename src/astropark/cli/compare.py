@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -25,6 +25,14 @@ def compare(
         str | None, typer.Option("--cluster", help="tcp://HOST:PORT (Dask), ray://HOST:PORT or ray.")
     ] = None,
     restart: Annotated[bool, typer.Option("--restart", help="Discard stored runs of other code or specs.")] = False,
+    fault_draws: Annotated[
+        int,
+        typer.Option(
+            "--fault-draws",
+            help="Also run one fault at a time (delays, control period, estimator, pads, model error) "
+            "on this many shared draws per controller and level; 0: skip.",
+        ),
+    ] = 0,
     config: ConfigOpt = None,
     sets: SetOpt = None,
 ) -> None:
@@ -35,7 +43,8 @@ def compare(
     Prints, per controller, the share that parked, Gamma (median, q90), the median peak force
     (over all runs and over those that did not fail, "ok"), t_d and s (ok), touchdown peak and
     largest joint torque, and the failures by what limited them. Rerunning
-    the same command resumes.
+    the same command resumes. With ``--fault-draws`` it also prints the share parked with one
+    fault at a time, per controller and level (``by_fault`` in each JSON object).
     """
     from ..experiments.compare import run_compare, summarize_controllers
 
@@ -43,11 +52,27 @@ def compare(
         raise ParameterError(f"--samples must be >= 1, got {samples}")
     if workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {workers}")
+    if fault_draws < 0:
+        raise ParameterError(f"--fault-draws must be >= 0, got {fault_draws}")
     base = resolve_config(config, sets)
     err = Console(stderr=True)
     with err.status("comparing the controllers (resumable: rerun to continue)", spinner="dots"):
         df = run_compare(out_dir, samples=samples, workers=workers, cluster=cluster, base=base, restart=restart)
     rows = summarize_controllers(df)
+    faults = []
+    if fault_draws:
+        from ..experiments.compare import run_fault_study, summarize_faults
+
+        with err.status("one fault at a time (resumable)", spinner="dots"):
+            fdf = run_fault_study(
+                out_dir / "faults", draws=fault_draws, workers=workers, cluster=cluster, base=base, restart=restart
+            )
+        faults = summarize_faults(fdf)
+        for r in rows:
+            r["by_fault"] = {}
+            for f in faults:
+                if f["controller"] == r["controller"]:
+                    r["by_fault"].setdefault(f["fault"], {})[repr(f["level"])] = f["parked_fraction"]
     (out_dir / "compare.json").write_text(json.dumps(rows, indent=2))
     if json_out:
         typer.echo(json.dumps(rows, indent=2))
@@ -89,4 +114,22 @@ def compare(
             ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "-",
         )
     out.print(table)
+    if faults:
+        out.print(_fault_table(faults))
     out.print(f"results and specs in {out_dir}/ (compare.json holds this table)")
+
+
+def _fault_table(faults: list[dict[str, Any]]) -> Table:
+    """Share parked per fault and level (rows) and controller (columns)."""
+    kinds = list(dict.fromkeys(f["controller"] for f in faults))
+    table = Table(title="share parked, one fault at a time (same draws for every controller)")
+    table.add_column("fault", justify="left")
+    table.add_column("level", justify="right")
+    for k in kinds:
+        table.add_column(k, justify="right")
+    cells: dict[tuple[str, float], dict[str, float]] = {}
+    for f in faults:
+        cells.setdefault((f["fault"], f["level"]), {})[f["controller"]] = f["parked_fraction"]
+    for (fault, level), by in cells.items():
+        table.add_row(fault, "-" if fault == "none" else f"{level:g}", *(f"{100 * by[k]:.0f} %" for k in kinds))
+    return table

@@ -217,6 +217,11 @@ class ControllerConfig(_Section):
         yaw_budget: fraction of the differential-force yaw capacity the tangential force may use.
         hold_k_n_per_m, hold_d_n_s_per_m: hand hold along the wall normal.
         hold_k_tangential_n_per_m, hold_d_tangential_n_s_per_m: hand hold along the wall.
+        hold_anchor: where the hold's normal spring is anchored: ``first-contact`` (the point
+            of first contact, for the whole run; a link-length error e drifts it by about e
+            times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
+            tip's sensed position while its force pad reads it pressed, so the spring acts only
+            on a hand that lifts; it also drops the spring's pull of K times the penetration).
         v_stop_m_s: torso speed below which the parking is over, m/s.
         rest_ramp_s: time over which the push is ramped out at rest, s.
         rest_damping_n_s_per_m: damping force held at rest, N s/m.
@@ -224,6 +229,10 @@ class ControllerConfig(_Section):
             package's controller), ``paper`` (the paper's controller as printed),
             ``impedance`` (a critically damped spring-damper tuned to the expected travel) or
             ``min-force`` (the constant-deceleration stop within the expected travel).
+        latency_s: the loop latency the controller is designed for, s (unset: the configured
+            sensing and actuation delays, which the designer measured). The approach servo
+            predicts the gap that far ahead and caps its rate to fit it
+            (``touchdown.latency_phase_rad``).
         mass_error, length_error: how wrong the controller's own model of the robot is, as
             fractions: it believes the mass (and the arms' apparent masses) is (1 + mass_error)
             times the plant's and every link (1 + length_error) times as long.
@@ -253,6 +262,7 @@ class ControllerConfig(_Section):
     hold_d_n_s_per_m: float = 60.0
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
+    hold_anchor: str = "first-contact"
     v_stop_m_s: float = V_STOP_M_S
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
@@ -260,13 +270,17 @@ class ControllerConfig(_Section):
     kind: str = "humanoid"
     mass_error: float = 0.0
     length_error: float = 0.0
+    latency_s: float | None = None
 
     def __post_init__(self) -> None:
         self._finite("mass_error", "length_error")
+        if self.latency_s is not None and not (math.isfinite(self.latency_s) and 0.0 <= self.latency_s <= 0.2):
+            self._fail("latency_s", "unset or in [0, 0.2] s")
         for name in ("mass_error", "length_error"):
             if not -0.5 < getattr(self, name) < 0.5:
                 self._fail(name, "a fraction in (-0.5, 0.5)")
         self._choice("velocity_feedback", ("auto", "com", "torso"))
+        self._choice("hold_anchor", ("pad", "first-contact"))
         self._choice("kind", CONTROLLER_KINDS)
         self._positive("control_period_s", "tangential_v_min_m_s", "v_stop_m_s", "rest_ramp_s")
         self._non_negative(

@@ -25,6 +25,9 @@ class TouchdownConfig(_Section):
         coast_s: time the hand coasts at ``hand_speed_m_s`` before it meets the wall, s (lets
             the velocity servo settle).
         servo_rate_per_s: bandwidth of the hand velocity servo, 1/s.
+        latency_phase_rad: the servo's phase-lag budget at its bandwidth: the rate is at most
+            this over the loop's latency (its delays plus half the control period), rad. With no
+            delay and a 1 ms period the cap (1200 1/s) is above the default rate.
         contact_force_n: normal force on a hand's force pad above which its contact is
             detected, N.
         min_elbow_flexion_rad: least elbow flexion of the reach-out pose, rad (keeps the arm
@@ -44,6 +47,7 @@ class TouchdownConfig(_Section):
     match_distance_m: float = 0.04
     coast_s: float = 0.01
     servo_rate_per_s: float = 800.0
+    latency_phase_rad: float = 0.6
     contact_force_n: float = 3.0
     min_elbow_flexion_rad: float = 0.25
     press_force_n: float = 10.0
@@ -52,7 +56,12 @@ class TouchdownConfig(_Section):
 
     def __post_init__(self) -> None:
         self._positive(
-            "hand_speed_m_s", "match_distance_m", "servo_rate_per_s", "contact_force_n", "min_elbow_flexion_rad"
+            "hand_speed_m_s",
+            "match_distance_m",
+            "servo_rate_per_s",
+            "contact_force_n",
+            "min_elbow_flexion_rad",
+            "latency_phase_rad",
         )
         self._non_negative("coast_s", "press_force_n", "handover_s")
         self._positive("drive_share")

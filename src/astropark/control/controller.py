@@ -45,7 +45,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..config import ControllerConfig
+from ..config import ControllerConfig, TouchdownConfig
 from ..constants import ARMS
 from ..expected.model import ExpectedModelParams
 from .attitude import AttitudeControl
@@ -134,10 +134,18 @@ class ParkingController:
     #: the policy that sets the total normal force (default: the humanoid law built from
     #: ``expected``, ``velocity`` and the rest settings above)
     law: ForceLaw | None = None
+    #: where the hand hold's normal spring is anchored: ``pad`` (at the tip's sensed position
+    #: while its force pad reads it pressed, so it acts only on a hand that lifts) or
+    #: ``first-contact`` (at the point of first contact for the whole run)
+    hold_anchor: str = _DEFAULTS.hold_anchor
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
+    _pressed_n: float = field(default=0.0, init=False)
     _travel: tuple[float, float, float] | None = field(default=None, init=False)
 
     def __post_init__(self) -> None:
+        self._pressed_n = (
+            self.touchdown.contact_force_n if self.touchdown is not None else TouchdownConfig().contact_force_n
+        )
         if self.law is None:
             rest = RestRamp(self.v_stop_m_s, self.rest_ramp_s, self.rest_damping_n_s_per_m)
             self.law = HumanoidLaw(self.expected, self.velocity, rest, mapping_from_peak=self.mapping_from_peak)
@@ -212,6 +220,11 @@ class ParkingController:
                 fx += td.handover_force_n(arm, s.time_s, self._wrist_vx(arm, s))
             if arm not in self._anchors:
                 self._anchors[arm] = (tip_x, tip_y)
+            elif self.hold_anchor == "pad" and s.hand_force_n[arm] > self._pressed_n:
+                # the pad says this hand is on the wall: that is where the wall is, whatever the
+                # arm's model says (a wrong link length would drift a fixed anchor by its error
+                # times the fold and turn the spring into a steady push or pull)
+                self._anchors[arm] = (tip_x, self._anchors[arm][1])
             ax, ay = self._anchors[arm]
             # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
             hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * vx
@@ -283,4 +296,5 @@ def build_controller(
         limits=limits,
         com_velocity=com_velocity,
         law=build_force_law(s, expected),
+        hold_anchor=s.hold_anchor,
     )

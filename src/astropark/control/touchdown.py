@@ -29,6 +29,12 @@ tau = J^T F. Along the wall the hands keep the body's speed: stopping them sidew
 touchdown twists the torso (the shoulder torques' reaction), while friction stops them within
 millimetres once they touch.
 
+**Latency** (engineering choice): a velocity servo of rate K whose readings are tau old (its
+delays plus half the control period, the zero-order hold) lags K tau radians at its bandwidth,
+so K is capped at ``latency_phase_rad`` / tau, and the gap it acts on is predicted tau ahead
+with the hand's (equally old) velocity. With no delay at a 1 ms period nothing changes (the cap
+is 1200 1/s); with 2 ms of delay the rate is 240 1/s.
+
 **Contact**: a hand is in contact once its force pad reads more than ``contact_force_n``
 (latched). The expected model starts at the first detected contact; once one hand is on the wall
 the other reaches out on the same schedule (no longer capped at the body's speed). A landed
@@ -114,7 +120,8 @@ class TouchdownControl:
             ((m_xx, m_xy), (m_yx, m_yy)), kg.
         plan: the approach plan.
         servo_rate_per_s, contact_force_n, press_force_n, handover_s: as in
-            :class:`~astropark.config.TouchdownConfig`.
+            :class:`~astropark.config.TouchdownConfig` (the rate after the latency cap).
+        latency_s: the loop's delay the servo predicts the gap over, s.
     """
 
     tip_inertia_kg: dict[str, tuple[tuple[float, float], tuple[float, float]]]
@@ -123,6 +130,7 @@ class TouchdownControl:
     contact_force_n: float = _DEFAULTS.contact_force_n
     press_force_n: float = _DEFAULTS.press_force_n
     handover_s: float = _DEFAULTS.handover_s
+    latency_s: float = 0.0
     #: per arm, the time its contact was detected, s (absent: not yet)
     contact_time_s: dict[str, float] = field(default_factory=dict, init=False)
 
@@ -173,6 +181,8 @@ class TouchdownControl:
         self, arm: str, gap_m: float | None, body_v: tuple[float, float], tip_v: tuple[float, float]
     ) -> tuple[float, float]:
         """The force the arm should apply at its wrist point (world x, y), N."""
+        if gap_m is not None and self.latency_s > 0.0:
+            gap_m -= tip_v[0] * self.latency_s  # where the hand is now, not where it was read
         vx, vy, ax, ay = self.desired_tip(gap_m, body_v, tip_v)
         k = self.servo_rate_per_s
         cx = ax + k * (vx - tip_v[0])
@@ -181,17 +191,29 @@ class TouchdownControl:
         return m11 * cx + m12 * cy, m21 * cx + m22 * cy
 
 
+def servo_rate_per_s(settings: TouchdownConfig, latency_s: float, control_period_s: float) -> float:
+    """The approach servo's rate: ``settings.servo_rate_per_s`` within the latency cap
+    ``latency_phase_rad`` / (latency + half the control period), 1/s."""
+    require_positive("control_period_s", control_period_s)
+    return min(settings.servo_rate_per_s, settings.latency_phase_rad / (latency_s + 0.5 * control_period_s))
+
+
 def build_touchdown(
     settings: TouchdownConfig,
     tip_inertia_kg: dict[str, tuple[tuple[float, float], tuple[float, float]]],
     plan: ApproachPlan,
+    *,
+    latency_s: float = 0.0,
+    control_period_s: float = 1e-3,
 ) -> TouchdownControl:
-    """The touchdown control for ``settings`` with the robot's apparent masses and its plan."""
+    """The touchdown control for ``settings`` with the robot's apparent masses and its plan,
+    for a loop of ``latency_s`` delay at ``control_period_s``."""
     s = settings
     return TouchdownControl(
         tip_inertia_kg,
         plan,
-        servo_rate_per_s=s.servo_rate_per_s,
+        servo_rate_per_s=servo_rate_per_s(s, latency_s, control_period_s),
+        latency_s=latency_s,
         contact_force_n=s.contact_force_n,
         press_force_n=s.press_force_n,
         handover_s=s.handover_s,

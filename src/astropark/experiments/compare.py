@@ -6,7 +6,12 @@ sensor; force-pad noise; a loop delay) and the controller's model error (mass, l
 Everything runs on the sweep engine (:mod:`.sweep`): one spec per study case and one Monte Carlo
 spec, each with ``controller.kind`` as a grid over the policies, written into the output folder
 (where they can be read and rerun) and resumed there; ``cluster`` runs them on Dask or Ray.
-Within the Monte Carlo every policy meets the same drawn scenarios.
+Within the Monte Carlo every policy meets the same drawn scenarios, with the same noise seed.
+
+**One fault at a time** (:data:`FAULTS`, ``fault_draws`` > 0): every policy on the same physical
+draws (v_x 0.6-1.27 m/s, where all of them park most draws without faults), first without any
+fault, then with one fault at a time at each of its levels, so that each fault's effect on each
+controller is read against that controller's own fault-free share.
 """
 
 from __future__ import annotations
@@ -38,6 +43,116 @@ MONTE_CARLO = {
     "controller.length_error": "{ uniform = [-0.02, 0.02] }",
 }
 DURATION_S = 1.5
+#: The fault-by-fault study's physical draws (shared by every fault and level).
+FAULT_DRAWS = {
+    "scenario.v_x_m_s": "{ uniform = [0.6, 1.27] }",
+    "scenario.v_y_m_s": "{ uniform = [0.0, 0.2] }",
+    "scenario.mass_kg": "{ uniform = [60.0, 100.0] }",
+    "contact.mu_s": "{ uniform = [0.78, 0.9] }",
+}
+#: A Kalman estimate with a good IMU and pose sensor, the base of the estimator's faults.
+_KALMAN = {"sensing.estimator": "kalman", "sensing.accel_noise_m_s2": 0.02, "sensing.position_noise_m": 5e-4}
+#: One fault at a time: name -> (configuration key, levels, what else the fault's runs set).
+FAULTS: dict[str, tuple[str, tuple[float, ...], dict[str, object]]] = {
+    "sensing delay (s)": ("sensing.delay_s", (0.001, 0.002, 0.005, 0.01, 0.02, 0.05), {}),
+    "actuation delay (s)": ("actuators.delay_s", (0.001, 0.002, 0.005, 0.01), {}),
+    "control period (s)": ("controller.control_period_s", (0.002, 0.005, 0.01), {}),
+    "accelerometer bias (m/s^2), Kalman": ("sensing.accel_bias_m_s2", (0.0, 0.05, 0.1, 0.2), _KALMAN),
+    "pose noise (m), Kalman": ("sensing.position_noise_m", (0.002, 0.005, 0.01), _KALMAN),
+    "force-pad noise (N)": ("sensing.force_noise_n", (0.5, 1.0, 2.0), {}),
+    "force-pad bias (N)": ("sensing.force_bias_n", (-2.0, 1.0, 2.0), {}),
+    "believed mass error": ("controller.mass_error", (-0.1, 0.1), {}),
+    "believed link-length error": ("controller.length_error", (-0.02, -0.01, -0.005, 0.005, 0.01, 0.02), {}),
+}
+
+
+def _kinds_toml() -> str:
+    return "[" + ", ".join(f'"{k}"' for k in CONTROLLER_KINDS) + "]"
+
+
+def _slug(name: str) -> str:
+    return "".join(c if c.isalnum() else "-" for c in name.split(" (")[0].lower()).strip("-")
+
+
+def write_fault_specs(out: Path, draws: int, seed: int = 0) -> dict[str, Path]:
+    """The fault-by-fault study's specs in ``out``: ``none`` (no fault) and one per fault in
+    :data:`FAULTS`, each over every policy and the fault's levels on the same ``draws``."""
+    out.mkdir(parents=True, exist_ok=True)
+    rand = "\n".join(f"{k} = {v}" for k, v in FAULT_DRAWS.items())
+    paths = {}
+    for name, (key, levels, extra) in {"none": ("", (), {}), **FAULTS}.items():
+        fixed = {"scenario.duration_s": DURATION_S, "expected.scaling": "travel-limited"} | extra
+        fixed.pop(key, None)  # the fault's own key is the grid's
+        grid = f"controller.kind = {_kinds_toml()}\n"
+        if key:
+            grid += f"{key} = [{', '.join(repr(v) for v in levels)}]\n"
+        body = "\n".join(f"{k} = {_toml_value(v)}" for k, v in sorted(fixed.items()))
+        spec_name = f"faults-{_slug(name)}"
+        text = (
+            f'[sweep]\nname = "{spec_name}"\nseed = {seed}\nsamples = {draws}\n\n[fixed]\n{body}\n\n'
+            f"[grid]\n{grid}\n[random]\n{rand}\n{_SHARED_SEED}\n"
+        )
+        p = out / f"{spec_name}.toml"
+        p.write_text(text)
+        paths[name] = p
+    return paths
+
+
+def run_fault_study(
+    out: str | Path,
+    *,
+    draws: int = 8,
+    workers: int = 1,
+    cluster: str | None = None,
+    base: ParkingConfig | None = None,
+    restart: bool = False,
+) -> pd.DataFrame:
+    """Run (or resume) the fault-by-fault study in ``out``; every run's row, with columns
+    ``fault`` (a name of :data:`FAULTS`, or ``none``) and ``level`` (the fault's value)."""
+    out_p = Path(out)
+    frames = []
+    for name, spec_path in write_fault_specs(out_p, draws).items():
+        spec = load_spec(spec_path, base)
+        folder = out_p / spec.name
+        run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base)
+        df = read_results(folder)
+        df = df[df["key"].isin({r.hash for r in spec.runs(base)})].copy()
+        df["fault"] = name
+        df["level"] = df[FAULTS[name][0]].astype(float) if name in FAULTS else 0.0
+        frames.append(df)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        return pd.concat([f for f in frames if not f.empty], ignore_index=True)
+
+
+def summarize_faults(df: pd.DataFrame) -> list[dict[str, Any]]:
+    """Per fault, level and policy: runs, the share parked and the failures by limiting reason
+    (fault ``none`` is each policy's fault-free share)."""
+    rows = []
+    order = {name: i for i, name in enumerate(["none", *FAULTS])}
+    groups = dict(list(df.groupby(["fault", "level"])))
+    for fault, level in sorted(groups, key=lambda k: (order.get(k[0], len(order)), k[1])):
+        d = groups[(fault, level)]
+        for kind in CONTROLLER_KINDS:
+            dk = d[d["controller.kind"] == kind]
+            if dk.empty:
+                continue
+            reasons = dk["limit_reason"].astype(str)
+            rows.append(
+                {
+                    "fault": str(fault),
+                    "level": float(level),
+                    "controller": kind,
+                    "runs": int(len(dk)),
+                    "parked_fraction": float((reasons == "parked").mean()),
+                    "failures": {str(k): int(v) for k, v in reasons[reasons != "parked"].value_counts().items()},
+                }
+            )
+    return rows
+
+
+#: Every policy meets a draw with the same noise seed (common random numbers).
+_SHARED_SEED = "sensing.seed = { choice = [" + ", ".join(str(i) for i in range(1, 1000)) + "] }"
 
 
 def _toml_value(v: object) -> str:
@@ -51,7 +166,7 @@ def _toml_value(v: object) -> str:
 def write_specs(out: Path, samples: int, seed: int = 0) -> list[Path]:
     """The sweep specs of a comparison, written into ``out`` (one per study case, one Monte Carlo)."""
     out.mkdir(parents=True, exist_ok=True)
-    kinds = "[" + ", ".join(f'"{k}"' for k in CONTROLLER_KINDS) + "]"
+    kinds = _kinds_toml()
     paths = []
     seen: set[tuple[object, ...]] = set()
     for study in builtin_studies().values():
@@ -75,7 +190,7 @@ def write_specs(out: Path, samples: int, seed: int = 0) -> list[Path]:
         f'[sweep]\nname = "compare-montecarlo"\nseed = {seed}\nsamples = {samples}\n\n[fixed]\n'
         f'scenario.duration_s = {DURATION_S}\nexpected.scaling = "travel-limited"\nsensing.estimator = "kalman"\n\n'
         "[grid]\n"
-        f"controller.kind = {kinds}\n\n[random]\n{rand}\n"
+        f"controller.kind = {kinds}\n\n[random]\n{rand}\n{_SHARED_SEED}\n"
     )
     p = out / "compare-montecarlo.toml"
     p.write_text(text)

@@ -201,7 +201,21 @@ def _touchdown_for(cfg: ParkingConfig, robot: Robot) -> TouchdownControl | None:
     scale = 1.0 + cfg.controller.mass_error  # the controller's belief of the arms' apparent masses
     inertia = {a: tuple(tuple(scale * float(x) for x in row) for row in robot.tip_inertia_kg[a]) for a in ARMS}
     assert robot.approach_plan is not None
-    return build_touchdown(cfg.touchdown, inertia, robot.approach_plan)  # type: ignore[arg-type]
+    c = cfg.controller
+    return build_touchdown(
+        cfg.touchdown,
+        inertia,  # type: ignore[arg-type]
+        robot.approach_plan,
+        latency_s=loop_latency_s(cfg) if c.latency_s is None else c.latency_s,
+        control_period_s=c.control_period_s,
+    )
+
+
+def loop_latency_s(cfg: ParkingConfig) -> float:
+    """The loop's delay as the simulator applies it: the sensing and the actuation delays, each
+    rounded down to whole control periods, s."""
+    period = cfg.controller.control_period_s
+    return sum(math.floor(d / period + 1e-9) * period for d in (cfg.sensing.delay_s, cfg.actuators.delay_s))
 
 
 def _limits_for(cfg: ParkingConfig, robot: Robot) -> dict[str, JointLimits] | None:

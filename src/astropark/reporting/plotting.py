@@ -192,6 +192,42 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     return paths
 
 
+def fault_figure(df: pd.DataFrame) -> plt.Figure:
+    """One fault at a time: the share parked against each fault's level, one panel per fault,
+    one line per controller, its fault-free share as the leftmost point (level 0)."""
+    kinds = [k for k in ("humanoid", "paper", "impedance", "min-force") if (df["controller.kind"] == k).any()]
+    faults = [f for f in dict.fromkeys(df["fault"]) if f != "none"]
+    base = df[df["fault"] == "none"]
+    ncol = 3
+    nrow = -(-len(faults) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(10, 2.6 * nrow), squeeze=False, sharey=True)
+    for ax, fault in zip(axes.flat, faults, strict=False):
+        d = df[df["fault"] == fault]
+        for k in kinds:
+            share = (
+                d[d["controller.kind"] == k]
+                .groupby("level")["limit_reason"]
+                .apply(lambda r: float((r == "parked").mean()))
+            )
+            free = float((base.loc[base["controller.kind"] == k, "limit_reason"] == "parked").mean())
+            levels = share.index.to_numpy(dtype=float)
+            if 0.0 not in levels:
+                levels, values = np.concatenate([[0.0], levels]), np.concatenate([[free], share.to_numpy()])
+            else:
+                values = share.to_numpy()
+            ax.plot(levels, values, "o-", label=k, markersize=3)
+        ax.set(title=fault, ylim=(-0.02, 1.02))
+        ax.tick_params(labelsize=7)
+        ax.title.set_fontsize(8)
+    for ax in list(axes.flat)[len(faults) :]:
+        ax.axis("off")
+    axes[0, 0].set_ylabel("share parked")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("One fault at a time (level 0: no fault)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def compare_figures(df: pd.DataFrame) -> dict[str, plt.Figure]:
     """The controllers compared: Gamma and peak force per controller (runs that did not fail),
     and the share parked against the loop delay (the Monte Carlo runs)."""

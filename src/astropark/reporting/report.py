@@ -27,6 +27,7 @@ import pandas as pd  # noqa: E402
 
 from .. import __version__  # noqa: E402
 from ..config import ParkingConfig  # noqa: E402
+from ..config.sections import CONTROLLER_KINDS  # noqa: E402
 from ..constants import PAPER_SCALING_TABLE, TABLE_IV  # noqa: E402
 from ..expected.model import ExpectedModelParams, simulate  # noqa: E402
 from ..expected.scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m  # noqa: E402
@@ -275,18 +276,37 @@ def _envelope(cache: Path, spec_path: str | Path, reuse: bool, workers: int = 2)
     return _png(envelope_figure(df)), counts
 
 
-def _comparison(cache: Path, samples: int, reuse: bool) -> tuple[list[dict[str, Any]], dict[str, str]]:
-    """The controllers compared (:mod:`astropark.experiments.compare`): the per-controller table
-    and its figures. Stored in ``cache/compare`` and resumed there."""
-    from ..experiments.compare import run_compare, summarize_controllers
-    from .plotting import compare_figures
+def _comparison(
+    cache: Path, samples: int, fault_draws: int, reuse: bool
+) -> tuple[list[dict[str, Any]], dict[str, str], list[dict[str, Any]]]:
+    """The controllers compared (:mod:`astropark.experiments.compare`): the per-controller table,
+    its figures and (``fault_draws`` > 0) the one-fault-at-a-time table. Stored in
+    ``cache/compare`` and resumed there."""
+    from ..experiments.compare import run_compare, run_fault_study, summarize_controllers, summarize_faults
+    from .plotting import compare_figures, fault_figure
 
     folder = cache / "compare"
     stale = not reuse
-    for manifest in folder.glob("*/manifest.json"):
+    for manifest in folder.glob("**/manifest.json"):
         stale = stale or json.loads(manifest.read_text()).get("code") != code_fingerprint()
     df = run_compare(folder, samples=samples, workers=2, restart=stale)
-    return summarize_controllers(df), {k: _png(f) for k, f in compare_figures(df).items()}
+    figs = {k: _png(f) for k, f in compare_figures(df).items()}
+    faults: list[dict[str, Any]] = []
+    if fault_draws:
+        fdf = run_fault_study(folder / "faults", draws=fault_draws, workers=2, restart=stale)
+        faults = _fault_cells(summarize_faults(fdf))
+        figs["faults"] = _png(fault_figure(fdf))
+    return summarize_controllers(df), figs, faults
+
+
+def _fault_cells(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The fault table's rows: fault, level, runs per controller and the share parked by each."""
+    cells: dict[tuple[str, float], dict[str, Any]] = {}
+    for r in rows:
+        c = cells.setdefault((r["fault"], r["level"]), {"fault": r["fault"], "level": r["level"], "parked": {}})
+        c["parked"][r["controller"]] = r["parked_fraction"]
+        c["runs"] = r["runs"]
+    return list(cells.values())
 
 
 def _scaling_rows() -> list[dict[str, Any]]:
@@ -383,6 +403,7 @@ def build_report(
     envelope_spec: str | Path | None = "envelope",
     convergence: bool = True,
     compare_samples: int | None = 200,
+    compare_fault_draws: int = 8,
 ) -> Path:
     """Run (or reuse) everything and write ``out/report.html``; returns its path.
 
@@ -395,6 +416,8 @@ def build_report(
         convergence: run the physics-step convergence study (several minutes).
         compare_samples: Monte Carlo draws per controller of the comparison (``None``: no
             comparison section).
+        compare_fault_draws: shared draws per controller and level of the one-fault-at-a-time
+            study (0: none).
     """
     from jinja2 import Environment, PackageLoader, select_autoescape
 
@@ -421,7 +444,9 @@ def build_report(
     stiction = stiction_study()
     anims, anim_note = _animations(out_p, b1_dir) if animations else ({}, "")
     envelope_map, envelope_counts = _envelope(out_p / "cache", envelope_spec, reuse) if envelope_spec else ("", [])
-    compare_rows, compare_figs = _comparison(out_p / "cache", compare_samples, reuse) if compare_samples else ([], {})
+    compare_rows, compare_figs, fault_rows = (
+        _comparison(out_p / "cache", compare_samples, compare_fault_draws, reuse) if compare_samples else ([], {}, [])
+    )
     scaling_rows = _scaling_rows()
     facts = _facts(b1, b1_catch, scaling_rows)
     env = Environment(
@@ -445,6 +470,9 @@ def build_report(
         compare_rows=compare_rows,
         compare_figs=compare_figs,
         compare_samples=compare_samples,
+        fault_rows=fault_rows,
+        fault_draws=compare_fault_draws,
+        controller_kinds=CONTROLLER_KINDS,
         rows=[cr.row for cr in runs.values()],
         scaling_rows=scaling_rows,
         figs=figs,
