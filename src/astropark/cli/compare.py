@@ -37,8 +37,8 @@ def compare(
     sets: SetOpt = None,
 ) -> None:
     """Run every controller (humanoid, paper, impedance, min-force) on the travel-limited study
-    cases and a Monte Carlo over speed, v_y, mass, friction, sensor noise, loop delay and the
-    controller's model error, on the sweep engine.
+    cases and a Monte Carlo of a calibrated robot over speed, v_y, mass, friction, sensor noise,
+    sensing and actuation delays and the controller's model error, on the sweep engine.
 
     Prints, per controller, the share that parked, Gamma (median, q90), the median peak force
     (over all runs and over those that did not fail, "ok"), t_d and s (ok), touchdown peak and

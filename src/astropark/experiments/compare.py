@@ -1,7 +1,8 @@
 """Controllers compared on the same scenarios: every parking policy on the travel-limited study
 cases and on a Monte Carlo over speed, sideways speed, mass, friction, sensing (the torso's
 velocity estimated by the Kalman filter from a noisy, biased accelerometer and a noisy pose
-sensor; force-pad noise; a loop delay) and the controller's model error (mass, link lengths).
+sensor; force-pad noise; sensing and actuation delays) and the controller's model error (mass,
+link lengths), each fault within the range where it alone does not break the parking.
 
 Everything runs on the sweep engine (:mod:`.sweep`): one spec per study case and one Monte Carlo
 spec, each with ``controller.kind`` as a grid over the policies, written into the output folder
@@ -28,7 +29,9 @@ from ..config.sections import CONTROLLER_KINDS
 from .studies import builtin_studies
 from .sweep import load_spec, read_results, run_sweep
 
-#: The Monte Carlo's distributions (TOML inline tables of the sweep spec).
+#: The Monte Carlo's distributions (TOML inline tables of the sweep spec): a calibrated robot,
+#: each fault within the range where the policies still park most draws when it is alone (the
+#: one-fault-at-a-time study, :data:`FAULTS`, shows where each one breaks them).
 MONTE_CARLO = {
     "scenario.v_x_m_s": "{ uniform = [0.6, 1.6] }",
     "scenario.v_y_m_s": "{ uniform = [0.0, 0.2] }",
@@ -36,11 +39,12 @@ MONTE_CARLO = {
     "contact.mu_s": "{ uniform = [0.78, 0.9] }",
     "sensing.accel_noise_m_s2": "{ uniform = [0.0, 0.05] }",
     "sensing.accel_bias_m_s2": "{ uniform = [-0.1, 0.1] }",
-    "sensing.position_noise_m": "{ uniform = [0.0, 0.001] }",
+    "sensing.position_noise_m": "{ uniform = [0.0, 0.002] }",
     "sensing.force_noise_n": "{ uniform = [0.0, 0.5] }",
-    "sensing.delay_s": "{ choice = [0.0, 0.002, 0.005, 0.01] }",
+    "sensing.delay_s": "{ choice = [0.0, 0.001, 0.002] }",
+    "actuators.delay_s": "{ choice = [0.0, 0.001] }",
     "controller.mass_error": "{ uniform = [-0.1, 0.1] }",
-    "controller.length_error": "{ uniform = [-0.02, 0.02] }",
+    "controller.length_error": "{ uniform = [-0.002, 0.002] }",
 }
 DURATION_S = 1.5
 #: The fault-by-fault study's physical draws (shared by every fault and level).
@@ -62,7 +66,11 @@ FAULTS: dict[str, tuple[str, tuple[float, ...], dict[str, object]]] = {
     "force-pad noise (N)": ("sensing.force_noise_n", (0.5, 1.0, 2.0), {}),
     "force-pad bias (N)": ("sensing.force_bias_n", (-2.0, 1.0, 2.0), {}),
     "believed mass error": ("controller.mass_error", (-0.1, 0.1), {}),
-    "believed link-length error": ("controller.length_error", (-0.02, -0.01, -0.005, 0.005, 0.01, 0.02), {}),
+    "believed link-length error": (
+        "controller.length_error",
+        (-0.01, -0.005, -0.002, -0.001, 0.001, 0.002, 0.005, 0.01),
+        {},
+    ),
 }
 
 

@@ -248,9 +248,15 @@ def compare_figures(df: pd.DataFrame) -> dict[str, plt.Figure]:
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     for k in kinds:
         d = mc[mc["controller.kind"] == k]
-        share = d.groupby("sensing.delay_s")["limit_reason"].apply(lambda r: float((r == "parked").mean()))
+        delay = d["sensing.delay_s"].astype(float) + d.get("actuators.delay_s", 0.0).astype(float)
+        share = d.groupby(delay.round(6))["limit_reason"].apply(lambda r: float((r == "parked").mean()))
         ax.plot(1e3 * share.index.to_numpy(dtype=float), share.to_numpy(), "o-", label=k)
-    ax.set(xlabel="loop delay (ms)", ylabel="share parked", title="Parking against the loop delay", ylim=(0, 1.02))
+    ax.set(
+        xlabel="loop delay: sensing + actuation (ms)",
+        ylabel="share parked",
+        title="Parking against the loop delay",
+        ylim=(0, 1.02),
+    )
     ax.legend(fontsize=8)
     figs["delay"] = fig
     return figs
