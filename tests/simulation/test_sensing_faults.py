@@ -117,3 +117,14 @@ def test_a_latency_aware_touchdown_survives_2_ms_of_delay(key):
     assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
     naive = run_parking(ParkingConfig().replace({key: 0.002, "controller.latency_s": 0.0}))
     assert naive.summary.failed and naive.summary.touchdown_peak_force_n > 5 * s.expected.peak_force_n
+
+
+def test_delay_line():
+    from astropark.simulation.delays import DelayLine, whole_ticks
+
+    assert whole_ticks(0.005, 1e-3) == 5 and whole_ticks(0.0049, 1e-3) == 4 and whole_ticks(0.0, 1e-3) == 0
+    held = DelayLine[int](2)  # a sensor: the first reading until two ticks have passed
+    assert [held(v) for v in range(5)] == [0, 0, 0, 1, 2]
+    filled = DelayLine[int](2, fill=-1)  # commands: nothing arrives for two ticks
+    assert [filled(v) for v in range(5)] == [-1, -1, 0, 1, 2]
+    assert [DelayLine[int](0)(v) for v in range(3)] == [0, 1, 2]

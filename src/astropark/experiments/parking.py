@@ -31,6 +31,7 @@ from ..metrics.quality import Check, quality_checks
 from ..metrics.score import ParkingScore, score
 from ..metrics.summary import RunSummary
 from ..simulation import Robot, Simulator, Trajectory, build_robot_for
+from ..simulation.delays import whole_ticks
 from ..trials.features import extract_features
 from ..trials.preprocess import PreparedTrial, prepare_trial
 from ..trials.record import ParkingRecord
@@ -215,7 +216,7 @@ def loop_latency_s(cfg: ParkingConfig) -> float:
     """The loop's delay as the simulator applies it: the sensing and the actuation delays, each
     rounded down to whole control periods, s."""
     period = cfg.controller.control_period_s
-    return sum(math.floor(d / period + 1e-9) * period for d in (cfg.sensing.delay_s, cfg.actuators.delay_s))
+    return sum(whole_ticks(d, period) * period for d in (cfg.sensing.delay_s, cfg.actuators.delay_s))
 
 
 def _limits_for(cfg: ParkingConfig, robot: Robot) -> dict[str, JointLimits] | None:

@@ -12,7 +12,6 @@ hold). Divergence (non-finite state, a MuJoCo warning, time not advancing) raise
 from __future__ import annotations
 
 import math
-from collections import deque
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -24,6 +23,7 @@ from ..constants import ARMS
 from ..control.controller import ParkingController, SensorReadings
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, no_contact, torso_hit_wall
+from .delays import DelayLine, whole_ticks
 from .hand_contact import HandContact, ImplicitHandContact
 from .log import TickLogger, Trajectory, TrajectoryLog
 from .robot import APPROACH_KEY, Robot
@@ -91,7 +91,7 @@ class Simulator:
         if self.approaching:
             sc = self.robot.scenario
             extra = 3.0 * (sc.approach_gap_m + self.robot.reach_out_m) / sc.v_x_m_s
-        return int(math.floor((duration_s + extra) / self.control_period_s + 1e-9))
+        return whole_ticks(duration_s + extra, self.control_period_s)
 
     def step_control_period(self, data: mujoco.MjData, hands: HandContact | ImplicitHandContact) -> None:
         """Advance one control period: ``substeps`` physics steps with the contact law.
@@ -118,41 +118,64 @@ class Simulator:
         if data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number:
             raise PhysicsError(f"MuJoCo warning mjWARN_BADQACC (unstable accelerations) at t = {data.time:.6f} s")
 
-    def run(self, duration_s: float, *, progress: Callable[[float], None] | None = None) -> Trajectory:
-        """Simulate from the start state until ``duration_s`` seconds after the first contact
-        (a run that never touches the wall ends after :meth:`_max_ticks`) and return the log."""
-        require_positive("duration_s", duration_s)
-        robot, model = self.robot, self.robot.model
-        ids = robot.ids
-        data = self.reset()
-        wall = robot.wall_x_m
+    def _hands(self, data: mujoco.MjData) -> HandContact | ImplicitHandContact:
+        """The contact law at both hand tips, as the model's physics mode says."""
+        model, ids = self.robot.model, self.robot.ids
         tips = (ids["hand_tip_left"], ids["hand_tip_right"])
-        front = ids["torso_front"]
         if ids.get("contact_normal_left", -1) >= 0:
-            hands: HandContact | ImplicitHandContact = ImplicitHandContact(
-                model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact
-            )
-        else:
-            hands = HandContact(model, data, tips, wall, self.contact)
+            return ImplicitHandContact(model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact)
+        return HandContact(model, data, tips, self.robot.wall_x_m, self.contact)
+
+    def _sensors(self) -> SensorReader:
+        """The controller's sensors, with its estimator on its own model of the arms."""
         td = self.controller.touchdown
-        sensors = SensorReader(
-            model,
+        return SensorReader(
+            self.robot.model,
             self.sensing,
             kinematics=self.controller.kinematics,
             contact_force_n=td.contact_force_n if td is not None else TouchdownConfig().contact_force_n,
             period_s=self.control_period_s,
         )
-        delay_ticks = (
-            int(math.floor(self.sensing.delay_s / self.control_period_s + 1e-9)) if self.sensing is not None else 0
+
+    def _meta(self, touched: dict[str, float], bounce: tuple[str, float] | None, act_ticks: int) -> dict[str, object]:
+        """What a trajectory records about its run besides the table (times from the start)."""
+        robot, td = self.robot, self.controller.touchdown
+        return {
+            "timestep_s": float(robot.model.opt.timestep),
+            "control_period_s": self.control_period_s,
+            "actuation_delay_s": act_ticks * self.control_period_s,
+            "wall_x_m": robot.wall_x_m,
+            "start": "approach" if self.approaching else "catch",
+            "first_contact_time_s": min(touched.values()) if touched else (0.0 if not self.approaching else math.nan),
+            "contact_time_s": touched,
+            "detected_contact_time_s": dict(td.contact_time_s) if td is not None and self.approaching else {},
+            "bounce": bounce,
+            "torque_limits_n_m": dict(robot.torque_limits_n_m),
+            "speed_limits_rad_s": dict(robot.speed_limits_rad_s),
+        }
+
+    def run(self, duration_s: float, *, progress: Callable[[float], None] | None = None) -> Trajectory:
+        """Simulate from the start state until ``duration_s`` seconds after the first contact
+        (a run that never touches the wall ends after :meth:`_max_ticks`) and return the log."""
+        require_positive("duration_s", duration_s)
+        robot = self.robot
+        ids = robot.ids
+        data = self.reset()
+        wall = robot.wall_x_m
+        front = ids["torso_front"]
+        hands = self._hands(data)
+        sensors = self._sensors()
+        # the controller acts now on what it sensed that many ticks ago (its clock is current)
+        sensed = DelayLine[SensorReadings](
+            whole_ticks(self.sensing.delay_s, self.control_period_s) if self.sensing else 0
         )
-        past: deque[SensorReadings] = deque(maxlen=delay_ticks + 1)
-        act_ticks = int(math.floor(self.actuation_delay_s / self.control_period_s + 1e-9))
-        # the commands on their way to the drives, oldest first; none has arrived at the start
-        in_flight: deque[dict[str, tuple[float, float]]] = deque([_NO_TORQUE] * act_ticks)
+        # the commands on their way to the drives; none has arrived at the start
+        act_ticks = whole_ticks(self.actuation_delay_s, self.control_period_s)
+        commanded = DelayLine[dict[str, tuple[float, float]]](act_ticks, fill=_NO_TORQUE)
         n_max = (
             self._max_ticks(duration_s)
             if self.approaching
-            else int(math.floor(duration_s / self.control_period_s + 1e-9))
+            else whole_ticks(duration_s, self.control_period_s)
         )
         log = TrajectoryLog(n_max + 1)
         logger = TickLogger(log, ids, wall)
@@ -169,16 +192,10 @@ class Simulator:
         for k in range(n_max + 1):
             t = float(data.time) - t0
             readings = sensors.read(data.sensordata, t, hands.normal_force_n)
-            if delay_ticks:
-                # the controller acts now on what it sensed delay_ticks ago (its clock is current)
-                past.append(readings)
-                readings = replace(past[0], time_s=t)
+            if sensed.ticks:
+                readings = replace(sensed(readings), time_s=t)
             out = self.controller.compute(readings)
-            if act_ticks:
-                in_flight.append(out.torque_n_m)
-                applied = drives.set(in_flight.popleft())
-            else:
-                applied = drives.set(out.torque_n_m)
+            applied = drives.set(commanded(out.torque_n_m))
             logger.write(k, t, data, out, hands, applied, readings)
             rows = k + 1
             if bounce is None:
@@ -203,20 +220,7 @@ class Simulator:
             names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         touched = {a: v - t0 for a, v in hands.touched_at_s.items()}
-        detected = dict(td.contact_time_s) if td is not None and self.approaching else {}
-        meta: dict[str, object] = {
-            "timestep_s": float(model.opt.timestep),
-            "control_period_s": self.control_period_s,
-            "actuation_delay_s": act_ticks * self.control_period_s,
-            "wall_x_m": wall,
-            "start": "approach" if self.approaching else "catch",
-            "first_contact_time_s": min(touched.values()) if touched else (0.0 if not self.approaching else math.nan),
-            "contact_time_s": touched,
-            "detected_contact_time_s": detected,
-            "bounce": bounce,
-            "torque_limits_n_m": dict(robot.torque_limits_n_m),
-            "speed_limits_rad_s": dict(robot.speed_limits_rad_s),
-        }
+        meta = self._meta(touched, bounce, act_ticks)
         if self.approaching and not touched and failure is None:
             failure = no_contact(float(data.time) - t0)
         return Trajectory(
