@@ -71,3 +71,33 @@ def test_paper_velocity_mapping_is_the_incremental_pd_of_eq_22():
     expect += 20.0 * (es[2] - es[1]) + 0.01 * (es[2] - 2 * es[1] + es[0])
     assert lam[2] == pytest.approx(expect)
     assert lam[3] < lam[2]  # the robot slowed relative to the model: lambda falls
+
+
+@pytest.mark.parametrize("k", [0.3, 0.4, 0.5])
+def test_tau_dot_braking_arrives_at_rest_at_the_stop_point(k):
+    """Lee's constant dtau/dt = -k on a point mass: it comes to rest at the expected travel,
+    with a peak (1 - k) m v0^2 / s_e at contact (a little more: the ramp-in), on the analytic
+    v = v0 (1 - k v0 t / s_e)^(1/k - 1): it is down to 1 % of v0 at t* (1 - 0.01^(k/(1-k))),
+    t* = s_e / (k v0). k = 0.5 is the min-force stop."""
+    from astropark.control.policies import TauDotLaw
+
+    law = TauDotLaw.tuned_k(PARAMS, NO_REST, k)
+    m, v0, s_e = PARAMS.mass_kg, PARAMS.v0_m_s, travel_m(PARAMS)
+    assert law.bound_n == pytest.approx((1 - k) * m * v0 * v0 / s_e)
+    law.reset()
+    x, v, t, peak, dt, t_slow = 0.0, v0, 0.0, 0.0, 1e-4, None
+    while v > 1e-4 * v0 and t < 10.0:
+        f = law.total_force(t, v, x)[0]
+        peak = max(peak, f)
+        v -= f / m * dt
+        x += v * dt
+        t += dt
+        if t_slow is None and v < 0.01 * v0:
+            t_slow = t
+    assert x == pytest.approx(s_e, rel=1e-2)
+    assert law.bound_n <= peak <= 1.1 * law.bound_n
+    t_star = s_e / (k * v0)
+    assert t_slow == pytest.approx(t_star * (1 - 0.01 ** (k / (1 - k))), rel=0.05)
+    if k == 0.5:
+        mf = MinForceLaw.tuned(PARAMS, NO_REST)
+        assert _stop(mf, m, v0) == pytest.approx(_stop(TauDotLaw.tuned_k(PARAMS, NO_REST, 0.5), m, v0), rel=1e-12)

@@ -36,7 +36,7 @@ def compare(
     config: ConfigOpt = None,
     sets: SetOpt = None,
 ) -> None:
-    """Run every controller (humanoid, paper, impedance, min-force) on the travel-limited study
+    """Run every controller (humanoid, paper, impedance, min-force, tau-dot) on the travel-limited study
     cases and a Monte Carlo of a calibrated robot over speed, v_y, mass, friction, sensor noise,
     sensing and actuation delays and the controller's model error, on the sweep engine.
 

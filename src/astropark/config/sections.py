@@ -195,7 +195,7 @@ class ContactParams(_Section):
 
 
 #: The parking policies ``controller.kind`` names (see :mod:`astropark.control.policies`).
-CONTROLLER_KINDS = ("humanoid", "paper", "impedance", "min-force")
+CONTROLLER_KINDS = ("humanoid", "paper", "impedance", "min-force", "tau-dot")
 
 
 @dataclass(frozen=True)
@@ -228,7 +228,10 @@ class ControllerConfig(_Section):
         kind: the parking policy (:mod:`astropark.control.policies`): ``humanoid`` (this
             package's controller), ``paper`` (the paper's controller as printed),
             ``impedance`` (a critically damped spring-damper tuned to the expected travel) or
-            ``min-force`` (the constant-deceleration stop within the expected travel).
+            ``min-force`` (the constant-deceleration stop within the expected travel) or
+            ``tau-dot`` (time-to-contact braking after Lee 1976, dtau/dt held at -``tau_dot``).
+        tau_dot: k of the ``tau-dot`` policy, in (0, 0.5]: 0.5 is the min-force stop, less
+            arrives at rest more softly with a higher peak, (1 - k) m v0^2 / s.
         latency_s: the loop latency the controller is designed for, s (unset: the configured
             sensing and actuation delays, which the designer measured). The approach servo
             predicts the gap that far ahead and caps its rate to fit it
@@ -271,8 +274,12 @@ class ControllerConfig(_Section):
     mass_error: float = 0.0
     length_error: float = 0.0
     latency_s: float | None = None
+    tau_dot: float = 0.4
 
     def __post_init__(self) -> None:
+        self._finite("tau_dot")
+        if not 0.0 < self.tau_dot <= 0.5:
+            self._fail("tau_dot", "in (0, 0.5]")
         self._finite("mass_error", "length_error")
         if self.latency_s is not None and not (math.isfinite(self.latency_s) and 0.0 <= self.latency_s <= 0.2):
             self._fail("latency_s", "unset or in [0, 0.2] s")

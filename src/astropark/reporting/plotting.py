@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from ..config.sections import CONTROLLER_KINDS  # noqa: E402
 from ..experiments.parking import ParkingResult  # noqa: E402
 from ..experiments.sweep import outcome  # noqa: E402
 
@@ -195,7 +196,7 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
 def fault_figure(df: pd.DataFrame) -> plt.Figure:
     """One fault at a time: the share parked against each fault's level, one panel per fault,
     one line per controller, its fault-free share as the leftmost point (level 0)."""
-    kinds = [k for k in ("humanoid", "paper", "impedance", "min-force") if (df["controller.kind"] == k).any()]
+    kinds = [k for k in CONTROLLER_KINDS if (df["controller.kind"] == k).any()]
     faults = [f for f in dict.fromkeys(df["fault"]) if f != "none"]
     base = df[df["fault"] == "none"]
     ncol = 3
@@ -231,7 +232,7 @@ def fault_figure(df: pd.DataFrame) -> plt.Figure:
 def compare_figures(df: pd.DataFrame) -> dict[str, plt.Figure]:
     """The controllers compared: Gamma and peak force per controller (runs that did not fail),
     and the share parked against the loop delay (the Monte Carlo runs)."""
-    kinds = [k for k in ("humanoid", "paper", "impedance", "min-force") if (df["controller.kind"] == k).any()]
+    kinds = [k for k in CONTROLLER_KINDS if (df["controller.kind"] == k).any()]
     ok = df[~df["failed"].astype(bool)]
     figs = {}
     for key, col, label in (

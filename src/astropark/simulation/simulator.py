@@ -172,11 +172,7 @@ class Simulator:
         # the commands on their way to the drives; none has arrived at the start
         act_ticks = whole_ticks(self.actuation_delay_s, self.control_period_s)
         commanded = DelayLine[dict[str, tuple[float, float]]](act_ticks, fill=_NO_TORQUE)
-        n_max = (
-            self._max_ticks(duration_s)
-            if self.approaching
-            else whole_ticks(duration_s, self.control_period_s)
-        )
+        n_max = self._max_ticks(duration_s) if self.approaching else whole_ticks(duration_s, self.control_period_s)
         log = TrajectoryLog(n_max + 1)
         logger = TickLogger(log, ids, wall)
         drives = _Drives(robot, data)

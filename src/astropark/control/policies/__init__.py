@@ -11,7 +11,10 @@ differ in how hard the hands push:
 - ``impedance`` (:mod:`.impedance`): a fixed spring-damper between the hands' contact points
   and the torso, critically damped, tuned to stop within the expected model's travel;
 - ``min-force`` (:mod:`.min_force`): the constant-deceleration stop within the same travel,
-  m v^2 / (2 (s_target - s)) with a ramp in: the least peak force that stops in that travel.
+  m v^2 / (2 (s_target - s)) with a ramp in: the least peak force that stops in that travel;
+- ``tau-dot`` (:mod:`.tau_dot`): time-to-contact braking from the literature on human and
+  animal braking (Lee 1976): the rate of change of tau = (s_target - s) / v held at
+  -``controller.tau_dot``, which arrives at rest with the deceleration fading.
 
 Each policy is a :class:`ForceLaw`: ``reset()``, ``total_force(time_s, v_m_s, travel_m)`` ->
 (total force N, its reference force before lambda and rest N, the velocity it follows m/s,
@@ -33,6 +36,7 @@ from .impedance import ImpedanceLaw
 from .min_force import MinForceLaw
 from .paper import PaperLaw
 from .rest import RestRamp
+from .tau_dot import TauDotLaw
 
 #: The policies ``controller.kind`` names.
 KINDS = CONTROLLER_KINDS
@@ -67,7 +71,19 @@ def build_force_law(settings: ControllerConfig, expected: ExpectedModelParams) -
         return PaperLaw(NormalForceMap(expected, damping_law=False), s.velocity_kp_s_per_m, s.velocity_kd_s_per_m)
     if s.kind == "impedance":
         return ImpedanceLaw.tuned(expected, rest)
+    if s.kind == "tau-dot":
+        return TauDotLaw.tuned_k(expected, rest, s.tau_dot)
     return MinForceLaw.tuned(expected, rest)
 
 
-__all__ = ["KINDS", "ForceLaw", "HumanoidLaw", "ImpedanceLaw", "MinForceLaw", "PaperLaw", "RestRamp", "build_force_law"]
+__all__ = [
+    "KINDS",
+    "ForceLaw",
+    "HumanoidLaw",
+    "ImpedanceLaw",
+    "MinForceLaw",
+    "PaperLaw",
+    "RestRamp",
+    "TauDotLaw",
+    "build_force_law",
+]

@@ -40,6 +40,10 @@ class MinForceLaw:
         m, v0 = expected.mass_kg, expected.v0_m_s
         return cls(m, s_t, m * v0 * v0 / (2.0 * s_t), rest)
 
+    def braking_force_n(self, v_m_s: float, left_m: float) -> float:
+        """The force that stops the mass at speed ``v_m_s`` in ``left_m`` at constant deceleration, N."""
+        return self.mass_kg * v_m_s**2 / (2.0 * left_m)
+
     @property
     def press_until_s(self) -> float:
         return self.ramp_s
@@ -50,6 +54,6 @@ class MinForceLaw:
     def total_force(self, time_s: float, v_m_s: float, travel_m: float) -> tuple[float, float, float, float]:
         self.rest.update(time_s, v_m_s, time_s >= self.ramp_s)
         left = max(self.travel_target_m - travel_m, 1e-4)
-        f = self.mass_kg * max(v_m_s, 0.0) ** 2 / (2.0 * left)
+        f = self.braking_force_n(max(v_m_s, 0.0), left)
         f = min(f, self.cap * self.bound_n) * min(1.0, time_s / self.ramp_s)
         return self.rest.apply(time_s, v_m_s, f), f, v_m_s, 1.0
