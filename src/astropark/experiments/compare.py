@@ -120,15 +120,27 @@ def run_fault_study(
     out_p = Path(out)
     frames = []
     for name, spec_path in write_fault_specs(out_p, draws).items():
-        spec = load_spec(spec_path, base)
-        folder = out_p / spec.name
-        run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base)
-        df = read_results(folder)
-        df = df[df["key"].isin({r.hash for r in spec.runs(base)})].copy()
+        df = _run_spec(spec_path, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
         df["fault"] = name
         df["level"] = df[FAULTS[name][0]].astype(float) if name in FAULTS else 0.0
         frames.append(df)
+    return _concat(frames)
+
+
+def _run_spec(
+    spec_path: Path, out: Path, *, workers: int, cluster: str | None, restart: bool, base: ParkingConfig | None
+) -> pd.DataFrame:
+    """Run (or resume) one spec in ``out / its name``; the rows of its runs."""
+    spec = load_spec(spec_path, base)
+    folder = out / spec.name
+    run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base)
+    df = read_results(folder)
+    return df[df["key"].isin({r.hash for r in spec.runs(base)})].copy()
+
+
+def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
     with warnings.catch_warnings():
+        # unset configuration values (e.g. robot.upper_arm_m) are all-NA columns: keep them
         warnings.simplefilter("ignore", FutureWarning)
         return pd.concat([f for f in frames if not f.empty], ignore_index=True)
 
@@ -220,17 +232,10 @@ def run_compare(
     out_p = Path(out)
     frames = []
     for spec_path in write_specs(out_p, samples):
-        spec = load_spec(spec_path, base)
-        folder = out_p / spec.name
-        run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base)
-        df = read_results(folder)
-        df = df[df["key"].isin({r.hash for r in spec.runs(base)})].copy()
-        df["source"] = "montecarlo" if spec.name.endswith("montecarlo") else "studies"
+        df = _run_spec(spec_path, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
+        df["source"] = "montecarlo" if spec_path.stem.endswith("montecarlo") else "studies"
         frames.append(df)
-    with warnings.catch_warnings():
-        # unset configuration values (e.g. robot.upper_arm_m) are all-NA columns: keep them
-        warnings.simplefilter("ignore", FutureWarning)
-        return pd.concat([f for f in frames if not f.empty], ignore_index=True)
+    return _concat(frames)
 
 
 def _median(x: pd.Series) -> float | None:
