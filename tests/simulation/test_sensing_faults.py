@@ -128,3 +128,19 @@ def test_delay_line():
     filled = DelayLine[int](2, fill=-1)  # commands: nothing arrives for two ticks
     assert [filled(v) for v in range(5)] == [-1, -1, 0, 1, 2]
     assert [DelayLine[int](0)(v) for v in range(3)] == [0, 1, 2]
+
+
+@pytest.mark.slow
+def test_a_noisy_pad_does_not_detect_contact_in_free_flight():
+    """With 2 N of pad noise (the 3 N threshold is 1.5 sigma) the pad alone reads "contact" in
+    free flight; gated by the range sensor (tip within 1 mm) each hand is detected within a few
+    ms of its first contact and B.1 parks. Ungated (gate 1 m) a hand is detected more than
+    50 ms before any contact."""
+    gated = run_parking(ParkingConfig().replace({"sensing.force_noise_n": 2.0}))
+    td = gated.summary.touchdown
+    for arm, t in td.detected_contact_time_s.items():
+        assert t >= td.first_contact_time_s - 0.015, arm
+    assert not gated.summary.failed, gated.summary.failure
+    ungated = run_parking(ParkingConfig().replace({"sensing.force_noise_n": 2.0, "touchdown.contact_gap_m": 1.0}))
+    tu = ungated.summary.touchdown
+    assert min(tu.detected_contact_time_s.values()) < tu.first_contact_time_s - 0.05

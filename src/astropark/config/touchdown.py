@@ -30,6 +30,8 @@ class TouchdownConfig(_Section):
             delay and a 1 ms period the cap (1200 1/s) is above the default rate.
         contact_force_n: normal force on a hand's force pad above which its contact is
             detected, N.
+        contact_gap_m: a pad reading counts only while the hand's range sensor puts its tip
+            within this of the wall, m (a noisy pad alone would detect contact in free flight).
         min_elbow_flexion_rad: least elbow flexion of the reach-out pose, rad (keeps the arm
             off the straight-arm singularity).
         press_force_n: least normal force each hand pushes with from its detected contact until
@@ -49,6 +51,7 @@ class TouchdownConfig(_Section):
     servo_rate_per_s: float = 800.0
     latency_phase_rad: float = 0.6
     contact_force_n: float = 3.0
+    contact_gap_m: float = 0.001
     min_elbow_flexion_rad: float = 0.25
     press_force_n: float = 10.0
     handover_s: float = 0.02
@@ -60,6 +63,7 @@ class TouchdownConfig(_Section):
             "match_distance_m",
             "servo_rate_per_s",
             "contact_force_n",
+            "contact_gap_m",
             "min_elbow_flexion_rad",
             "latency_phase_rad",
         )

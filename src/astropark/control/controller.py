@@ -168,7 +168,7 @@ class ParkingController:
         states = {a: kin.arm_state(a, xy, vxy, yaw, omega, s.q_rad[a], s.qd_rad_s[a]) for a in ARMS}
         t_contact = 0.0
         if td is not None:
-            td.detect(s.time_s, s.hand_force_n)
+            td.detect(s.time_s, s.hand_force_n, s.hand_range_m)
             first = td.first_contact_s
             if first is None:  # free flight: both hands on the approach servo
                 torques, limited = {}, False

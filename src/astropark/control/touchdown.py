@@ -36,10 +36,12 @@ with the hand's (equally old) velocity. With no delay at a 1 ms period nothing c
 is 1200 1/s); with 2 ms of delay the rate is 240 1/s.
 
 **Contact**: a hand is in contact once its force pad reads more than ``contact_force_n``
-(latched). The expected model starts at the first detected contact; once one hand is on the wall
-the other reaches out on the same schedule (no longer capped at the body's speed). A landed
-hand's servo fades out over ``handover_s`` (holding the hand at rest on the wall), and each hand
-pushes at least ``press_force_n`` until the model's force peak.
+while its range sensor puts the tip within ``contact_gap_m`` of the wall (latched): the pad
+alone, with 1 N of noise, would detect a contact in free flight. The expected model starts at
+the first detected contact; once one hand is on the wall the other reaches out on the same
+schedule (no longer capped at the body's speed). A landed hand's servo fades out over
+``handover_s`` (holding the hand at rest on the wall), and each hand pushes at least
+``press_force_n`` until the model's force peak.
 """
 
 from __future__ import annotations
@@ -128,6 +130,7 @@ class TouchdownControl:
     plan: ApproachPlan
     servo_rate_per_s: float = _DEFAULTS.servo_rate_per_s
     contact_force_n: float = _DEFAULTS.contact_force_n
+    contact_gap_m: float = _DEFAULTS.contact_gap_m
     press_force_n: float = _DEFAULTS.press_force_n
     handover_s: float = _DEFAULTS.handover_s
     latency_s: float = 0.0
@@ -143,11 +146,19 @@ class TouchdownControl:
         """Time of the first detected contact, s (None before)."""
         return min(self.contact_time_s.values()) if self.contact_time_s else None
 
-    def detect(self, time_s: float, normal_force_n: dict[str, float]) -> None:
-        """Latch each hand whose pad reads more than the threshold."""
+    def detect(
+        self, time_s: float, normal_force_n: dict[str, float], gap_m: dict[str, float | None] | None = None
+    ) -> None:
+        """Latch each hand whose pad reads more than the threshold while its range sensor
+        (``gap_m``, per arm; None: not gated) puts the tip near the wall. A range sensor that
+        sees nothing (None) does not veto: the tip may be past the wall's surface."""
         for arm in ARMS:
-            if arm not in self.contact_time_s and normal_force_n[arm] > self.contact_force_n:
-                self.contact_time_s[arm] = time_s
+            if arm in self.contact_time_s or normal_force_n[arm] <= self.contact_force_n:
+                continue
+            gap = gap_m.get(arm) if gap_m is not None else None
+            if gap is not None and gap > self.contact_gap_m:
+                continue  # the pad reads a force with the wall still out of reach: noise
+            self.contact_time_s[arm] = time_s
 
     def handover_force_n(self, arm: str, time_s: float, wrist_vx_m_s: float) -> float:
         """The servo's hold of a landed hand, fading over ``handover_s`` after its detection: a
@@ -215,6 +226,7 @@ def build_touchdown(
         servo_rate_per_s=servo_rate_per_s(s, latency_s, control_period_s),
         latency_s=latency_s,
         contact_force_n=s.contact_force_n,
+        contact_gap_m=s.contact_gap_m,
         press_force_n=s.press_force_n,
         handover_s=s.handover_s,
     )
