@@ -88,11 +88,14 @@ class SensorReader:
         self._period_s = period_s
         self._primed = False
         self._pressed_since: dict[str, float] = {}
-        if kinematics is not None:
+        self._hand_std_m_s = HAND_VELOCITY_STD_FLOOR_M_S
+        if self._kinematics is not None:
             # a joint-rate error moves the tip by about the rate times the arm's length
-            reach = kinematics.upper_arm_m + kinematics.forearm_m + kinematics.hand_m
+            k = self._kinematics
             rate = noise.angular_rate_noise_rad_s if noise is not None else 0.0
-            self._hand_std_m_s = max(HAND_VELOCITY_STD_FLOOR_M_S, math.sqrt(3.0) * rate * reach)
+            self._hand_std_m_s = max(
+                self._hand_std_m_s, math.sqrt(3.0) * rate * (k.upper_arm_m + k.forearm_m + k.hand_m)
+            )
 
     def read(self, sensordata: np.ndarray, time_s: float, hand_force_n: dict[str, float]) -> SensorReadings:
         """The readings at ``time_s``; ``hand_force_n``: each hand's force pad, N (the contact
@@ -146,7 +149,7 @@ class SensorReader:
             (acc[0], acc[1]),
             readings.torso_position_m,
             wall_vx_m_s=self._wall_vx(readings),
-            wall_vx_std_m_s=self._hand_std_m_s if self._kinematics is not None else HAND_VELOCITY_STD_FLOOR_M_S,
+            wall_vx_std_m_s=self._hand_std_m_s,
         )
         # the centre of mass moves relative to the torso by the arms' motion: a kinematic
         # quantity of the robot's own model, added to the estimate
