@@ -144,3 +144,15 @@ def test_a_noisy_pad_does_not_detect_contact_in_free_flight():
     ungated = run_parking(ParkingConfig().replace({"sensing.force_noise_n": 2.0, "touchdown.contact_gap_m": 1.0}))
     tu = ungated.summary.touchdown
     assert min(tu.detected_contact_time_s.values()) < tu.first_contact_time_s - 0.05
+
+
+@pytest.mark.slow
+def test_a_hold_anchored_at_the_pad_survives_a_link_length_error():
+    """A controller that believes its links 0.2 % short: its hand hold, anchored at the first
+    contact, drifts by that error times the arm's fold and at rest pulls a hand off the wall
+    (a late bounce); anchored where the pad reads the hand pressed it parks B.1."""
+    wrong = {"controller.length_error": -0.002}
+    fixed = run_parking(ParkingConfig().replace(wrong))
+    assert fixed.summary.failed and fixed.summary.touchdown.bounced
+    pad = run_parking(ParkingConfig().replace(wrong | {"controller.hold_anchor": "pad"}))
+    assert not pad.summary.failed, pad.summary.failure
