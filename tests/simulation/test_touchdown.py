@@ -83,10 +83,10 @@ def _momentum_x(model: mujoco.MjModel, scratch: mujoco.MjData, data: mujoco.MjDa
     return mass * float(scratch.sensordata[com])
 
 
-def _momentum_error(timestep_s: float) -> tuple[float, float, float]:
+def _momentum_error(timestep_s: float, settings: dict | None = None) -> tuple[float, float, float]:
     """(largest |momentum change - hand impulse|, impulse exchanged, p0), N s, from free flight
     through the touchdown (30 ms after contact)."""
-    cfg = ParkingConfig().replace({"scenario.duration_s": 0.03, "physics.timestep_s": timestep_s})
+    cfg = ParkingConfig().replace({"scenario.duration_s": 0.03, "physics.timestep_s": timestep_s, **(settings or {})})
     sim, _ = build_simulator(cfg)
     model = sim.robot.model
     scratch = mujoco.MjData(model)
@@ -125,6 +125,36 @@ def test_momentum_balance_through_the_touchdown():
     assert impulse > 0.5  # a real impulse was exchanged, N s
     assert err_coarse < 2e-4 * p0 and err_coarse < 0.02 * impulse
     assert err_fine < err_coarse / 3.0
+
+
+PALM = {
+    "robot.palm_stiffness_n_per_m": 1500.0,
+    "robot.palm_damping_n_s_per_m2": 1e4,
+    "robot.palm_travel_m": 0.03,
+    "touchdown.hand_speed_m_s": 0.5,
+    "touchdown.handover_s": 0.0,
+}
+
+
+def test_momentum_balance_through_a_compliant_palm():
+    """Through the palm the wall's impulse is the only external one: the robot's momentum
+    follows it (the pad is massless, so it stores no momentum of its own)."""
+    err, impulse, p0 = _momentum_error(1e-4, PALM)
+    assert impulse > 0.5
+    assert err < 2e-4 * p0 and err < 0.02 * impulse
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay_s", [0.0, 0.01])
+def test_a_compliant_palm_parks_b1_with_a_slow_loop_where_the_rigid_hand_bounces(delay_s):
+    palm = run_parking(ParkingConfig().replace({**PALM, "sensing.delay_s": delay_s})).summary
+    assert palm.failure is None
+    # a soft landing: no spike, well within the touchdown bar at either delay
+    assert palm.touchdown_peak_force_n < 0.7 * palm.expected.peak_force_n
+    if delay_s > 0.0:
+        rigid = run_parking(ParkingConfig().replace({"sensing.delay_s": delay_s})).summary
+        assert rigid.failure is not None and rigid.touchdown.bounced
+        assert rigid.touchdown_peak_force_n > 100.0 * palm.touchdown_peak_force_n
 
 
 @pytest.mark.parametrize("actuators,v_x", [("robot-arm", 3.5), ("human", 2.0)])

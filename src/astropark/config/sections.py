@@ -131,6 +131,10 @@ class RobotConfig(_Section):
             set length rewrites that link as a uniform rod of its mass.
         elbow_limit_rad: elbow flexion limit, rad; unset: the MJCF's joint range.
         wrist_stiffness_n_m_per_rad: passive wrist spring, N m/rad; unset: the MJCF's.
+        palm_stiffness_n_per_m, palm_damping_n_s_per_m2, palm_travel_m: the compliant palm on
+            each hand tip (:mod:`astropark.control.palm`): its stiffness at first touch, its
+            Hunt-Crossley damping and its travel; unset: the MJCF's custom numerics of the same
+            names (none: a rigid hand). ``palm_travel_m = 0`` makes the hand rigid.
     """
 
     SECTION: ClassVar[str] = "robot"
@@ -143,8 +147,14 @@ class RobotConfig(_Section):
     hand_m: float | None = None
     elbow_limit_rad: float | None = None
     wrist_stiffness_n_m_per_rad: float | None = None
+    palm_stiffness_n_per_m: float | None = None
+    palm_damping_n_s_per_m2: float | None = None
+    palm_travel_m: float | None = None
 
     def __post_init__(self) -> None:
+        for name in ("palm_stiffness_n_per_m", "palm_damping_n_s_per_m2", "palm_travel_m"):
+            if getattr(self, name) is not None:
+                self._non_negative(name)
         if not isinstance(self.mjcf, str) or not self.mjcf:
             self._fail("mjcf", f"'{BUILTIN_ROBOT}' or the path of an MJCF file")
         self._optional_positive("upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad")

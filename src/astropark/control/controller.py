@@ -52,6 +52,7 @@ from .attitude import AttitudeControl
 from .force_map import NormalForceMap
 from .hand_hold import HandHold
 from .kinematics import ArmKinematics
+from .palm import Palm
 from .policies import ForceLaw, HumanoidLaw, RestRamp, build_force_law
 from .tangential import TangentialControl
 from .torque_limits import JointLimits, allocate, scale_within
@@ -138,7 +139,11 @@ class ParkingController:
     #: while its force pad reads it pressed, so it acts only on a hand that lifts) or
     #: ``first-contact`` (at the point of first contact for the whole run)
     hold_anchor: str = _DEFAULTS.hold_anchor
+    #: the hands' compliant palms as the controller knows them: a landed hand's tip is held at
+    #: its anchor plus the pad's compression its range sensor reads (rigid: no offset)
+    palm: Palm = field(default_factory=Palm)
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
+    _palm_est: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _pressed_n: float = field(default=0.0, init=False)
     _travel: tuple[float, float, float] | None = field(default=None, init=False)
 
@@ -156,6 +161,7 @@ class ParkingController:
             self.touchdown.reset(in_contact=in_contact)
         self.law.reset()  # type: ignore[union-attr]
         self._anchors = {}
+        self._palm_est = {}
         self._travel = None
 
     def compute(self, s: SensorReadings) -> ControlOutput:
@@ -218,16 +224,27 @@ class ParkingController:
             tip_x, tip_y, vx, vy, j11, j12, j21, j22 = states[arm]
             if td is not None:
                 fx += td.handover_force_n(arm, s.time_s, self._wrist_vx(arm, s))
+            # the pad's compression: the tip sits that far past the wall (the range sensor's
+            # negative gap) while the pad's surface stays where it touched (rigid hands: 0)
+            e, e_rate = 0.0, 0.0
+            gap = s.hand_range_m[arm]
+            if self.palm.compliant and gap is not None:
+                e = min(max(-gap, 0.0), self.palm.travel_m)
+                t_prev, e_prev = self._palm_est.get(arm, (s.time_s, e))
+                e_rate = (e - e_prev) / (s.time_s - t_prev) if s.time_s > t_prev else 0.0
+                self._palm_est[arm] = (s.time_s, e)
             if arm not in self._anchors:
-                self._anchors[arm] = (tip_x, tip_y)
+                self._anchors[arm] = (tip_x - e, tip_y)
             elif self.hold_anchor == "pad" and s.hand_force_n[arm] > self._pressed_n:
                 # the pad says this hand is on the wall: that is where the wall is, whatever the
                 # arm's model says (a wrong link length would drift a fixed anchor by its error
                 # times the fold and turn the spring into a steady push or pull)
-                self._anchors[arm] = (tip_x, self._anchors[arm][1])
+                self._anchors[arm] = (tip_x - e, self._anchors[arm][1])
             ax, ay = self._anchors[arm]
+            # the hold acts on the pad's surface, so it pulls only on a hand that lifts
+            ax += e
             # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
-            hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * vx
+            hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * (vx - e_rate)
             hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_n_s_per_m * vy
             gx, gy = fx + hx, fy + hy
             if self.limits is None:
@@ -270,6 +287,7 @@ def build_controller(
     touchdown: TouchdownControl | None = None,
     limits: dict[str, JointLimits] | None = None,
     com_velocity: bool = False,
+    palm: Palm | None = None,
 ) -> ParkingController:
     """The parking controller for ``settings``, following ``expected`` on arms of ``kinematics``;
     ``touchdown`` brings the hands to the wall from free flight, ``limits`` are the drives';
@@ -297,4 +315,5 @@ def build_controller(
         com_velocity=com_velocity,
         law=build_force_law(s, expected),
         hold_anchor=s.hold_anchor,
+        palm=palm or Palm(),
     )

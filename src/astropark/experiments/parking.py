@@ -182,6 +182,7 @@ def build_simulator(
         limits=_limits_for(cfg, robot),
         com_velocity=cfg.controller.velocity_feedback == "com"
         or (cfg.controller.velocity_feedback == "auto" and sc.start == "approach"),
+        palm=robot.palm,
     )
     sim = Simulator(
         robot,

@@ -128,3 +128,90 @@ def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
         return f_n, (-mu * f_n if slip > 0.0 else mu * f_n)
 
     return hand_force
+
+
+# --- The compliant palm: a massless pad in series with the IMPACT law -------------------------
+#
+# (the pad's parameters and its spring: :class:`astropark.control.palm.Palm`)
+# A pad of travel L on each hand tip: its surface is what meets the wall, through the IMPACT law
+# above, and its compression e (0 <= e < L) carries the same force to the hand:
+#
+#     P(e, e') = (2 k L / pi) tan(pi e / (2 L)) + lam e e'
+#
+# a progressive spring (stiffness k at e = 0, rising without bound toward the travel L, so the pad
+# never bottoms out hard) and a Hunt-Crossley damper (zero at first touch, so the touchdown has no
+# force jump; it grows with the compression). The pad is massless: at every instant the IMPACT
+# force on its surface equals P. With the hand tip's penetration past the wall plane delta_h (the
+# pad surface sits at the tip when relaxed), the surface's penetration is delta_h - e.
+
+
+def make_palm_solver(  # type: ignore[no-untyped-def]
+    p: ContactParams, stiffness_n_per_m: float, damping_n_s_per_m2: float, travel_m: float, h: float
+):
+    """The series pad-wall balance over one physics step of ``h`` seconds, backward Euler in the
+    pad's compression: ``solve(delta_h, delta_h_rate, e0, r0) -> (force_n, e1, r)``.
+
+    Unknown: the pad's compression rate r over the step, e1 = e0 + h r (within [0, L)). The
+    surface's penetration is delta_h + h delta_h_rate - e1 (the tip's at the end of the step) and
+    its rate delta_h_rate - r; r is the root of g(r) = IMPACT(surface) - P(e1, r), which
+    decreases in r on the bracket where P >= 0. Newton's method from ``r0`` (the last step's
+    rate), kept inside the bracket by bisection, to 1e-9 m/s. A surface out of the wall at the
+    bracket's lower end carries no force: the pad relaxes there with P = 0.
+    """
+    k_a, ex, c_max, d = p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m
+    k, lam, L = stiffness_n_per_m, damping_n_s_per_m2, travel_m
+    spring_scale, phase = 2.0 * k * L / math.pi, 0.5 * math.pi / L
+    tan = math.tan
+    e_top = L * (1.0 - 1e-6)
+
+    def g_and_slope(end: float, rate_h: float, e0: float, r: float) -> tuple[float, float, float]:
+        e1 = e0 + h * r
+        t = tan(phase * e1)
+        pad = spring_scale * t + lam * e1 * r
+        pad_slope = h * k * (1.0 + t * t) + lam * (h * r + e1)
+        delta, rate = end - e1, rate_h - r
+        if delta <= 0.0:
+            return -pad, -pad_slope, pad
+        if delta >= d:
+            c, dc = c_max, 0.0
+        else:
+            u = delta / d
+            c, dc = c_max * u * u * (3.0 - 2.0 * u), c_max * 6.0 * u * (1.0 - u) / d
+        imp = k_a * delta**ex + c * rate
+        if imp <= 0.0:
+            return -pad, -pad_slope, pad
+        imp_slope = -(h * (k_a * ex * delta ** (ex - 1.0) + dc * rate) + c)
+        return imp - pad, imp_slope - pad_slope, pad
+
+    def solve(delta_h: float, delta_h_rate: float, e0: float, r0: float) -> tuple[float, float, float]:
+        end = delta_h + h * delta_h_rate
+        if end <= 0.0 and e0 <= 0.0:
+            return 0.0, 0.0, 0.0  # a relaxed pad, out of reach of the wall
+        lo = -e0 / h
+        if lam > 0.0 and e0 > 0.0:  # a free pad relaxes at -s(e)/(lam e) (first order)
+            lo = max(lo, -spring_scale * tan(phase * e0) / (lam * e0))
+        g_lo, _, pad_lo = g_and_slope(end, delta_h_rate, e0, lo)
+        if g_lo <= 0.0:
+            return 0.0, max(e0 + h * lo, 0.0), lo  # the surface is off the wall
+        hi = (e_top - e0) / h
+        r = min(max(r0, lo), hi)
+        pad = pad_lo
+        for _ in range(50):
+            g, slope, pad = g_and_slope(end, delta_h_rate, e0, r)
+            if g > 0.0:
+                lo = r
+            else:
+                hi = r
+            step = -g / slope if slope < 0.0 else 0.0
+            nxt = r + step
+            if not lo < nxt < hi:
+                nxt = 0.5 * (lo + hi)
+            if abs(nxt - r) < 1e-9 or hi - lo < 1e-9:
+                r = nxt
+                break
+            r = nxt
+        e1 = e0 + h * r
+        pad = spring_scale * tan(phase * e1) + lam * e1 * r
+        return (pad if pad > 0.0 else 0.0), e1, r
+
+    return solve

@@ -12,7 +12,8 @@ import numpy as np
 
 from ..config import ContactParams
 from ..constants import ARMS
-from .contact import make_hand_force
+from ..control.palm import Palm
+from .contact import make_hand_force, make_palm_solver, tangential_force
 
 #: How far out of the wall a tip that had touched must be to have left it, m: the IMPACT law's
 #: damping depth d (0.1 mm), the scale below which the contact is still forming.
@@ -28,6 +29,10 @@ class _ContactRecords:
         self.peak_total_normal_n = 0.0
         self.touched_at_s: dict[str, float] = {}
         self.lost_contact = {a: False for a in ARMS}
+        #: per hand, the compliant palm's compression, m (0 without a palm)
+        self.palm_compression_m = {a: 0.0 for a in ARMS}
+        #: per hand, the palm's compression rate over the last step, m/s
+        self.palm_rate_m_s = {a: 0.0 for a in ARMS}
 
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n` and :attr:`lost_contact`."""
@@ -62,6 +67,7 @@ class HandContact(_ContactRecords):
         tip_site_ids: tuple[int, int],
         wall_x_m: float,
         params: ContactParams,
+        palm: Palm | None = None,
     ) -> None:
         super().__init__()
         touched, lost = self.touched_at_s, self.lost_contact
@@ -73,47 +79,61 @@ class HandContact(_ContactRecords):
         qfrc, qvel, site_xpos = data.qfrc_applied, data.qvel, data.site_xpos
         tip_l, tip_r = tip_site_ids
         wall = wall_x_m
-        hand_force = make_hand_force(params)
+        rigid = make_hand_force(params)
+
+        def hand_force(delta: float, delta_rate: float, slip: float, arm: str) -> tuple[float, float]:
+            return rigid(delta, delta_rate, slip)
+
+        if palm is not None and palm.compliant:
+            hand_force = self._palm_hand_force(params, palm, float(model.opt.timestep))
         jac_site, dot = mujoco.mj_jacSite, np.dot
         fn, ft = self.normal_force_n, self.tangential_force_n
+        comp = self.palm_compression_m
+        h = float(model.opt.timestep)
 
         def apply() -> None:
             d_l = site_xpos[tip_l, 0] - wall
             d_r = site_xpos[tip_r, 0] - wall
-            if d_l <= 0.0 and d_r <= 0.0:
+            if d_l <= 0.0 and d_r <= 0.0 and comp["left"] <= 0.0 and comp["right"] <= 0.0:
                 qfrc[:] = 0.0
                 fn["left"] = fn["right"] = ft["left"] = ft["right"] = 0.0
                 for a, d in (("left", d_l), ("right", d_r)):
                     if d < -clearance and a in touched:
                         lost[a] = True
                 return
-            if d_l > 0.0:
-                jac_site(model, data, jac_l, None, tip_l)
-            else:
-                jac_l[:] = 0.0
-            if d_r > 0.0:
-                jac_site(model, data, jac_r, None, tip_r)
-            else:
-                jac_r[:] = 0.0
+            jac_site(model, data, jac_l, None, tip_l)
+            jac_site(model, data, jac_r, None, tip_r)
             dot(jac6, qvel, out=vel6)
-            fn_l, ft_l = hand_force(d_l, vel6[0], vel6[1])
-            fn_r, ft_r = hand_force(d_r, vel6[3], vel6[4])
+            fn_l, ft_l = hand_force(d_l, vel6[0], vel6[1], "left")
+            fn_r, ft_r = hand_force(d_r, vel6[3], vel6[4], "right")
             # the wall pushes each hand in -x; friction acts along y
             force6[0], force6[1], force6[3], force6[4] = -fn_l, ft_l, -fn_r, ft_r
             dot(force6, jac6, out=qfrc)
             fn["left"], fn["right"], ft["left"], ft["right"] = fn_l, fn_r, ft_l, ft_r
             if fn_l + fn_r > self.peak_total_normal_n:
                 self.peak_total_normal_n = fn_l + fn_r
-            for a, f, d in (("left", fn_l, d_l), ("right", fn_r, d_r)):
+            for a, f, d, v in (("left", fn_l, d_l, vel6[0]), ("right", fn_r, d_r, vel6[3])):
                 if f > 0.0 and a not in touched:
                     touched[a] = float(data.time)
-                elif d < -clearance and a in touched:
-                    lost[a] = True  # the tip is out of the wall
+                elif d + (h * v - comp[a] if comp[a] > 0.0 else 0.0) < -clearance and a in touched:
+                    lost[a] = True  # the tip (or its palm's surface) is out of the wall
 
         #: Apply the law at the current kinematics (call after ``mj_step1``).
         self.apply = apply
         #: Nothing to record after the step: the forces above are the ones applied.
         self.after_step = lambda: None
+
+    def _palm_hand_force(self, params: ContactParams, palm: Palm, h: float):  # type: ignore[no-untyped-def]
+        """The law through each hand's compliant palm: (delta, rate, slip, arm) -> (f_n, f_t);
+        advances the palm's compression by one step."""
+        solve = make_palm_solver(params, palm.stiffness_n_per_m, palm.damping_n_s_per_m2, palm.travel_m, h)
+        comp, rate = self.palm_compression_m, self.palm_rate_m_s
+
+        def hand_force(delta: float, delta_rate: float, slip: float, arm: str) -> tuple[float, float]:
+            f, comp[arm], rate[arm] = solve(delta, delta_rate, comp[arm], rate[arm])
+            return f, tangential_force(slip, f, params)
+
+        return hand_force
 
 
 #: Weight of the end-of-step velocity in the IMPACT damping and spring (0.5: the trapezoidal
@@ -148,7 +168,12 @@ class ImplicitHandContact(_ContactRecords):
     """
 
     def __init__(
-        self, model: mujoco.MjModel, data: mujoco.MjData, actuator_ids: dict[str, int], params: ContactParams
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        actuator_ids: dict[str, int],
+        params: ContactParams,
+        palm: Palm | None = None,
     ) -> None:
         super().__init__()
         touched, lost = self.touched_at_s, self.lost_contact
@@ -175,6 +200,12 @@ class ImplicitHandContact(_ContactRecords):
         qvel = data.qvel
         tips = [actuator_ids[f"tip_{a}"] for a in ARMS]
         jac_site, dot = mujoco.mj_jacSite, np.dot
+        # a compliant palm: its surface meets the wall; the force it carries is applied
+        # explicitly (the pad is soft: its damping over the hand's mass is far from stiff)
+        palm_solve = None
+        if palm is not None and palm.compliant:
+            palm_solve = make_palm_solver(params, palm.stiffness_n_per_m, palm.damping_n_s_per_m2, palm.travel_m, h)
+        comp, comp_rate = self.palm_compression_m, self.palm_rate_m_s
 
         def after_step() -> None:
             dot(jac6, qvel, out=vel6)
@@ -200,7 +231,12 @@ class ImplicitHandContact(_ContactRecords):
                 v = vel[n]
                 w = vel[t]
                 delta = lengths[n]
-                if delta > 0.0:
+                if palm_solve is not None:
+                    f, comp[arm], comp_rate[arm] = palm_solve(delta, v, comp[arm], comp_rate[arm])
+                    if delta + h * v - comp[arm] < -clearance and arm in touched:
+                        lost[arm] = True  # the palm's surface is out of the wall
+                    f_exp, c_imp = f, 0.0
+                elif delta > 0.0:
                     if delta >= depth:
                         c = c_max
                     else:
@@ -208,6 +244,8 @@ class ImplicitHandContact(_ContactRecords):
                         c = c_max * u * u * (3.0 - 2.0 * u)
                     spring = k * delta**e
                     f = spring + c * v
+                    f_exp = spring + (1.0 - theta) * c * v
+                    c_imp = theta * c + h_e_theta * spring / delta
                 else:
                     f = 0.0
                     if delta < -clearance and arm in touched:
@@ -218,8 +256,6 @@ class ImplicitHandContact(_ContactRecords):
                     applied[arm] = (0.0, 0.0, 0.0, 0.0)
                     continue
                 jac_site(model, data, rows, None, tip)
-                f_exp = spring + (1.0 - theta) * c * v
-                c_imp = theta * c + h_e_theta * spring / delta
                 ctrl[n] = -f_exp
                 bias[n, 2] = -c_imp
                 # ADAMS friction and its slope at the current slip w

@@ -64,6 +64,7 @@ from ..config import (
 )
 from ..config.actuators import ACTUATED_JOINTS
 from ..constants import ARMS
+from ..control.palm import Palm
 from ..control.touchdown import ApproachPlan, plan_approach
 from ..errors import ParameterError, show
 from .arm_geometry import ArmGeometry, arm_ik, normal_reach, travel_limit_m
@@ -156,6 +157,8 @@ class Robot:
     torque_limits_n_m: dict[str, float] = field(default_factory=dict)
     #: No-load speed per motor joint, rad/s (inf: unlimited).
     speed_limits_rad_s: dict[str, float] = field(default_factory=dict)
+    #: Each hand's compliant palm (travel 0: rigid hands).
+    palm: Palm = field(default_factory=Palm)
 
     @property
     def total_mass_kg(self) -> float:
@@ -280,7 +283,27 @@ def _apply_overrides(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: RobotCon
             spec.joint(f"elbow_{side}").range = [-lim, 0] if side == "left" else [0, lim]
 
 
-def _ensure_sensors_and_wall(spec: mujoco.MjSpec, model: mujoco.MjModel) -> None:
+#: The MJCF custom numerics (and ``robot`` keys) that describe the compliant palm.
+PALM_NUMERICS = ("palm_stiffness_n_per_m", "palm_damping_n_s_per_m2", "palm_travel_m")
+
+
+def _palm(model: mujoco.MjModel, robot: RobotConfig, source: str) -> Palm:
+    """The compliant palm: each value from ``robot`` where set, else the MJCF's custom numeric
+    of the same name, else 0 (no numerics at all: rigid hands)."""
+    values = []
+    for name in PALM_NUMERICS:
+        v = getattr(robot, name)
+        if v is None:
+            nid = mujoco.mj_name2id(model, _OBJ.mjOBJ_NUMERIC, name)
+            v = float(model.numeric_data[model.numeric_adr[nid]]) if nid >= 0 else 0.0
+        values.append(v)
+    try:
+        return Palm(*values)
+    except ParameterError as exc:
+        raise RobotModelError(f"{source}: {exc}") from None
+
+
+def _ensure_sensors_and_wall(spec: mujoco.MjSpec, model: mujoco.MjModel, palm_travel_m: float = 0.0) -> None:
     if spec.site("torso_center") is None:
         spec.body("torso").add_site(name="torso_center", pos=[0, 0, 0], size=[0.01, 0, 0])
     for side in ARMS:
@@ -289,10 +312,11 @@ def _ensure_sensors_and_wall(spec: mujoco.MjSpec, model: mujoco.MjModel) -> None
             hand = mujoco.mj_id2name(model, _OBJ.mjOBJ_BODY, int(model.site_bodyid[tip]))
             tip_x = float(spec.site(f"hand_tip_{side}").pos[0])
             # set back inside the hand, so that its ray starts outside the wall while the tip is
-            # in it; its z axis along the hand's x axis (a rotation of +90 deg about y)
+            # in it (by up to the palm's travel); its z axis along the hand's x axis (a rotation
+            # of +90 deg about y)
             spec.body(hand).add_site(
                 name=f"hand_range_{side}",
-                pos=[tip_x - min(RANGE_SETBACK_M, 0.5 * tip_x), 0.0, 0.0],
+                pos=[tip_x - min(RANGE_SETBACK_M + palm_travel_m, 0.5 * tip_x), 0.0, 0.0],
                 quat=[math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0],
                 size=[0.004, 0, 0],
             )
@@ -370,7 +394,8 @@ def build_robot(
     spec.option.integrator = INTEGRATORS[physics.integrator]
     _apply_overrides(spec, model, robot, scale)
     limits = _apply_actuator_limits(spec, actuators or ActuatorConfig())
-    _ensure_sensors_and_wall(spec, model)
+    palm = _palm(model, robot, source)
+    _ensure_sensors_and_wall(spec, model, palm.travel_m)
     if physics.mode == "implicit":
         _add_contact_actuators(spec)
     model = spec.compile()
@@ -434,6 +459,7 @@ def build_robot(
         push_capacity_n=push_capacity_n(model, qpos0, ids, torque),
         torque_limits_n_m=torque,
         speed_limits_rad_s=speed,
+        palm=palm,
     )
 
 

@@ -123,8 +123,10 @@ class Simulator:
         model, ids = self.robot.model, self.robot.ids
         tips = (ids["hand_tip_left"], ids["hand_tip_right"])
         if ids.get("contact_normal_left", -1) >= 0:
-            return ImplicitHandContact(model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact)
-        return HandContact(model, data, tips, self.robot.wall_x_m, self.contact)
+            return ImplicitHandContact(
+                model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact, self.robot.palm
+            )
+        return HandContact(model, data, tips, self.robot.wall_x_m, self.contact, self.robot.palm)
 
     def _sensors(self) -> SensorReader:
         """The controller's sensors, with its estimator on its own model of the arms."""
