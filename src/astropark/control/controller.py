@@ -31,6 +31,10 @@ law, and the paper's controller, an impedance and a min-force stop are the other
 follows the approach servo; the expected model's time starts at the first detected contact, and
 each hand joins the parking force when its own contact is detected.
 
+**Compliant palm** (:mod:`.palm`, optional): a landed hand's pad gives by its compression,
+which the range sensor reads (the tip sits that far past the wall); the hand hold then acts on
+the pad's surface, so it neither pulls a compressed hand off the wall nor brakes the pad.
+
 **Torque limits** (:mod:`.torque_limits`): each arm's J^T F is shared out within its drives'
 torque-speed envelope, the normal force first; a tick where any torque was cut is reported.
 
