@@ -84,8 +84,9 @@ class HandContact(_ContactRecords):
         def hand_force(delta: float, delta_rate: float, slip: float, arm: str) -> tuple[float, float]:
             return rigid(delta, delta_rate, slip)
 
-        if palm is not None and palm.compliant:
-            hand_force = self._palm_hand_force(params, palm, float(model.opt.timestep))
+        with_palm = palm is not None and palm.compliant
+        if with_palm:
+            hand_force = self._palm_hand_force(params, palm, float(model.opt.timestep))  # type: ignore[arg-type]
         jac_site, dot = mujoco.mj_jacSite, np.dot
         fn, ft = self.normal_force_n, self.tangential_force_n
         comp = self.palm_compression_m
@@ -101,8 +102,16 @@ class HandContact(_ContactRecords):
                     if d < -clearance and a in touched:
                         lost[a] = True
                 return
-            jac_site(model, data, jac_l, None, tip_l)
-            jac_site(model, data, jac_r, None, tip_r)
+            # a rigid hand out of the wall carries no force: no Jacobian (a palm's solve needs
+            # the tip's rate whatever its position)
+            if d_l > 0.0 or with_palm:
+                jac_site(model, data, jac_l, None, tip_l)
+            else:
+                jac_l[:] = 0.0
+            if d_r > 0.0 or with_palm:
+                jac_site(model, data, jac_r, None, tip_r)
+            else:
+                jac_r[:] = 0.0
             dot(jac6, qvel, out=vel6)
             fn_l, ft_l = hand_force(d_l, vel6[0], vel6[1], "left")
             fn_r, ft_r = hand_force(d_r, vel6[3], vel6[4], "right")
