@@ -40,6 +40,21 @@ def test_every_controller_meets_the_same_scenarios(tmp_path):
     assert len(by_draw) == 3 and all(kinds == set(CONTROLLER_KINDS) for kinds in by_draw.values())
 
 
+def test_a_subset_of_controllers_on_the_same_draws(tmp_path):
+    """``--controllers``: only the named policies, on the draws all of them would meet."""
+    from astropark.errors import ParameterError
+    from astropark.experiments.compare import write_fault_specs
+
+    some = load_spec(write_specs(tmp_path / "a", samples=3, controllers=("paper", "humanoid"))[-1]).runs()
+    every = load_spec(write_specs(tmp_path / "b", samples=3)[-1]).runs()
+    assert {r.controller.kind for r in some} == {"humanoid", "paper"}
+    assert {r.hash for r in some} <= {r.hash for r in every}
+    faults = load_spec(write_fault_specs(tmp_path / "c", draws=2, controllers=("humanoid",))["none"]).runs()
+    assert {r.controller.kind for r in faults} == {"humanoid"} and len(faults) == 2
+    with pytest.raises(ParameterError, match="controllers must be among .* got pid"):
+        write_specs(tmp_path / "d", samples=1, controllers=("humanoid", "pid"))
+
+
 @pytest.mark.slow
 def test_compare_json_contract_and_resume(tmp_path, capsys):
     argv = ["compare", "--samples", "1", "--json", "--out", str(tmp_path / "c"), "--workers", "2"]

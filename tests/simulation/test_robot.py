@@ -69,6 +69,50 @@ def test_catch_initial_state_has_hands_at_rest_on_wall():
         assert abs(v[0]) < 1e-9  # no normal speed at touchdown
 
 
+def _state(r, key: str) -> mujoco.MjData:
+    d = mujoco.MjData(r.model)
+    mujoco.mj_resetDataKeyframe(r.model, d, r.model.key(key).id)
+    mujoco.mj_forward(r.model, d)
+    mujoco.mj_subtreeVel(r.model, d)
+    return d
+
+
+def test_yaw_rate_in_free_flight_turns_the_robot_rigidly_about_its_centre_of_mass():
+    omega = 0.2
+    r = _robot({"yaw_rate_rad_s": omega, "v_y_m_s": 0.1})
+    d = _state(r, "approach")
+    torso = r.ids["torso"]
+    np.testing.assert_allclose(d.subtree_linvel[torso, :2], (ScenarioConfig().v_x_m_s, 0.1), atol=1e-12)
+    assert d.qvel[r.ids["torso_yaw_dof"]] == omega
+    for a in ARMS:  # the arms at rest relative to the torso
+        assert all(d.qvel[r.ids[f"{j}_{a}_dof"]] == 0.0 for j in ("shoulder", "elbow", "wrist"))
+    # rigid rotation: the tips' velocities differ by omega z x (their separation)
+    jac = np.zeros((3, r.model.nv))
+    v = {}
+    for a in ARMS:
+        mujoco.mj_jacSite(r.model, d, jac, None, r.ids[f"hand_tip_{a}"])
+        v[a] = jac[:2] @ d.qvel
+    sep = d.site_xpos[r.ids["hand_tip_left"], :2] - d.site_xpos[r.ids["hand_tip_right"], :2]
+    np.testing.assert_allclose(v["left"] - v["right"], omega * np.array([-sep[1], sep[0]]), atol=1e-12)
+
+
+def test_yaw_rate_at_catch_keeps_the_hands_at_rest_and_square():
+    omega = -0.15
+    r = _robot({"yaw_rate_rad_s": omega, "start": "catch"})
+    d = _state(r, "contact")
+    assert d.qvel[r.ids["torso_yaw_dof"]] == omega
+    jac, jacr = np.zeros((3, r.model.nv)), np.zeros((3, r.model.nv))
+    for a in ARMS:
+        mujoco.mj_jacSite(r.model, d, jac, jacr, r.ids[f"hand_tip_{a}"])
+        np.testing.assert_allclose(jac[:2] @ d.qvel, 0.0, atol=1e-12)
+        assert abs(float(jacr[2] @ d.qvel)) < 1e-12  # the hand does not turn
+
+
+def test_yaw_rate_out_of_range_is_refused():
+    with pytest.raises(ParameterError, match="yaw_rate_rad_s"):
+        ScenarioConfig(yaw_rate_rad_s=3.0)
+
+
 def test_analytic_jacobian_matches_mujoco():
     r = _robot({"yaw_rad": 0.1})
     d = mujoco.MjData(r.model)

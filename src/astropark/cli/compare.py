@@ -33,6 +33,13 @@ def compare(
             "on this many shared draws per controller and level; 0: skip.",
         ),
     ] = 0,
+    controllers: Annotated[
+        str | None,
+        typer.Option(
+            "--controllers",
+            help="Comma-separated policies to run (default: all of them), e.g. humanoid,paper.",
+        ),
+    ] = None,
     config: ConfigOpt = None,
     sets: SetOpt = None,
 ) -> None:
@@ -54,10 +61,13 @@ def compare(
         raise ParameterError(f"--workers must be >= 1, got {workers}")
     if fault_draws < 0:
         raise ParameterError(f"--fault-draws must be >= 0, got {fault_draws}")
+    kinds = tuple(k.strip() for k in controllers.split(",") if k.strip()) if controllers is not None else None
     base = resolve_config(config, sets)
     err = Console(stderr=True)
     with err.status("comparing the controllers (resumable: rerun to continue)", spinner="dots"):
-        df = run_compare(out_dir, samples=samples, workers=workers, cluster=cluster, base=base, restart=restart)
+        df = run_compare(
+            out_dir, samples=samples, workers=workers, cluster=cluster, base=base, restart=restart, controllers=kinds
+        )
     rows = summarize_controllers(df)
     faults = []
     if fault_draws:
@@ -65,7 +75,13 @@ def compare(
 
         with err.status("one fault at a time (resumable)", spinner="dots"):
             fdf = run_fault_study(
-                out_dir / "faults", draws=fault_draws, workers=workers, cluster=cluster, base=base, restart=restart
+                out_dir / "faults",
+                draws=fault_draws,
+                workers=workers,
+                cluster=cluster,
+                base=base,
+                restart=restart,
+                controllers=kinds,
             )
         faults = summarize_faults(fdf)
         for r in rows:

@@ -84,9 +84,13 @@ class ScenarioConfig(_Section):
 
     Attributes:
         mass_kg: robot total mass, kg (every body of the robot is scaled in proportion).
-        v_x_m_s: torso speed toward the wall before contact (free flight), m/s.
-        v_y_m_s: torso speed along the wall before contact, m/s.
+        v_x_m_s: speed toward the wall before contact, m/s: in free flight (``approach``) the
+            whole body's (its centre of mass's, so the momentum is mass times it); at ``catch``
+            the torso's.
+        v_y_m_s: speed along the wall before contact (the same body as ``v_x_m_s``), m/s.
         yaw_rad: torso yaw at the start, rad (counter-clockwise positive).
+        yaw_rate_rad_s: torso yaw rate at the start, rad/s (counter-clockwise positive). In free
+            flight the whole robot turns rigidly at this rate about its centre of mass.
         duration_s: simulated time after the first contact, s.
         start: ``approach`` (default): the robot starts in free flight, its nearest hand tip
             ``approach_gap_m`` from the wall, and the touchdown is simulated; ``catch``: it
@@ -100,16 +104,19 @@ class ScenarioConfig(_Section):
     v_x_m_s: float = PAPER_HUMAN_V0_M_S
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
+    yaw_rate_rad_s: float = 0.0
     duration_s: float = 1.2
     start: str = "approach"
     approach_gap_m: float = 0.10
 
     def __post_init__(self) -> None:
         self._positive("mass_kg", "v_x_m_s", "duration_s", "approach_gap_m")
-        self._finite("v_y_m_s", "yaw_rad")
+        self._finite("v_y_m_s", "yaw_rad", "yaw_rate_rad_s")
         self._choice("start", STARTS)
         if abs(self.yaw_rad) > 0.5:
             self._fail("yaw_rad", "within +-0.5 rad for the hands to reach the wall")
+        if abs(self.yaw_rate_rad_s) > 2.0:
+            self._fail("yaw_rate_rad_s", "within +-2 rad/s (a faster spin is no parking)")
 
 
 #: The built-in robot's asset, as ``robot.mjcf`` names it.

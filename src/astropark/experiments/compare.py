@@ -26,6 +26,7 @@ import pandas as pd
 
 from ..config import ParkingConfig
 from ..config.sections import CONTROLLER_KINDS
+from ..errors import ParameterError
 from .studies import builtin_studies
 from .sweep import load_spec, read_results, run_sweep
 
@@ -74,24 +75,40 @@ FAULTS: dict[str, tuple[str, tuple[float, ...], dict[str, object]]] = {
 }
 
 
-def _kinds_toml() -> str:
-    return "[" + ", ".join(f'"{k}"' for k in CONTROLLER_KINDS) + "]"
+def _kinds_toml(kinds: tuple[str, ...] = CONTROLLER_KINDS) -> str:
+    return "[" + ", ".join(f'"{k}"' for k in kinds) + "]"
+
+
+def _checked_kinds(kinds: tuple[str, ...] | None) -> tuple[str, ...]:
+    """The policies to run, in their canonical order (None: all of them)."""
+    if kinds is None:
+        return CONTROLLER_KINDS
+    unknown = [k for k in kinds if k not in CONTROLLER_KINDS]
+    if unknown or not kinds:
+        raise ParameterError(
+            f"controllers must be among {', '.join(CONTROLLER_KINDS)}, got {', '.join(unknown) or 'none'}"
+        )
+    return tuple(k for k in CONTROLLER_KINDS if k in kinds)
 
 
 def _slug(name: str) -> str:
     return "".join(c if c.isalnum() else "-" for c in name.split(" (")[0].lower()).strip("-")
 
 
-def write_fault_specs(out: Path, draws: int, seed: int = 0) -> dict[str, Path]:
+def write_fault_specs(
+    out: Path, draws: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None
+) -> dict[str, Path]:
     """The fault-by-fault study's specs in ``out``: ``none`` (no fault) and one per fault in
-    :data:`FAULTS`, each over every policy and the fault's levels on the same ``draws``."""
+    :data:`FAULTS`, each over the policies (default: every one) and the fault's levels on the
+    same ``draws``."""
+    kinds = _kinds_toml(_checked_kinds(controllers))
     out.mkdir(parents=True, exist_ok=True)
     rand = "\n".join(f"{k} = {v}" for k, v in FAULT_DRAWS.items())
     paths = {}
     for name, (key, levels, extra) in {"none": ("", (), {}), **FAULTS}.items():
         fixed = {"scenario.duration_s": DURATION_S, "expected.scaling": "travel-limited"} | extra
         fixed.pop(key, None)  # the fault's own key is the grid's
-        grid = f"controller.kind = {_kinds_toml()}\n"
+        grid = f"controller.kind = {kinds}\n"
         if key:
             grid += f"{key} = [{', '.join(repr(v) for v in levels)}]\n"
         body = "\n".join(f"{k} = {_toml_value(v)}" for k, v in sorted(fixed.items()))
@@ -114,12 +131,14 @@ def run_fault_study(
     cluster: str | None = None,
     base: ParkingConfig | None = None,
     restart: bool = False,
+    controllers: tuple[str, ...] | None = None,
 ) -> pd.DataFrame:
-    """Run (or resume) the fault-by-fault study in ``out``; every run's row, with columns
-    ``fault`` (a name of :data:`FAULTS`, or ``none``) and ``level`` (the fault's value)."""
+    """Run (or resume) the fault-by-fault study in ``out`` over ``controllers`` (default: every
+    policy); every run's row, with columns ``fault`` (a name of :data:`FAULTS`, or ``none``) and
+    ``level`` (the fault's value)."""
     out_p = Path(out)
     frames = []
-    for name, spec_path in write_fault_specs(out_p, draws).items():
+    for name, spec_path in write_fault_specs(out_p, draws, controllers=controllers).items():
         df = _run_spec(spec_path, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
         df["fault"] = name
         df["level"] = df[FAULTS[name][0]].astype(float) if name in FAULTS else 0.0
@@ -183,10 +202,13 @@ def _toml_value(v: object) -> str:
     return repr(v)
 
 
-def write_specs(out: Path, samples: int, seed: int = 0) -> list[Path]:
-    """The sweep specs of a comparison, written into ``out`` (one per study case, one Monte Carlo)."""
+def write_specs(
+    out: Path, samples: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None
+) -> list[Path]:
+    """The sweep specs of a comparison over ``controllers`` (default: every policy), written into
+    ``out`` (one per study case, one Monte Carlo)."""
     out.mkdir(parents=True, exist_ok=True)
-    kinds = _kinds_toml()
+    kinds = _kinds_toml(_checked_kinds(controllers))
     paths = []
     seen: set[tuple[object, ...]] = set()
     for study in builtin_studies().values():
@@ -226,12 +248,13 @@ def run_compare(
     cluster: str | None = None,
     base: ParkingConfig | None = None,
     restart: bool = False,
+    controllers: tuple[str, ...] | None = None,
 ) -> pd.DataFrame:
-    """Run (or resume) the comparison in ``out`` and return every run's row (column ``source``:
-    ``studies`` or ``montecarlo``)."""
+    """Run (or resume) the comparison of ``controllers`` (default: every policy) in ``out`` and
+    return every run's row (column ``source``: ``studies`` or ``montecarlo``)."""
     out_p = Path(out)
     frames = []
-    for spec_path in write_specs(out_p, samples):
+    for spec_path in write_specs(out_p, samples, controllers=controllers):
         df = _run_spec(spec_path, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
         df["source"] = "montecarlo" if spec_path.stem.endswith("montecarlo") else "studies"
         frames.append(df)

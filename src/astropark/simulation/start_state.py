@@ -99,23 +99,29 @@ def contact_state(
         q = arm_ik(geom, robot.hand_offset_m, side, shoulder, wall_x, scenario.yaw_rad)
         for j, val in zip(JOINTS, q, strict=False):
             qpos[ids[f"{j}_{side}_qpos"]] = val
+    omega = scenario.yaw_rate_rad_s
     qvel[ids["torso_x_dof"]] = scenario.v_x_m_s
     qvel[ids["torso_y_dof"]] = scenario.v_y_m_s
-    # Catch: joint rates that hold each hand tip still along the wall normal, and keep the
-    # hand square to the wall (wrist rate cancels the others), while it moves along y with the torso.
+    qvel[ids["torso_yaw_dof"]] = omega
+    # Catch: joint rates that hold each hand tip still along the wall normal, and keep the hand
+    # square to the wall (wrist rate cancels the others and the torso's turn), while it moves
+    # along y with the torso.
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
     jac = np.zeros((3, model.nv))
+    base = [ids["torso_x_dof"], ids["torso_y_dof"], ids["torso_yaw_dof"]]
     for side in ARMS:
         mujoco.mj_jacSite(model, data, jac, None, ids[f"hand_tip_{side}"])
         cols = [ids[f"shoulder_{side}_dof"], ids[f"elbow_{side}_dof"], ids[f"wrist_{side}_dof"]]
-        # with wrist rate = -(q1' + q2'), the tip moves like the wrist: use columns q1 - q3, q2 - q3
+        # with wrist rate = -(q1' + q2') - omega, the tip's velocity is the torso's part minus
+        # the wrist column times omega, plus columns q1 - q3 and q2 - q3 times the arm's rates
         a = np.column_stack((jac[:2, cols[0]] - jac[:2, cols[2]], jac[:2, cols[1]] - jac[:2, cols[2]]))
-        target = np.array([-scenario.v_x_m_s, -scenario.v_y_m_s if robot.catch_tangential else 0.0])
+        carried = jac[:2, base] @ qvel[base] - jac[:2, cols[2]] * omega
+        target = -carried if robot.catch_tangential else np.array([-carried[0], 0.0])
         qd = np.linalg.solve(a, target)
-        qvel[cols[0]], qvel[cols[1]], qvel[cols[2]] = qd[0], qd[1], -(qd[0] + qd[1])
+        qvel[cols[0]], qvel[cols[1]], qvel[cols[2]] = qd[0], qd[1], -(qd[0] + qd[1]) - omega
     return qpos, qvel
 
 
@@ -131,7 +137,8 @@ def approach_state(
     """Free flight: the reach-out pose (the contact pose of an unyawed torso with the wrists
     ``reach_m`` further ahead, each passive wrist at rest at its spring's relaxed angle, which is
     square to the wall in the contact pose), turned with the torso by the yaw; the whole robot at
-    (v_x, v_y), the nearest hand tip ``scenario.approach_gap_m`` from the wall."""
+    (v_x, v_y) (its centre of mass) turning at ``scenario.yaw_rate_rad_s``, the nearest hand tip
+    ``scenario.approach_gap_m`` from the wall."""
     qpos = np.zeros(model.nq)
     qvel = np.zeros(model.nv)
     for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
@@ -146,8 +153,17 @@ def approach_state(
     mujoco.mj_kinematics(model, data)
     nearest = max(float(data.site_xpos[ids[f"hand_tip_{side}"], 0]) for side in ARMS)
     qpos[ids["torso_x_qpos"]] = wall_x - scenario.approach_gap_m - nearest
-    qvel[ids["torso_x_dof"]] = scenario.v_x_m_s
-    qvel[ids["torso_y_dof"]] = scenario.v_y_m_s
+    # the whole robot as one rigid body: its centre of mass at (v_x, v_y), turning at omega, so
+    # the torso moves at v_com - omega z x (com - torso)
+    omega = scenario.yaw_rate_rad_s
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    torso = model.body("torso").id
+    lever = data.subtree_com[torso, :2] - data.xpos[torso, :2]
+    qvel[ids["torso_x_dof"]] = scenario.v_x_m_s + omega * float(lever[1])
+    qvel[ids["torso_y_dof"]] = scenario.v_y_m_s - omega * float(lever[0])
+    qvel[ids["torso_yaw_dof"]] = omega
     return qpos, qvel
 
 
