@@ -202,9 +202,7 @@ def _toml_value(v: object) -> str:
     return repr(v)
 
 
-def write_specs(
-    out: Path, samples: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None
-) -> list[Path]:
+def write_specs(out: Path, samples: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None) -> list[Path]:
     """The sweep specs of a comparison over ``controllers`` (default: every policy), written into
     ``out`` (one per study case, one Monte Carlo)."""
     out.mkdir(parents=True, exist_ok=True)
