@@ -61,6 +61,10 @@ def _spec(tmp_path: Path, samples: int = 4, duration: float = 0.15, name: str = 
         ("[fixed]\nscenario.mass_kg = 80.0\n[grid]\nscenario.mass_kg = [60.0]\n", "both"),
         ("[sweep]\nsamples = 0\n", "samples"),
         ("[extra]\nx = 1\n", "unknown table"),
+        ("[random]\nscenario.v_y_m_s = { uniform = [0, 1], per = 'scenario.v_x_m_s' }\n", "per must name"),
+        ("[random]\nscenario.v_x_m_s = { uniform = [0, 1], within = [1, 0] }\n", "within needs low < high"),
+        ("[random]\nscenario.v_x_m_s = { uniform = [0.5, 1], clip = 2 }\n", "unknown key.*clip"),
+        ("[random]\nscenario.v_x_m_s = { uniform = [0.5, 1], within = [3, 4] }\n", "no draw within"),
     ],
 )
 def test_bad_specs_rejected_before_running(tmp_path, body, match):
@@ -68,6 +72,26 @@ def test_bad_specs_rejected_before_running(tmp_path, body, match):
     p.write_text(body)
     with pytest.raises(SweepSpecError, match=match):
         load_spec(p)
+
+
+def test_a_draw_per_another_within_bounds_is_uniform_over_the_region_left(tmp_path):
+    """v_y as a share of v_x, redrawn until within +-0.3 m/s: every draw in the region, and
+    the region filled (the share spans its range where v_x leaves it room)."""
+    p = tmp_path / "per.toml"
+    p.write_text(
+        "[sweep]\nseed = 3\nsamples = 400\n[random]\n"
+        "scenario.v_x_m_s = { uniform = [0.3, 2.0] }\n"
+        "scenario.v_y_m_s = { uniform = [-0.35, 0.35], per = 'scenario.v_x_m_s', within = [-0.3, 0.3] }\n"
+    )
+    runs = load_spec(p).runs()
+    vx = pd.Series([r.scenario.v_x_m_s for r in runs])
+    vy = pd.Series([r.scenario.v_y_m_s for r in runs])
+    share = vy / vx
+    assert (share.abs() <= 0.35 + 1e-12).all() and (vy.abs() <= 0.3).all()
+    slow = vx < 0.8  # 0.35 v_x < 0.3: the share alone bounds v_y
+    assert share[slow].min() < -0.3 and share[slow].max() > 0.3
+    assert vy[~slow].abs().max() > 0.28
+    assert [r.hash for r in runs] == [r.hash for r in load_spec(p).runs()]  # the same draws again
 
 
 def test_runs_are_deterministic_and_keyed(tmp_path):

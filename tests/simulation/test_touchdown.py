@@ -144,6 +144,27 @@ def test_momentum_balance_through_a_compliant_palm():
     assert err < 2e-4 * p0 and err < 0.02 * impulse
 
 
+def test_the_kalman_estimate_follows_the_torso_through_a_compliant_palm():
+    """The estimator fuses the pressed hands' kinematics as a velocity of the torso against the
+    wall. A compliant hand's tip moves into its pad, so that velocity adds the tip's own speed
+    (the rate of its range sensor's gap); without it the estimate fell 0.4 m/s below the torso's
+    within 40 ms of touchdown."""
+    cfg = ParkingConfig().replace(
+        {
+            **PALM,
+            "sensing.estimator": "kalman",
+            "sensing.accel_noise_m_s2": 0.02,
+            "sensing.position_noise_m": 0.002,
+            "scenario.duration_s": 0.15,
+        }
+    )
+    tr = run_parking(cfg).simulation
+    t, t_c = tr.column("time_s"), float(tr.meta["first_contact_time_s"])
+    after = (t > t_c) & (t < t_c + 0.15)
+    assert tr.column("fn_left_n")[after].max() > 30.0  # the pads carried the landing
+    assert np.max(np.abs(tr.column("sensed_vx_m_s")[after] - tr.column("torso_vx_m_s")[after])) < 0.05
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("delay_s", [0.0, 0.01])
 def test_a_compliant_palm_parks_b1_with_a_slow_loop_where_the_rigid_hand_bounces(delay_s):

@@ -27,6 +27,7 @@ from ..expected.provenance import at_human_case, expected_model_for, fitted_mode
 from ..expected.scaling import travel_m
 from ..metrics.actuation import ActuationSummary, TouchdownSummary, touchdown_window_s
 from ..metrics.failure import bounced, hand_left_wall
+from ..metrics.lateral import lateral_bound_ratio
 from ..metrics.quality import Check, quality_checks
 from ..metrics.score import ParkingScore, score
 from ..metrics.summary import RunSummary
@@ -148,6 +149,10 @@ def run_parking(
         touchdown=touchdown,
         actuation=_actuation_summary(traj),
         gamma_two_sided=robot_score.gamma_two_sided if robot_score.failure is None else math.inf,
+        lateral_bound_ratio=lateral_bound_ratio(
+            *robot.hand_lever_m, expected.time_s, expected.force_n, expected.position_m - expected.position_m[0]
+        ),
+        v_x_m_s=sc.v_x_m_s,
     )
     return ParkingResult(cfg, human, params, expected, traj, robot_rec, robot_score, expected_score, summary)
 

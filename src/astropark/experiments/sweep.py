@@ -57,6 +57,8 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
                 "touchdown_peak_force_n": s.touchdown_peak_force_n,
                 "expected_peak_force_n": s.expected.peak_force_n,
                 "s_max_m": s.s_max_m,
+                "lateral_bound_ratio": s.lateral_bound_ratio,
+                "beyond_lateral_bound": s.beyond_lateral_bound,
                 "bar_passed": bar,
                 "limit_reason": limiting_reason(s, res.quality_checks()),
                 "first_contact_time_s": s.touchdown.first_contact_time_s if s.touchdown else None,

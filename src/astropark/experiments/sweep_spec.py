@@ -17,6 +17,12 @@ A sweep spec (TOML) uses the configuration's dotted keys in every table::
     [random]                 # distributions, drawn with numpy's default_rng(seed)
     scenario.v_x_m_s = { uniform = [0.6, 1.6] }
     scenario.mass_kg = { normal = [80.0, 8.0] }
+    # a share of another drawn value, redrawn until it falls within bounds:
+    scenario.v_y_m_s = { uniform = [-0.35, 0.35], per = "scenario.v_x_m_s", within = [-0.3, 0.3] }
+
+A ``per`` key multiplies the draw by the same draw's value of another ``[random]`` key (one
+without ``per`` itself); ``within = [low, high]`` redraws the value until it lies in that range,
+so the draws are uniform over the region the bounds leave (rejection sampling).
 
 Every run is resolved to a complete :class:`~astropark.config.ParkingConfig` before anything
 runs (unknown keys and impossible values are rejected, naming the key); its hash is the run's
@@ -46,6 +52,10 @@ class SweepSpecError(AstroparkError, ValueError):
 
 
 DISTRIBUTIONS = ("uniform", "normal", "loguniform", "choice")
+#: Keys that modify a distribution: scale by another drawn key, redraw until within bounds.
+MODIFIERS = ("per", "within")
+#: Redraws allowed for ``within`` before the spec is called impossible.
+_MAX_REDRAWS = 1000
 
 #: Flat parameter names of earlier versions -> the dotted key that replaces each.
 FORMER_NAMES = {
@@ -94,10 +104,7 @@ class SweepSpec:
         root = base or ParkingConfig()
         rng = np.random.default_rng(self.seed)
         n_draws = self.samples if self.random else 1
-        draws = [
-            {name: _draw(rng, *next(iter(self.random[name].items()))) for name in sorted(self.random)}
-            for _ in range(n_draws)
-        ]
+        draws = [self._one_draw(rng) for _ in range(n_draws)]
         grid_names = sorted(self.grid)
         points = list(itertools.product(*(self.grid[n] for n in grid_names))) or [()]
         seeds = np.random.default_rng([self.seed, 1]).integers(0, 2**31 - 1, size=n_draws * len(points))
@@ -110,6 +117,27 @@ class SweepSpec:
                     values[SEED_KEY] = int(seeds[k])
                 out.append(root.replace(values))
                 k += 1
+        return out
+
+    def _one_draw(self, rng: np.random.Generator) -> dict[str, Any]:
+        """One draw of every ``[random]`` key: the plain ones in name order, then those ``per``
+        another key (each redrawn until it is ``within`` its bounds)."""
+        plain = sorted(n for n in self.random if "per" not in self.random[n])
+        scaled = sorted(n for n in self.random if "per" in self.random[n])
+        out: dict[str, Any] = {}
+        for name in (*plain, *scaled):
+            entry = self.random[name]
+            kind = next(k for k in entry if k in DISTRIBUTIONS)
+            factor = float(out[entry["per"]]) if "per" in entry else 1.0
+            low, high = entry.get("within", (-math.inf, math.inf))
+            for _ in range(_MAX_REDRAWS):
+                value = _draw(rng, kind, entry[kind])
+                value = value * factor if "per" in entry else value
+                if low <= value <= high:
+                    break
+            else:
+                raise SweepSpecError(f"[random] {name}: no draw within {[low, high]} in {_MAX_REDRAWS} tries")
+            out[name] = value
         return out
 
 
@@ -185,12 +213,30 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
         if not isinstance(values, list) or not values:
             raise SweepSpecError(f"{p.name}: [grid] {name} needs a non-empty list")
     for name, value in rand.items():
-        if not isinstance(value, dict) or len(value) != 1 or next(iter(value)) not in DISTRIBUTIONS:
-            raise SweepSpecError(
-                f"{p.name}: [random] {name} needs one of {', '.join(DISTRIBUTIONS)}, e.g. {{ uniform = [low, high] }}"
-            )
-        ((kind, args),) = value.items()
         where = f"{p.name}: [random] {name}"
+        kinds = [k for k in value if k in DISTRIBUTIONS] if isinstance(value, dict) else []
+        if len(kinds) != 1:
+            raise SweepSpecError(f"{where} needs one of {', '.join(DISTRIBUTIONS)}, e.g. {{ uniform = [low, high] }}")
+        extra = set(value) - {kinds[0], *MODIFIERS}
+        if extra:
+            raise SweepSpecError(
+                f"{where}: unknown key(s) {', '.join(sorted(extra))} (allowed: {', '.join(MODIFIERS)})"
+            )
+        kind, args = kinds[0], value[kinds[0]]
+        if "per" in value:
+            other = value["per"]
+            if other not in rand or "per" in rand[other]:
+                raise SweepSpecError(f"{where}: per must name another [random] key without per, got {other!r}")
+            if kind == "choice":
+                raise SweepSpecError(f"{where}: per needs a numeric distribution, not choice")
+        if "within" in value:
+            bounds = value["within"]
+            if not isinstance(bounds, list) or len(bounds) != 2:
+                raise SweepSpecError(f"{where}: within needs [low, high]")
+            for v in bounds:
+                _number(name, v, where)
+            if not bounds[0] < bounds[1]:
+                raise SweepSpecError(f"{where}: within needs low < high, got {bounds}")
         if not isinstance(args, list) or not args or (kind != "choice" and len(args) != 2):
             raise SweepSpecError(
                 f"{where}: {kind} needs a list of two numbers"
@@ -221,6 +267,8 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
     )
     try:
         spec.runs(base)  # every resolved run must be a valid configuration
+    except SweepSpecError as exc:
+        raise SweepSpecError(f"{p.name}: {exc}") from None
     except ParameterError as exc:
         raise SweepSpecError(f"{p.name}: impossible run configuration: {exc}") from None
     return spec

@@ -45,6 +45,9 @@ class RunSummary:
         actuation: what the drives did.
         gamma_two_sided: the robot's two-sided Gamma against the human (parts that cannot
             cancel; see :mod:`astropark.metrics.score`).
+        lateral_bound_ratio: the largest |v_y| / v_x the robot's hands can stop in the plane
+            with the expected model's force profile (:mod:`astropark.metrics.lateral`).
+        v_x_m_s: the scenario's speed toward the wall, m/s.
     """
 
     human: Features
@@ -69,6 +72,13 @@ class RunSummary:
     touchdown: TouchdownSummary | None = None
     actuation: ActuationSummary | None = None
     gamma_two_sided: float = math.nan
+    lateral_bound_ratio: float = math.nan
+    v_x_m_s: float = math.nan
+
+    @property
+    def beyond_lateral_bound(self) -> bool:
+        """The arrival's |v_y| / v_x is beyond what two hands on a flat wall can stop."""
+        return bool(abs(self.v_y_m_s) > self.lateral_bound_ratio * self.v_x_m_s)
 
     @property
     def failed(self) -> bool:
@@ -102,6 +112,8 @@ class RunSummary:
         return {
             "s_max_m": self.s_max_m,
             "expected_travel_m": self.expected_travel_m,
+            "lateral_bound_ratio": finite_or_none(self.lateral_bound_ratio),
+            "beyond_lateral_bound": self.beyond_lateral_bound,
             "at_human_case": self.at_human_case,
             "human": self.human.to_json_dict() | {"gamma": 1.0},
             "expected": self.expected.to_json_dict() | {"gamma": finite_or_none(self.expected_gamma)},

@@ -118,35 +118,40 @@ REASON_COLORS = {
 
 
 def envelope_figure(df: pd.DataFrame) -> plt.Figure:
-    """Which (v_x, v_y, mass) park, per actuator set: one panel per (set, mass), points coloured
-    by what limited each run (``limit_reason``)."""
-    sets = sorted(df["actuators.set"].unique())
-    masses = sorted(df["scenario.mass_kg"].unique())
-    fig, axes = plt.subplots(
-        len(sets), len(masses), figsize=(3.2 * len(masses), 2.9 * len(sets)), squeeze=False, sharex=True, sharey=True
-    )
-    seen: set[str] = set()
-    for i, aset in enumerate(sets):
-        for j, m in enumerate(masses):
-            ax = axes[i][j]
-            d = df[(df["actuators.set"] == aset) & (df["scenario.mass_kg"] == m)]
-            for reason, g in d.groupby("limit_reason"):
-                ax.scatter(
-                    g["scenario.v_x_m_s"],
-                    g["scenario.v_y_m_s"],
-                    color=REASON_COLORS.get(str(reason), "k"),
-                    s=30,
-                    label=str(reason) if reason not in seen else None,
-                )
-                seen.add(str(reason))
-            ax.set_title(f"{aset}, {m:g} kg", fontsize=9)
-            if i == len(sets) - 1:
-                ax.set_xlabel("v_x (m/s)")
-            if j == 0:
-                ax.set_ylabel("v_y (m/s)")
-    fig.legend(loc="lower center", ncol=len(seen), fontsize=8)
-    fig.suptitle("Parking envelope from free flight: what limits each run")
-    fig.tight_layout(rect=(0, 0.06, 1, 0.96))
+    """What limits each arrival of an envelope sweep, coloured by ``limit_reason`` (one marker
+    per actuator set, sized by mass): sideways share |v_y| / v_x over v_x, with the planar
+    lateral bound each run's robot and force profile allow (a band over the runs), and yaw over
+    yaw rate at the start."""
+    fig, (ax, ax_yaw) = plt.subplots(1, 2, figsize=(11.0, 4.6), gridspec_kw={"width_ratios": [1.5, 1.0]})
+    vx = df["scenario.v_x_m_s"].astype(float)
+    share = df["scenario.v_y_m_s"].astype(float).abs() / vx
+    yaw = np.degrees(df["scenario.yaw_rad"].astype(float)) if "scenario.yaw_rad" in df else 0.0 * vx
+    rate = df["scenario.yaw_rate_rad_s"].astype(float) if "scenario.yaw_rate_rad_s" in df else 0.0 * vx
+    mass = df["scenario.mass_kg"].astype(float)
+    size = 12.0 + 40.0 * (mass - 50.0).clip(lower=0.0) / 50.0
+    sets = sorted(df["actuators.set"].astype(str).unique()) if "actuators.set" in df else ["default"]
+    markers = dict(zip(sets, ("o", "^", "s", "D"), strict=False))
+    for aset in sets:
+        in_set = df["actuators.set"].astype(str) == aset if "actuators.set" in df else vx == vx
+        for reason in REASON_COLORS:
+            sel = in_set & (df["limit_reason"].astype(str) == reason)
+            if not sel.any():
+                continue
+            label = reason if len(sets) == 1 else f"{reason} ({aset})"
+            style = {"color": REASON_COLORS[reason], "marker": markers[aset], "alpha": 0.8, "linewidths": 0}
+            ax.scatter(vx[sel], share[sel], s=size[sel], label=label, **style)
+            ax_yaw.scatter(rate[sel], yaw[sel], s=size[sel], **style)
+    if "lateral_bound_ratio" in df:
+        bound = pd.to_numeric(df["lateral_bound_ratio"], errors="coerce").dropna()
+        if len(bound):
+            lo, hi = float(bound.min()), float(bound.max())
+            ax.axhspan(lo, hi, color="0.5", alpha=0.2, lw=0)
+            ax.axhline(lo, color="0.3", lw=1.0, ls="--", label=f"planar lateral bound {lo:.2f}-{hi:.2f}")
+    ax.set(xlabel="v_x at the start (m/s)", ylabel="|v_y| / v_x", title="speed and sideways drift (size: mass)")
+    ax_yaw.set(xlabel="yaw rate at the start (rad/s)", ylabel="yaw at the start (deg)", title="yaw and yaw rate")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=4, frameon=False)
+    fig.suptitle(f"Parking envelope from free flight: what limits each of {len(df)} runs")
+    fig.tight_layout()
     return fig
 
 

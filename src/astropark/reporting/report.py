@@ -266,10 +266,11 @@ def _envelope(cache: Path, spec_path: str | Path, reuse: bool, workers: int = 2)
     df = read_results(folder)
     keys = {r.hash for r in spec.runs()}
     df = df[df["key"].isin(keys)]
+    beyond = df["beyond_lateral_bound"] if "beyond_lateral_bound" in df else pd.Series(False, index=df.index)
     counts = (
-        df.assign(bar=df["bar_passed"].astype(bool))
+        df.assign(bar=df["bar_passed"].astype(bool), beyond=beyond.fillna(False).astype(bool))
         .groupby(["actuators.set", "limit_reason"])
-        .agg(runs=("key", "size"), bar=("bar", "sum"))
+        .agg(runs=("key", "size"), bar=("bar", "sum"), beyond=("beyond", "sum"))
         .reset_index()
         .to_dict(orient="records")
     )

@@ -72,6 +72,7 @@ from .start_state import (
     approach_decel_max_m_s2,
     approach_state,
     contact_state,
+    hand_lever_m,
     push_capacity_n,
     reach_room_m,
     tip_impact_mass_kg,
@@ -159,6 +160,9 @@ class Robot:
     speed_limits_rad_s: dict[str, float] = field(default_factory=dict)
     #: Each hand's compliant palm (travel 0: rigid hands).
     palm: Palm = field(default_factory=Palm)
+    #: The hand tips' levers about the centre of mass in the contact pose, m: ahead of it
+    #: along the wall normal (d_x0) and half their spacing along the wall (d_y).
+    hand_lever_m: tuple[float, float] = (math.nan, math.nan)
 
     @property
     def total_mass_kg(self) -> float:
@@ -460,6 +464,7 @@ def build_robot(
         torque_limits_n_m=torque,
         speed_limits_rad_s=speed,
         palm=palm,
+        hand_lever_m=hand_lever_m(model, qpos0, ids),
     )
 
 

@@ -37,6 +37,9 @@ class SensorReader:
             velocity (``noise.hand_kinematics``; None: not fused).
         contact_force_n: a hand whose pad reads more than this is taken as pressed on the wall, N.
         period_s: time between reads (the control period), s: the estimator's pre-roll step.
+        compliant_hands: the hands have compliant palms, so a pressed hand's tip moves into its
+            pad; the hand-kinematics velocity then adds the tip's own speed, which the rate of
+            its range sensor's (negative) gap gives.
     """
 
     def __init__(
@@ -47,6 +50,7 @@ class SensorReader:
         kinematics: ArmKinematics | None = None,
         contact_force_n: float = 3.0,
         period_s: float = 1e-3,
+        compliant_hands: bool = False,
     ) -> None:
         sl = {}
         for sid in range(model.nsensor):
@@ -88,6 +92,8 @@ class SensorReader:
         self._period_s = period_s
         self._primed = False
         self._pressed_since: dict[str, float] = {}
+        self._compliant = compliant_hands
+        self._last_gap: dict[str, tuple[float, float]] = {}
         self._hand_std_m_s = HAND_VELOCITY_STD_FLOOR_M_S
         if self._kinematics is not None:
             # a joint-rate error moves the tip by about the rate times the arm's length
@@ -177,10 +183,22 @@ class SensorReader:
         pressed = [a for a, t in self._pressed_since.items() if r.time_s - t >= HAND_SETTLE_S - 1e-9]
         if not pressed:
             return None
+        # the tip's own speed toward the wall: zero on a rigid hand; into its pad (the rate at
+        # which its range sensor's gap goes negative) on a compliant one
+        tip_vx = {a: 0.0 for a in ARMS}
+        if self._compliant:
+            for a in ARMS:
+                gap = r.hand_range_m[a]
+                prev = self._last_gap.get(a)
+                if gap is not None and prev is not None and r.time_s > prev[0]:
+                    tip_vx[a] = -(gap - prev[1]) / (r.time_s - prev[0])
+                if gap is not None:
+                    self._last_gap[a] = (r.time_s, gap)
         rel = [
             kin.arm_state(
                 a, r.torso_position_m, (0.0, 0.0), r.torso_yaw_rad, r.torso_omega_rad_s, r.q_rad[a], r.qd_rad_s[a]
             )[2]
+            - tip_vx[a]
             for a in pressed
         ]
         return -sum(rel) / len(rel)

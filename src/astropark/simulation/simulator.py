@@ -137,6 +137,7 @@ class Simulator:
             kinematics=self.controller.kinematics,
             contact_force_n=td.contact_force_n if td is not None else TouchdownConfig().contact_force_n,
             period_s=self.control_period_s,
+            compliant_hands=self.robot.palm.compliant,
         )
 
     def _meta(self, touched: dict[str, float], bounce: tuple[str, float] | None, act_ticks: int) -> dict[str, object]:

@@ -223,3 +223,15 @@ def push_capacity_n(
         mujoco.mj_jacSite(model, data, jac, None, ids[f"hand_tip_{side}"])
         total += _normal_force_within_limits(jac[0], ids, side, torque_limits_n_m)
     return total
+
+
+def hand_lever_m(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int]) -> tuple[float, float]:
+    """The hand tips' levers about the robot's centre of mass at ``qpos``, m: how far ahead of
+    it they are along the wall normal (their mean), and half their spacing along the wall."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    com = data.subtree_com[ids["torso"]]
+    tips = np.array([data.site_xpos[ids[f"hand_tip_{side}"], :2] for side in ARMS])
+    return float(tips[:, 0].mean() - com[0]), float(0.5 * abs(tips[0, 1] - tips[1, 1]))
