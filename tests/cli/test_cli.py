@@ -96,6 +96,8 @@ SUMMARY_KEYS = {
     "config_hash",
     "s_max_m",
     "expected_travel_m",
+    "lateral_bound_ratio",
+    "beyond_lateral_bound",
     "at_human_case",
     "human",
     "expected",
