@@ -3,6 +3,9 @@ from free flight, SIM_S after the first contact) against bare ``mujoco.mj_step``
 robot at the 1e-5 s reference step, both over the same simulated time, measured in this run
 (best of three each).
 
+Arguments KEY=VALUE change the run (dotted configuration keys), e.g.
+``python benchmarks/parking_speed.py controller.allocation=qp``.
+
 The last line is one JSON object: full_parking_wall_s, bare_mj_step_1e5_wall_s, ratio.
 """
 
@@ -12,6 +15,7 @@ import cProfile
 import io
 import json
 import pstats
+import sys
 import time
 
 import mujoco
@@ -27,7 +31,9 @@ REPEATS = 3  # best of three for both timings (the usual timeit practice on a sh
 
 
 def main() -> None:
-    cfg = ParkingConfig()  # study B.1 from free flight, default physics
+    changes = dict(arg.split("=", 1) for arg in sys.argv[1:])
+    # study B.1 from free flight, default physics (and the changes asked for)
+    cfg = ParkingConfig().replace(changes)
     human = load_human(cfg.expected)
 
     def simulator() -> Simulator:
@@ -67,6 +73,7 @@ def main() -> None:
     print(
         json.dumps(
             {
+                "changes": changes,
                 "simulated_s": simulated,
                 "physics": physics,
                 "full_parking_wall_s": loop,

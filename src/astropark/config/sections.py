@@ -239,6 +239,17 @@ class ControllerConfig(_Section):
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
             tip's sensed position while its force pad reads it pressed, so the spring acts only
             on a hand that lifts; it also drops the spring's pull of K times the penetration).
+        allocation: how the hands' wall forces are chosen each tick: ``heuristic`` (the
+            attitude split of the normal force, the tangential force in proportion, then the
+            drives' limits, the normal part first) or ``qp`` (one quadratic program over both
+            hands: the policy's normal force, the attitude moment and the tangential task within
+            the friction cone, a floor on each landed hand's load and the torque bounds;
+            :mod:`astropark.control.contact_qp`).
+        friction_margin: share of ``contact.mu_s`` the ``qp`` allocation lets a hand's
+            tangential force use.
+        qp_min_share: share of the total normal force each landed hand keeps under the ``qp``
+            allocation, in [0, 0.5): the attitude gets only what the rest of the load can give,
+            and no hand is unloaded for it.
         v_stop_m_s: torso speed below which the parking is over, m/s.
         rest_ramp_s: time over which the push is ramped out at rest, s.
         rest_damping_n_s_per_m: damping force held at rest, N s/m.
@@ -283,6 +294,9 @@ class ControllerConfig(_Section):
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
     hold_anchor: str = "first-contact"
+    allocation: str = "heuristic"
+    friction_margin: float = 0.8
+    qp_min_share: float = 0.3
     v_stop_m_s: float = V_STOP_M_S
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
@@ -305,6 +319,11 @@ class ControllerConfig(_Section):
                 self._fail(name, "a fraction in (-0.5, 0.5)")
         self._choice("velocity_feedback", ("auto", "com", "torso"))
         self._choice("hold_anchor", ("pad", "first-contact"))
+        self._choice("allocation", ("heuristic", "qp"))
+        if not 0.0 < self.friction_margin <= 1.0:
+            self._fail("friction_margin", "in (0, 1]")
+        if not 0.0 <= self.qp_min_share < 0.5:
+            self._fail("qp_min_share", "in [0, 0.5)")
         self._choice("kind", CONTROLLER_KINDS)
         self._positive("control_period_s", "tangential_v_min_m_s", "v_stop_m_s", "rest_ramp_s")
         self._non_negative(

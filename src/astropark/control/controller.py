@@ -47,12 +47,14 @@ b max(v_x, 0) that soaks up residual approach speed; it never keeps pushing a bo
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from ..config import ControllerConfig, TouchdownConfig
-from ..constants import ARMS
+from ..constants import ARMS, FRICTION_MU_S
 from ..expected.model import ExpectedModelParams
 from .attitude import AttitudeControl
+from .contact_qp import ContactWeights, HandState, allocate_contact
 from .force_map import NormalForceMap
 from .hand_hold import HandHold
 from .kinematics import ArmKinematics
@@ -106,6 +108,8 @@ class ControlOutput:
         lam: the velocity mapping's compensation factor lambda.
         limited: some torque was cut to the drives' limits this tick.
         contact: per arm, whether the controller has detected its contact.
+        attitude_limited: the yaw moment the attitude control asked for was out of the hands'
+            reach this tick (``qp`` allocation only).
     """
 
     torque_n_m: dict[str, tuple[float, float]]
@@ -114,6 +118,7 @@ class ControlOutput:
     lam: float
     limited: bool = False
     contact: dict[str, bool] = field(default_factory=lambda: {a: True for a in ARMS})
+    attitude_limited: bool = False
 
 
 @dataclass
@@ -146,6 +151,14 @@ class ParkingController:
     #: the hands' compliant palms as the controller knows them: a landed hand's tip is held at
     #: its anchor plus the pad's compression its range sensor reads (rigid: no offset)
     palm: Palm = field(default_factory=Palm)
+    #: how the wall forces are chosen: ``heuristic`` or ``qp`` (:mod:`.contact_qp`)
+    allocation: str = _DEFAULTS.allocation
+    #: the hand-wall static friction coefficient the ``qp`` allocation's cone uses
+    mu_s: float = FRICTION_MU_S
+    #: the ``qp`` allocation's weights and margins
+    contact_weights: ContactWeights = field(default_factory=ContactWeights)
+    #: the share of the total normal force each landed hand keeps under the ``qp`` allocation
+    qp_min_share: float = _DEFAULTS.qp_min_share
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _palm_est: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _pressed_n: float = field(default=0.0, init=False)
@@ -173,7 +186,7 @@ class ParkingController:
         if self.com_velocity and s.com_velocity_m_s is not None:
             # the expected model is a point mass: follow it with the body's centre of mass
             v_x = s.com_velocity_m_s[0]
-        kin, hold, td = self.kinematics, self.hold, self.touchdown
+        kin, td = self.kinematics, self.touchdown
         xy, vxy, yaw, omega = s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad, s.torso_omega_rad_s
         states = {a: kin.arm_state(a, xy, vxy, yaw, omega, s.q_rad[a], s.qd_rad_s[a]) for a in ARMS}
         t_contact = 0.0
@@ -200,56 +213,40 @@ class ParkingController:
         # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
         d_x = max(0.5 * (left[0] + right[0]) - xy[0], 1e-3)
         d_y = max(0.5 * (left[1] - right[1]), 1e-3)
-        f_y_total = self.tangential.force_y(
-            total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x
-        )
-        # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
-        per_arm = self.attitude.split(total, yaw, omega, -d_x * f_y_total, d_y)
-        torques: dict[str, tuple[float, float]] = {}
-        limited = False
         contact = {a: td is None or a in td.contact_time_s for a in ARMS}
         # the press: until the model's force peak, every landed hand pushes at least
-        # press_force_n, both raised alike so that the attitude control's difference is kept
-        landed = [per_arm[a] for a in ARMS if contact[a]]
-        press = 0.0
-        if td is not None and td.press_force_n > 0.0 and time_s < law.press_until_s and landed:  # type: ignore[union-attr]
-            press = max(0.0, td.press_force_n - min(landed))
+        # press_force_n (keeps a hand on the wall while the model's force is still rising)
+        pressing = td is not None and td.press_force_n > 0.0 and time_s < law.press_until_s  # type: ignore[union-attr]
+        press_n = td.press_force_n if pressing and td is not None else 0.0
+        # each landed hand's extra push at its tip besides its share of the wall force: the
+        # touchdown's handover and the hand hold (world x, y), N
+        extra: dict[str, tuple[float, float, float]] = {}
+        for arm in ARMS:
+            if contact[arm]:
+                extra[arm] = self._hand_hold_n(arm, states[arm], s, td)
+        settled = td is None or all(
+            a in td.contact_time_s and s.time_s - td.contact_time_s[a] >= td.handover_s for a in ARMS
+        )
+        # the QP takes over once both hands have landed and the touchdown's handover is over
+        # (during the touchdown the arms' momentum, not the allocation, sets the contact forces)
+        if self.allocation == "qp" and extra and settled:
+            wall, attitude_limited = self._qp_wall_forces(
+                states, extra, total, v_x, v_y, yaw, omega, d_y, press_n, xy, s.qd_rad_s
+            )
+        else:
+            wall, attitude_limited = self._heuristic_wall_forces(
+                contact, total, v_x, v_y, yaw, omega, d_x, d_y, press_n
+            )
+        torques: dict[str, tuple[float, float]] = {}
+        limited = False
         for arm in ARMS:
             if not contact[arm]:  # this hand has not landed yet
                 torques[arm], cut = self._approach_torque(arm, states[arm], s)
                 limited = limited or cut
                 continue
-            share = per_arm[arm]
-            fx = share + press
-            # each hand pushes along the wall in proportion to its own normal force (eq. 16 per
-            # arm), so neither exceeds k_f < mu of its own load; the total and its moment about
-            # the torso (both hands d_x ahead) are the same as for an even split
-            fy = f_y_total * (share / total) if total > 0 else 0.0
-            tip_x, tip_y, vx, vy, j11, j12, j21, j22 = states[arm]
-            if td is not None:
-                fx += td.handover_force_n(arm, s.time_s, self._wrist_vx(arm, s))
-            # the pad's compression: the tip sits that far past the wall (the range sensor's
-            # negative gap) while the pad's surface stays where it touched (rigid hands: 0)
-            e, e_rate = 0.0, 0.0
-            gap = s.hand_range_m[arm]
-            if self.palm.compliant and gap is not None:
-                e = min(max(-gap, 0.0), self.palm.travel_m)
-                t_prev, e_prev = self._palm_est.get(arm, (s.time_s, e))
-                e_rate = (e - e_prev) / (s.time_s - t_prev) if s.time_s > t_prev else 0.0
-                self._palm_est[arm] = (s.time_s, e)
-            if arm not in self._anchors:
-                self._anchors[arm] = (tip_x - e, tip_y)
-            elif self.hold_anchor == "pad" and s.hand_force_n[arm] > self._pressed_n:
-                # the pad says this hand is on the wall: that is where the wall is, whatever the
-                # arm's model says (a wrong link length would drift a fixed anchor by its error
-                # times the fold and turn the spring into a steady push or pull)
-                self._anchors[arm] = (tip_x - e, self._anchors[arm][1])
-            ax, ay = self._anchors[arm]
-            # the hold acts on the pad's surface, so it pulls only on a hand that lifts
-            ax += e
-            # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
-            hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * (vx - e_rate)
-            hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_n_s_per_m * vy
+            j11, j12, j21, j22 = states[arm][4:]
+            (fx, fy), (handover, hx, hy) = wall[arm], extra[arm]
+            fx += handover
             gx, gy = fx + hx, fy + hy
             if self.limits is None:
                 torques[arm] = (j11 * gx + j21 * gy, j12 * gx + j22 * gy)  # tau = J^T F
@@ -259,7 +256,116 @@ class ParkingController:
                 (j11 * gx, j12 * gx), (j21 * gy, j22 * gy), self.limits[arm], (qd[0], qd[1])
             )  # tau = J^T F within the limits, the normal force first
             limited = limited or cut
-        return ControlOutput(torques, f_x, v_d, lam, limited, contact)
+        return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited)
+
+    def _hand_hold_n(
+        self, arm: str, state: tuple[float, ...], s: SensorReadings, td: TouchdownControl | None
+    ) -> tuple[float, float, float]:
+        """A landed hand's extra push besides its wall force, N: the touchdown's handover along
+        the wall normal, and the hand hold at its contact point (x, y)."""
+        hold = self.hold
+        tip_x, tip_y, vx, vy = state[:4]
+        hand_x = td.handover_force_n(arm, s.time_s, self._wrist_vx(arm, s)) if td is not None else 0.0
+        # the pad's compression: the tip sits that far past the wall (the range sensor's
+        # negative gap) while the pad's surface stays where it touched (rigid hands: 0)
+        e, e_rate = 0.0, 0.0
+        gap = s.hand_range_m[arm]
+        if self.palm.compliant and gap is not None:
+            e = min(max(-gap, 0.0), self.palm.travel_m)
+            t_prev, e_prev = self._palm_est.get(arm, (s.time_s, e))
+            e_rate = (e - e_prev) / (s.time_s - t_prev) if s.time_s > t_prev else 0.0
+            self._palm_est[arm] = (s.time_s, e)
+        if arm not in self._anchors:
+            self._anchors[arm] = (tip_x - e, tip_y)
+        elif self.hold_anchor == "pad" and s.hand_force_n[arm] > self._pressed_n:
+            # the pad says this hand is on the wall: that is where the wall is, whatever the
+            # arm's model says (a wrong link length would drift a fixed anchor by its error
+            # times the fold and turn the spring into a steady push or pull)
+            self._anchors[arm] = (tip_x - e, self._anchors[arm][1])
+        ax, ay = self._anchors[arm]
+        # the hold acts on the pad's surface, so it pulls only on a hand that lifts
+        ax += e
+        # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
+        hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * (vx - e_rate)
+        hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_n_s_per_m * vy
+        return hand_x, hx, hy
+
+    def _heuristic_wall_forces(
+        self,
+        contact: dict[str, bool],
+        total: float,
+        v_x: float,
+        v_y: float,
+        yaw: float,
+        omega: float,
+        d_x: float,
+        d_y: float,
+        press_n: float,
+    ) -> tuple[dict[str, tuple[float, float]], bool]:
+        """The heuristic split: the attitude control's normal-force difference (cancelling the
+        tangential force's moment within the yaw budget), each hand's tangential push in
+        proportion to its own load, and the press on every landed hand."""
+        f_y_total = self.tangential.force_y(
+            total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x
+        )
+        # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
+        per_arm = self.attitude.split(total, yaw, omega, -d_x * f_y_total, d_y)
+        # both raised alike so that the attitude control's difference is kept
+        landed = [per_arm[a] for a in ARMS if contact[a]]
+        press = max(0.0, press_n - min(landed)) if press_n > 0.0 and landed else 0.0
+        out = {}
+        for arm in ARMS:
+            share = per_arm[arm]
+            # each hand pushes along the wall in proportion to its own normal force (eq. 16 per
+            # arm), so neither exceeds k_f < mu of its own load; the total and its moment about
+            # the torso (both hands d_x ahead) are the same as for an even split
+            out[arm] = (share + press, f_y_total * (share / total) if total > 0 else 0.0)
+        return out, False
+
+    def _qp_wall_forces(
+        self,
+        states: dict[str, tuple[float, ...]],
+        extra: dict[str, tuple[float, float, float]],
+        total: float,
+        v_x: float,
+        v_y: float,
+        yaw: float,
+        omega: float,
+        d_y: float,
+        press_n: float,
+        xy: tuple[float, float],
+        qd: dict[str, tuple[float, ...]],
+    ) -> tuple[dict[str, tuple[float, float]], bool]:
+        """The landed hands' wall forces from one QP (:mod:`.contact_qp`)."""
+        arms = [a for a in ARMS if a in extra]
+        hands = []
+        for arm in arms:
+            tip_x, tip_y, _, _, j11, j12, j21, j22 = states[arm]
+            bounds = ((-math.inf, math.inf), (-math.inf, math.inf))
+            if self.limits is not None:
+                lim = self.limits[arm]
+                bounds = (lim.bounds(0, qd[arm][0]), lim.bounds(1, qd[arm][1]))
+            handover, hx, hy = extra[arm]
+            hands.append(
+                HandState((tip_x - xy[0], tip_y - xy[1]), ((j11, j12), (j21, j22)), (handover + hx, hy), bounds)
+            )
+        # the attitude task as a yaw moment on the torso (the split's difference across 2 d_y)
+        moment = -2.0 * d_y * (self.attitude.k_n_n_per_rad * yaw + self.attitude.k_d_n_s_per_rad * omega)
+        # no hand is unloaded for the attitude: each keeps a share of the load (and the press)
+        floor = max(press_n, self.qp_min_share * total)
+        sol = allocate_contact(
+            hands,
+            total_normal_n=total,
+            tangential_n=self.tangential.force_y(total, v_x, v_y),
+            moment_n_m=moment,
+            mu_s=self.mu_s,
+            weights=self.contact_weights,
+            min_normal_n=floor,
+        )
+        out = {a: (0.0, 0.0) for a in ARMS}
+        for i, arm in enumerate(arms):
+            out[arm] = (sol.normal_n[i], sol.tangential_n[i])
+        return out, sol.moment_limited
 
     def _wrist_vx(self, arm: str, s: SensorReadings) -> float:
         return self.kinematics.wrist_state(
@@ -292,6 +398,7 @@ def build_controller(
     limits: dict[str, JointLimits] | None = None,
     com_velocity: bool = False,
     palm: Palm | None = None,
+    mu_s: float = FRICTION_MU_S,
 ) -> ParkingController:
     """The parking controller for ``settings``, following ``expected`` on arms of ``kinematics``;
     ``touchdown`` brings the hands to the wall from free flight, ``limits`` are the drives';
@@ -320,4 +427,8 @@ def build_controller(
         law=build_force_law(s, expected),
         hold_anchor=s.hold_anchor,
         palm=palm or Palm(),
+        allocation=s.allocation,
+        mu_s=mu_s,
+        contact_weights=ContactWeights(friction_margin=s.friction_margin),
+        qp_min_share=s.qp_min_share,
     )

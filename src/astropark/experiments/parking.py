@@ -188,6 +188,7 @@ def build_simulator(
         com_velocity=cfg.controller.velocity_feedback == "com"
         or (cfg.controller.velocity_feedback == "auto" and sc.start == "approach"),
         palm=robot.palm,
+        mu_s=cfg.contact.mu_s,
     )
     sim = Simulator(
         robot,

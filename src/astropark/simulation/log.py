@@ -26,6 +26,7 @@ _CONTROL_COLUMNS = (
     "com_x_m",
     "com_vx_m_s",
     "sensed_vx_m_s",
+    "attitude_limited",
 )
 #: The columns of a trajectory, SI units in the names.
 LOG_COLUMNS: tuple[str, ...] = (
@@ -163,6 +164,7 @@ class TickLogger:
                 data.subtree_linvel[self._torso, 0],
                 # the torso's velocity toward the wall as the controller had it (read or estimated)
                 readings.torso_velocity_m_s[0],
+                float(out.attitude_limited),
             ),
         )
         fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall

@@ -1,0 +1,203 @@
+"""The contact phase as one small quadratic program per control tick.
+
+The hands' wall forces are the decision variables, per landed hand its normal push f_n (along
+the wall normal, into the wall) and its push along the wall f_t: x = (f_n, f_t) per hand. One
+QP trades the controller's tasks against each other, within what the contact and the drives can
+give:
+
+    minimise   w_n (sum f_n - F)^2                      total normal force of the policy
+             + w_m ((sum r_y f_n - r_x f_t) - M)^2 / d^2  the attitude task's yaw moment M
+             + w_t (sum f_t - F_t)^2                    the tangential task
+             + w_r |x - x_even|^2                       stay near an even split (the hold)
+    subject to f_n >= f_min                             unilateral, a landed hand stays loaded
+               |f_t| <= margin mu_s f_n                 friction cone with a margin
+               tau_lo <= J^T (f + h) <= tau_hi          each joint within its torque-speed envelope
+
+where (r_x, r_y) is a hand's position relative to the torso (the moment is the wall's reaction
+on the robot, counter-clockwise positive), h the hand hold's own force at that hand (not
+optimised: it keeps the hand at its contact point), and d the hands' half-spacing (which puts
+the moment error in newtons). The weights give the policy's normal force priority over the
+attitude, and the attitude over the tangential task. Where the moment asked for is more than
+the normal-force difference and friction can give, the solution gives what it can and says so
+(:attr:`ContactSolution.moment_limited`): no hand is unloaded to get it.
+
+Solved with DAQP (dual active set, MIT licence), a few microseconds for four variables. A 3D
+contact is a new constraint set here (a friction pyramid per hand, and a grasp's torsion bound),
+not a new controller.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import daqp
+import numpy as np
+
+from ..errors import ParameterError, require_non_negative, require_positive, show
+
+
+@dataclass(frozen=True)
+class ContactWeights:
+    """The QP's weights and margins (dimensionless weights; forces in N).
+
+    Attributes:
+        normal: weight of the policy's total normal force.
+        moment: weight of the attitude task's yaw moment (its error over the half-spacing).
+        tangential: weight of the tangential task.
+        regularisation: weight of the distance from an even split.
+        friction_margin: share of mu_s the tangential force may use, in (0, 1].
+        min_normal_n: least normal force a landed hand keeps, N.
+    """
+
+    normal: float = 1000.0
+    moment: float = 10.0
+    tangential: float = 1.0
+    regularisation: float = 1e-3
+    friction_margin: float = 0.8
+    min_normal_n: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name in ("normal", "moment", "tangential", "regularisation"):
+            require_positive(name, getattr(self, name))
+        require_non_negative("min_normal_n", self.min_normal_n)
+        if not 0.0 < self.friction_margin <= 1.0:
+            raise ParameterError(f"friction_margin must be in (0, 1], got {show(self.friction_margin)}")
+
+
+@dataclass(frozen=True)
+class HandState:
+    """One landed hand as the QP sees it (world frame, SI units).
+
+    Attributes:
+        lever_m: the hand tip's position relative to the torso, (x, y), m.
+        jacobian: the arm's tip Jacobian over (shoulder, elbow), ((dx/dq1, dx/dq2), (dy/dq1, dy/dq2)).
+        extra_force_n: a force the arm applies at the tip besides the allocated one (the hand
+            hold, the press, the handover), (x, y), N.
+        torque_bounds_n_m: per joint (lowest, highest) torque available now, N m (inf: none).
+    """
+
+    lever_m: tuple[float, float]
+    jacobian: tuple[tuple[float, float], tuple[float, float]]
+    extra_force_n: tuple[float, float] = (0.0, 0.0)
+    torque_bounds_n_m: tuple[tuple[float, float], tuple[float, float]] = (
+        (-math.inf, math.inf),
+        (-math.inf, math.inf),
+    )
+
+
+@dataclass(frozen=True)
+class ContactSolution:
+    """The allocated wall forces, per hand (the order of the hands given), N.
+
+    Attributes:
+        normal_n, tangential_n: each hand's push into and along the wall, N.
+        moment_n_m: the yaw moment they give the torso, N m.
+        moment_limited: the moment asked for was out of reach by more than 5 %.
+        status: DAQP's exit flag (1: optimal; 2: optimal with the floor on a hand's normal
+            force relaxed, as the torque bounds asked; below 1: no solution, the even split in
+            the cone was used).
+        solve_time_s: the solver's own time, s.
+    """
+
+    normal_n: tuple[float, ...]
+    tangential_n: tuple[float, ...]
+    moment_n_m: float
+    moment_limited: bool
+    status: int
+    solve_time_s: float
+
+
+def allocate_contact(
+    hands: Sequence[HandState],
+    *,
+    total_normal_n: float,
+    tangential_n: float,
+    moment_n_m: float,
+    mu_s: float,
+    weights: ContactWeights | None = None,
+    min_normal_n: float | None = None,
+) -> ContactSolution:
+    """Solve the module's QP for the landed ``hands``.
+
+    Args:
+        hands: the landed hands (at least one).
+        total_normal_n: the policy's total normal force F, N.
+        tangential_n: the tangential task's total push along the wall F_t, N.
+        moment_n_m: the attitude task's yaw moment M on the torso, N m.
+        mu_s: the static friction coefficient of the hand-wall contact.
+        weights: the weights and margins (default: :class:`ContactWeights`).
+        min_normal_n: the floor on each hand's normal force, N (default: the weights').
+
+    Raises:
+        ParameterError: no hand, or an impossible argument.
+    """
+    w = weights or ContactWeights()
+    floor = w.min_normal_n if min_normal_n is None else max(float(min_normal_n), 0.0)
+    n = len(hands)
+    if n == 0:
+        raise ParameterError("allocate_contact needs at least one landed hand")
+    require_non_negative("mu_s", mu_s)
+    nv = 2 * n
+    d = max(0.5 * abs(hands[0].lever_m[1] - hands[-1].lever_m[1]), 0.05) if n > 1 else 0.2
+    # the task rows a.x: the total normal force, the moment and the tangential push; the
+    # wall's reaction (-f_n, -f_t) at (r_x, r_y) turns the torso by r_y f_n - r_x f_t
+    a_n = [1.0, 0.0] * n
+    a_t = [0.0, 1.0] * n
+    a_m = [c for h in hands for c in (h.lever_m[1], -h.lever_m[0])]
+    w_r = w.regularisation
+    tasks = np.array((a_n, a_m, a_t))
+    weights_ = np.array((w.normal, w.moment / (d * d), w.tangential))
+    targets = np.array((total_normal_n, moment_n_m, tangential_n))
+    even = [max(max(total_normal_n, 0.0) / n, floor), tangential_n / n] * n
+    weighted = tasks.T * weights_
+    hess = weighted @ tasks + w_r * np.eye(nv)
+    grad = -(weighted @ targets + w_r * np.array(even))
+    # constraints: simple bounds on f_n (unilateral, with a floor) and f_t, then per hand the
+    # friction cone (two rows) and its two joints' torque bounds (two rows)
+    big = 1e30
+    mu = w.friction_margin * mu_s
+    rows: list[list[float]] = []
+    lower = [floor, -big] * n
+    upper = [big, big] * n
+    for i, h in enumerate(hands):
+        (j11, j12), (j21, j22) = h.jacobian
+        ex, ey = h.extra_force_n
+        (lo1, hi1), (lo2, hi2) = h.torque_bounds_n_m
+        pad = [0.0] * (2 * i)
+        rest = [0.0] * (nv - 2 * i - 2)
+        rows += [
+            pad + [-mu, 1.0] + rest,  # f_t - mu f_n <= 0
+            pad + [mu, 1.0] + rest,  # f_t + mu f_n >= 0
+            pad + [j11, j21] + rest,  # shoulder torque
+            pad + [j12, j22] + rest,  # elbow torque
+        ]
+        b1, b2 = j11 * ex + j21 * ey, j12 * ex + j22 * ey
+        lower += [-big, 0.0, max(lo1 - b1, -big), max(lo2 - b2, -big)]
+        upper += [0.0, big, min(hi1 - b1, big), min(hi2 - b2, big)]
+    args = (hess, grad, np.array(rows), np.array(upper), np.array(lower))
+    sense = np.zeros(len(upper), dtype=np.int32)
+    x, _, status, info = daqp.solve(*args, sense)
+    if status < 1:
+        # the floor on f_n and the torque bounds conflict (drives at their limits): keep the
+        # cone and the torques, and let the floor give
+        sense[0:nv:2] = 8
+        x, _, status, info = daqp.solve(*args, sense)
+    if status < 1:
+        # infeasible even with the floor relaxed (the torque box cannot hold the extra force):
+        # fall back on the even split inside the cone, and say the moment was out of reach
+        x = list(even)
+        for i in range(n):
+            x[2 * i + 1] = max(-mu * x[2 * i], min(mu * x[2 * i], x[2 * i + 1]))
+    x = [float(v) for v in x]
+    moment = sum(a * v for a, v in zip(a_m, x, strict=True))
+    limited = abs(moment - moment_n_m) > 0.05 * abs(moment_n_m) + 1e-6
+    return ContactSolution(
+        normal_n=tuple(x[0::2]),
+        tangential_n=tuple(x[1::2]),
+        moment_n_m=moment,
+        moment_limited=bool(limited),
+        status=int(status),
+        solve_time_s=float(info.get("solve_time", math.nan)) if isinstance(info, dict) else math.nan,
+    )
