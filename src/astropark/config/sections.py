@@ -296,7 +296,7 @@ class ControllerConfig(_Section):
     hold_anchor: str = "first-contact"
     allocation: str = "heuristic"
     friction_margin: float = 0.8
-    qp_min_share: float = 0.3
+    qp_min_share: float = 0.2
     v_stop_m_s: float = V_STOP_M_S
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0

@@ -53,7 +53,7 @@ class ContactWeights:
 
     normal: float = 1000.0
     moment: float = 10.0
-    tangential: float = 1.0
+    tangential: float = 10.0
     regularisation: float = 1e-3
     friction_margin: float = 0.8
     min_normal_n: float = 2.0
