@@ -60,6 +60,7 @@ from .hand_hold import HandHold
 from .kinematics import ArmKinematics
 from .palm import Palm
 from .policies import ForceLaw, HumanoidLaw, RestRamp, build_force_law
+from .protocol import ControllerDeclaration
 from .tangential import TangentialControl
 from .torque_limits import JointLimits, allocate, scale_within
 from .touchdown import TouchdownControl
@@ -162,15 +163,26 @@ class ParkingController:
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _palm_est: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _pressed_n: float = field(default=0.0, init=False)
+    _pressed_gap_m: float = field(default=0.0, init=False)
     _travel: tuple[float, float, float] | None = field(default=None, init=False)
 
     def __post_init__(self) -> None:
-        self._pressed_n = (
-            self.touchdown.contact_force_n if self.touchdown is not None else TouchdownConfig().contact_force_n
-        )
+        td = self.touchdown if self.touchdown is not None else TouchdownConfig()
+        self._pressed_n, self._pressed_gap_m = td.contact_force_n, td.contact_gap_m
         if self.law is None:
             rest = RestRamp(self.v_stop_m_s, self.rest_ramp_s, self.rest_damping_n_s_per_m)
             self.law = HumanoidLaw(self.expected, self.velocity, rest, mapping_from_peak=self.mapping_from_peak)
+
+    @property
+    def declaration(self) -> ControllerDeclaration:
+        """What this controller declares to the simulator (:class:`.protocol.Controller`)."""
+        return ControllerDeclaration(
+            kinematics=self.kinematics,
+            contact_force_n=self._pressed_n,
+            contact_gap_m=self._pressed_gap_m,
+            v_stop_m_s=self.v_stop_m_s,
+            latency_s=self.touchdown.latency_s if self.touchdown is not None else 0.0,
+        )
 
     def reset(self, *, in_contact: bool = True) -> None:
         """Forget the run; ``in_contact``: the run starts with both hands on the wall (catch)."""

@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 from ..config import TouchdownConfig
 from ..constants import ARMS
 from ..errors import require_positive
+from .protocol import is_pressed
 
 _DEFAULTS = TouchdownConfig()
 
@@ -153,12 +154,11 @@ class TouchdownControl:
         (``gap_m``, per arm; None: not gated) puts the tip near the wall. A range sensor that
         sees nothing (None) does not veto: the tip may be past the wall's surface."""
         for arm in ARMS:
-            if arm in self.contact_time_s or normal_force_n[arm] <= self.contact_force_n:
-                continue
             gap = gap_m.get(arm) if gap_m is not None else None
-            if gap is not None and gap > self.contact_gap_m:
-                continue  # the pad reads a force with the wall still out of reach: noise
-            self.contact_time_s[arm] = time_s
+            if arm not in self.contact_time_s and is_pressed(
+                normal_force_n[arm], gap, self.contact_force_n, self.contact_gap_m
+            ):
+                self.contact_time_s[arm] = time_s
 
     def handover_force_n(self, arm: str, time_s: float, wrist_vx_m_s: float) -> float:
         """The servo's hold of a landed hand, fading over ``handover_s`` after its detection: a

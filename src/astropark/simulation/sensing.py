@@ -21,6 +21,7 @@ from ..constants import ARMS
 from ..control.controller import SensorReadings
 from ..control.estimator import HAND_VELOCITY_STD_FLOOR_M_S, VelocityEstimator
 from ..control.kinematics import ArmKinematics
+from ..control.protocol import is_pressed
 
 _J = ("shoulder", "elbow", "wrist")
 #: Time a hand must have been pressed on the wall before its kinematics are fused, s.
@@ -35,7 +36,8 @@ class SensorReader:
         noise: the sensing faults and the estimator (None: exact readings).
         kinematics: the controller's model of its arms, for the estimator's hand-kinematics
             velocity (``noise.hand_kinematics``; None: not fused).
-        contact_force_n: a hand whose pad reads more than this is taken as pressed on the wall, N.
+        contact_force_n, contact_gap_m: the thresholds of a pressed hand, N and m
+            (:func:`astropark.control.protocol.is_pressed`).
         period_s: time between reads (the control period), s: the estimator's pre-roll step.
         compliant_hands: the hands have compliant palms, so a pressed hand's tip moves into its
             pad; the hand-kinematics velocity then adds the tip's own speed, which the rate of
@@ -49,6 +51,7 @@ class SensorReader:
         *,
         kinematics: ArmKinematics | None = None,
         contact_force_n: float = 3.0,
+        contact_gap_m: float = 1e-3,
         period_s: float = 1e-3,
         compliant_hands: bool = False,
     ) -> None:
@@ -89,6 +92,7 @@ class SensorReader:
         )
         self._kinematics = kinematics if noise is not None and noise.hand_kinematics else None
         self._contact_force_n = contact_force_n
+        self._contact_gap_m = contact_gap_m
         self._period_s = period_s
         self._primed = False
         self._pressed_since: dict[str, float] = {}
@@ -175,7 +179,7 @@ class SensorReader:
         if kin is None:
             return None
         for a in ARMS:
-            if r.hand_force_n[a] > self._contact_force_n:
+            if is_pressed(r.hand_force_n[a], r.hand_range_m[a], self._contact_force_n, self._contact_gap_m):
                 self._pressed_since.setdefault(a, r.time_s)
             else:
                 self._pressed_since.pop(a, None)

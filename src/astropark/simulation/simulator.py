@@ -18,9 +18,10 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from ..config import ContactParams, SensingConfig, TouchdownConfig
+from ..config import ContactParams, SensingConfig
 from ..constants import ARMS
-from ..control.controller import ParkingController, SensorReadings
+from ..control.controller import SensorReadings
+from ..control.protocol import Controller
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, no_contact, torso_hit_wall
 from .delays import DelayLine, whole_ticks
@@ -35,7 +36,8 @@ class Simulator:
 
     Args:
         robot: the compiled robot (its model's timestep is the physics step).
-        controller: the parking controller.
+        controller: the parking controller (any :class:`~astropark.control.protocol.Controller`:
+            the simulator uses only its ``reset``, ``compute`` and ``declaration``).
         contact: contact-law constants.
         control_period_s: controller period, a whole multiple of the physics step, s.
         sensing: noise on the controller's readings (none by default).
@@ -47,7 +49,7 @@ class Simulator:
     def __init__(
         self,
         robot: Robot,
-        controller: ParkingController,
+        controller: Controller,
         *,
         contact: ContactParams | None = None,
         control_period_s: float = 1e-3,
@@ -130,19 +132,26 @@ class Simulator:
 
     def _sensors(self) -> SensorReader:
         """The controller's sensors, with its estimator on its own model of the arms."""
-        td = self.controller.touchdown
+        declared = self.controller.declaration
         return SensorReader(
             self.robot.model,
             self.sensing,
-            kinematics=self.controller.kinematics,
-            contact_force_n=td.contact_force_n if td is not None else TouchdownConfig().contact_force_n,
+            kinematics=declared.kinematics,
+            contact_force_n=declared.contact_force_n,
+            contact_gap_m=declared.contact_gap_m,
             period_s=self.control_period_s,
             compliant_hands=self.robot.palm.compliant,
         )
 
-    def _meta(self, touched: dict[str, float], bounce: tuple[str, float] | None, act_ticks: int) -> dict[str, object]:
+    def _meta(
+        self,
+        touched: dict[str, float],
+        detected: dict[str, float],
+        bounce: tuple[str, float] | None,
+        act_ticks: int,
+    ) -> dict[str, object]:
         """What a trajectory records about its run besides the table (times from the start)."""
-        robot, td = self.robot, self.controller.touchdown
+        robot = self.robot
         return {
             "timestep_s": float(robot.model.opt.timestep),
             "control_period_s": self.control_period_s,
@@ -151,7 +160,7 @@ class Simulator:
             "start": "approach" if self.approaching else "catch",
             "first_contact_time_s": min(touched.values()) if touched else (0.0 if not self.approaching else math.nan),
             "contact_time_s": touched,
-            "detected_contact_time_s": dict(td.contact_time_s) if td is not None and self.approaching else {},
+            "detected_contact_time_s": dict(detected) if self.approaching else {},
             "bounce": bounce,
             "torque_limits_n_m": dict(robot.torque_limits_n_m),
             "speed_limits_rad_s": dict(robot.speed_limits_rad_s),
@@ -187,13 +196,17 @@ class Simulator:
         warn0 = int(sum(w.number for w in data.warning))
         rows = 0
         t_end = None if self.approaching else duration_s
-        v_stop = self.controller.v_stop_m_s
+        v_stop = self.controller.declaration.v_stop_m_s
+        detected: dict[str, float] = {}  # when the controller first said each hand had landed
         for k in range(n_max + 1):
             t = float(data.time) - t0
             readings = sensors.read(data.sensordata, t, hands.normal_force_n)
             if sensed.ticks:
                 readings = replace(sensed(readings), time_s=t)
             out = self.controller.compute(readings)
+            for a in ARMS:
+                if out.contact[a] and a not in detected:
+                    detected[a] = readings.time_s
             applied = drives.set(commanded(out.torque_n_m))
             logger.write(k, t, data, out, hands, applied, readings)
             rows = k + 1
@@ -219,7 +232,7 @@ class Simulator:
             names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         touched = {a: v - t0 for a, v in hands.touched_at_s.items()}
-        meta = self._meta(touched, bounce, act_ticks)
+        meta = self._meta(touched, detected, bounce, act_ticks)
         if self.approaching and not touched and failure is None:
             failure = no_contact(float(data.time) - t0)
         return Trajectory(
