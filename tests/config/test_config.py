@@ -104,3 +104,10 @@ def test_bad_values_name_the_key_and_the_rule(changes, match):
 def test_bad_toml_names_the_source():
     with pytest.raises(ConfigError, match="mine.toml: not valid TOML"):
         ParkingConfig.from_toml("[[[", source="mine.toml")
+
+
+def test_a_static_friction_below_the_kinetic_says_to_set_both():
+    from astropark.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"set contact.mu_k too, e.g. --set contact.mu_k=0\.665"):
+        ParkingConfig().replace({"contact.mu_s": 0.7})

@@ -308,3 +308,26 @@ def test_results_of_different_code_are_not_mixed(tmp_path, monkeypatch):
     with pytest.raises(SweepSpecError, match="different code"):
         run_sweep(spec, tmp_path / "o")
     assert run_sweep(spec, tmp_path / "o", restart=True) == (0, 1)
+
+
+@pytest.mark.parametrize("cluster,name", [("tcp://127.0.0.1:1", "Dask"), ("ray", "Ray")])
+def test_a_missing_cluster_extra_is_one_line_with_the_install(tmp_path, monkeypatch, capsys, cluster, name):
+    """Without the cluster extra, --cluster ends with one line naming the back end and the
+    install command, exit status 2, and nothing written."""
+    import importlib.util
+
+    from astropark.cli.main import main
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util,
+        "find_spec",
+        lambda mod, *a: None if mod.split(".")[0] in ("dask", "ray") else real(mod, *a),
+    )
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exc:
+        main(["sweep", str(_spec(tmp_path, samples=1)), "--out", str(out), "--cluster", cluster])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert exc.value.code == 2
+    assert len(err) == 1 and name in err[0] and 'pip install -e ".[cluster]"' in err[0]
+    assert not (out / "parts").exists() or not any((out / "parts").iterdir())

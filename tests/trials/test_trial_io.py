@@ -65,6 +65,10 @@ BAD = {
     "no mass": ("time_s,force_n,position_m\n" + "\n".join(_good_rows()), "no mass given"),
     "ragged line": ("# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(_good_rows()) + "\n1,2", "has 2 fields"),
     "empty": ("# only comments\n", "no header row"),
+    "semicolons": (
+        "# mass_kg: 80\ntime_s;force_n;position_m\n" + "\n".join(r.replace(",", ";") for r in _good_rows()),
+        "split by semicolons, but trial files are comma-separated",
+    ),
     "low rate": (
         "# mass_kg: 80\ntime_s,force_n,position_m\n" + "\n".join(f"{i * 0.02},{i},{i}" for i in range(100)),
         "below 100 Hz",

@@ -61,6 +61,9 @@ def compare(
         raise ParameterError(f"--workers must be >= 1, got {workers}")
     if fault_draws < 0:
         raise ParameterError(f"--fault-draws must be >= 0, got {fault_draws}")
+    from ..experiments.sweep import check_cluster
+
+    check_cluster(cluster)
     kinds = tuple(k.strip() for k in controllers.split(",") if k.strip()) if controllers is not None else None
     base = resolve_config(config, sets)
     err = Console(stderr=True)

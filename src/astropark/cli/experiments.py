@@ -133,10 +133,11 @@ def sweep(
     """Run a parameter sweep; rerunning resumes where it stopped."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from ..experiments.sweep import load_spec, run_sweep, stored_keys
+    from ..experiments.sweep import check_cluster, load_spec, run_sweep, stored_keys
 
     if workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {workers}")
+    check_cluster(cluster)
     spec = load_spec(spec_path)
     folder = out_dir or Path("runs") / f"sweep-{spec.name}"
     total = len(spec.runs())

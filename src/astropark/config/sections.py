@@ -206,7 +206,11 @@ class ContactParams(_Section):
         self._positive("k_n_per_m_e", "exponent", "depth_m", "v_stiction_m_s", "v_friction_m_s")
         self._non_negative("c_max_n_s_per_m", "mu_s", "mu_k")
         if self.mu_k > self.mu_s:
-            self._fail("mu_k", f"<= contact.mu_s = {show(self.mu_s)}")
+            self._fail(
+                "mu_k",
+                f"<= contact.mu_s = {show(self.mu_s)} (kinetic friction cannot exceed static; "
+                f"set contact.mu_k too, e.g. --set contact.mu_k={show(0.95 * self.mu_s)})",
+            )
         if self.v_friction_m_s <= self.v_stiction_m_s:
             self._fail("v_friction_m_s", f"> contact.v_stiction_m_s = {show(self.v_stiction_m_s)}")
 

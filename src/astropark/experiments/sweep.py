@@ -87,16 +87,45 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
     return row
 
 
+def _require_cluster_extra(module: str, name: str) -> None:
+    """Refuse a cluster run whose back end is not installed, saying how to install it."""
+    import importlib.util
+
+    try:
+        found = importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:  # a parent package is missing
+        found = False
+    if not found:
+        raise ParameterError(
+            f'--cluster needs {name}, which is not installed: pip install -e ".[cluster]" (or make test)'
+        )
+
+
+def check_cluster(cluster: str | None) -> None:
+    """Refuse, before any work, a ``cluster`` that is malformed or whose back end (the
+    ``cluster`` extra) is not installed."""
+    if cluster is None:
+        return
+    if cluster.startswith("tcp://"):
+        _require_cluster_extra("dask.distributed", "Dask")
+    elif cluster == "ray" or cluster.startswith("ray://"):
+        _require_cluster_extra("ray", "Ray")
+    else:
+        raise ParameterError(f"cluster must be tcp://HOST:PORT (Dask), ray://HOST:PORT or ray, got {cluster!r}")
+
+
 def _backend(cluster: str | None) -> tuple[str, dict[str, Any], Callable[[], None]]:
     """(joblib backend name, its kwargs, cleanup) for ``cluster``."""
     if cluster is None:
         return "loky", {}, lambda: None
     if cluster.startswith("tcp://"):
+        _require_cluster_extra("dask.distributed", "Dask")
         from dask.distributed import Client
 
         client = Client(cluster, timeout="10s")
         return "dask", {}, client.close
     if cluster == "ray" or cluster.startswith("ray://"):
+        _require_cluster_extra("ray", "Ray")
         import ray
         from ray.util.joblib import register_ray
 

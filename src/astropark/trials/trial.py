@@ -180,8 +180,12 @@ def read_trial_csv(
         raise TrialFormatError(f"{source}: duplicate column(s) {', '.join(dupes)} in the header (line {header_line})")
     missing = [c for c in REQUIRED_COLUMNS if c not in names]
     if missing:
+        hint = ""
+        for sep, what in ((";", "semicolons"), ("\t", "tabs"), ("|", "bars")):
+            if len(names) == 1 and sep in header:
+                hint = f"; the header is split by {what}, but trial files are comma-separated"
         raise TrialFormatError(
-            f"{source}: missing required column(s) {', '.join(missing)}; header has {', '.join(names)}"
+            f"{source}: missing required column(s) {', '.join(missing)}; header has {', '.join(names)}{hint}"
         )
     data: dict[str, list[float]] = {n: [] for n in names}
     for line_no, ln in body[1:]:
