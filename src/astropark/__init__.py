@@ -39,21 +39,7 @@ from .errors import (  # noqa: E402
     TrialFormatError,
 )
 from .expected import ExpectedModelParams, FitResult, fit_expected_model, model_features, scale_paper, simulate  # noqa: E402
-from .experiments import (  # noqa: E402
-    ParkingResult,
-    Study,
-    SweepSpec,
-    builtin_studies,
-    load_spec,
-    load_study,
-    read_results,
-    run_parking,
-    run_studies,
-    run_sweep,
-    summarize,
-)
 from .metrics import Failure, FailureKind, ParkingScore, RunSummary, quality_checks, score, score_features  # noqa: E402
-from .simulation.contact import friction_coefficient  # noqa: E402
 from .trials import (  # noqa: E402
     Features,
     ParkingRecord,
@@ -69,6 +55,34 @@ from .trials import (  # noqa: E402
     reference_trial,
     write_trial_csv,
 )
+
+#: Names that need MuJoCo, loaded on first use so that ``import astropark`` (and commands that do
+#: not simulate, such as ``astropark --help`` or ``fit``) work without it.
+_LAZY = {
+    "ParkingResult": "experiments",
+    "Study": "experiments",
+    "SweepSpec": "experiments",
+    "builtin_studies": "experiments",
+    "load_spec": "experiments",
+    "load_study": "experiments",
+    "read_results": "experiments",
+    "run_parking": "experiments",
+    "run_studies": "experiments",
+    "run_sweep": "experiments",
+    "summarize": "experiments",
+    "friction_coefficient": "simulation.contact",
+}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "AstroparkError",
@@ -118,3 +132,5 @@ __all__ = [
     "summarize",
     "write_trial_csv",
 ]
+
+del annotations  # the __future__ import, not part of the API

@@ -66,9 +66,27 @@ def test_run_out_must_be_a_folder_checked_before_work(tmp_path, capsys):
     one_line_exit_2(["run", "--out", str(existing)], capsys, "exists and is not a folder")
 
 
-def test_invalid_mujoco_gl_is_one_line(monkeypatch, capsys):
-    monkeypatch.setenv("MUJOCO_GL", "bogus")
-    one_line_exit_2(["config", "show"], capsys, "MUJOCO_GL='bogus' is not a value MuJoCo accepts")
+def test_invalid_mujoco_gl_stops_only_what_needs_mujoco():
+    """A fresh process (MuJoCo reads MUJOCO_GL when it is imported): commands that do not
+    simulate work, and one that does ends with one line and exit status 2."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "MUJOCO_GL": "bogus"}
+
+    def cli(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [sys.executable, "-m", "astropark", *args], env=env, capture_output=True, text=True, timeout=120
+        )
+
+    for args in (["--help"], ["config", "show"]):
+        done = cli(*args)
+        assert done.returncode == 0, done.stderr
+    done = cli("run", "--duration-s", "0.1")
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "MUJOCO_GL='bogus' is not a value MuJoCo accepts" in lines[0]
 
 
 def test_make_reference_refuses_to_overwrite(tmp_path, capsys):

@@ -7,12 +7,11 @@ interrupted.
 
 from __future__ import annotations
 
-import os
 import sys
 
 import typer
 
-from ..errors import AstroparkError, ParameterError
+from ..errors import AstroparkError
 
 # isort: off
 from . import trials, run, experiments, compare, media  # noqa: F401  (they register their commands, in help order)
@@ -25,37 +24,9 @@ def _one_line(msg: str) -> str:
     return " ".join(str(msg).split())
 
 
-#: Values of MUJOCO_GL that MuJoCo accepts on Linux (an invalid one fails at ``import mujoco``).
-MUJOCO_GL_VALUES = (
-    "",
-    "egl",
-    "osmesa",
-    "glx",
-    "glfw",
-    "enable",
-    "enabled",
-    "on",
-    "true",
-    "1",
-    "disable",
-    "disabled",
-    "off",
-    "false",
-    "0",
-)
-
-
-def check_environment() -> None:
-    """Refuse an invalid ``MUJOCO_GL`` up front, naming it, instead of failing deep inside MuJoCo."""
-    value = os.environ.get("MUJOCO_GL", "")
-    if value.lower().strip() not in MUJOCO_GL_VALUES:
-        raise ParameterError(f"MUJOCO_GL={value!r} is not a value MuJoCo accepts; use egl or osmesa, or unset it")
-
-
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning every user error into one line and exit status 2."""
     try:
-        check_environment()
         rv = app(args=argv, prog_name="astropark", standalone_mode=False)
     except typer.Abort:
         print("astropark: aborted", file=sys.stderr)

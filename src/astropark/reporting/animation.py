@@ -55,6 +55,9 @@ def _expected_x(summary: dict, t: np.ndarray) -> np.ndarray:
 
 def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[int, int]) -> list[np.ndarray]:
     """Frames from MuJoCo's offscreen renderer (raises if no GL context can be made)."""
+    from ..mujoco_env import check_mujoco_gl
+
+    check_mujoco_gl()
     import mujoco
 
     robot = _robot_for(summary)

@@ -7,10 +7,14 @@ May import: MuJoCo, :mod:`astropark.control` (the controller interface), :mod:`a
 the only parts of the package that import MuJoCo.
 """
 
-from .contact import friction_coefficient, normal_force, tangential_force
-from .log import LOG_COLUMNS, Trajectory
-from .robot import ArmGeometry, Robot, RobotModelError, build_robot, build_robot_for, travel_limit_m
-from .simulator import Simulator
+from ..mujoco_env import check_mujoco_gl
+
+check_mujoco_gl()  # before anything below imports MuJoCo
+
+from .contact import friction_coefficient, normal_force, tangential_force  # noqa: E402
+from .log import LOG_COLUMNS, Trajectory  # noqa: E402
+from .robot import ArmGeometry, Robot, RobotModelError, build_robot, build_robot_for, travel_limit_m  # noqa: E402
+from .simulator import Simulator  # noqa: E402
 
 __all__ = [
     "LOG_COLUMNS",
