@@ -32,7 +32,7 @@ lint: $(STAMP)
 
 demo: $(RUNTIME)
 	$(BIN)/astropark fit
-	$(BIN)/astropark run --out runs/demo-b1
+	$(BIN)/astropark run --out runs/demo-b1 --force
 
 # System packages for offscreen rendering (Mesa EGL/OSMesa) and the report's browser check
 # (Chromium). Installed with apt-get when this machine has it and we are root; otherwise a

@@ -168,3 +168,34 @@ def test_table_iv_fits_80_columns(tmp_path):
     assert "…" not in done.stdout
     for label in ("f_max (N)", "t_d (s)", "s (m)", "Gamma"):
         assert any(label in line for line in lines), label
+
+
+def test_outputs_are_checked_before_the_work(tmp_path, capsys):
+    """An --out that cannot be written fails before simulating or rendering, and an existing
+    run folder is not overwritten without --force."""
+    one_line_exit_2(["study", "B.1", "--out", "/proc/astropark-x"], capsys, "cannot be written")
+    one_line_exit_2(["animate", str(tmp_path), "--out", "/proc/x.mp4"], capsys, "its folder /proc cannot be written")
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "summary.json").write_text("{}")
+    (run_dir / "animation.gif").write_text("old")
+    one_line_exit_2(["run", "--out", str(run_dir)], capsys, "already holds a run; pass --force")
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("keep me")
+    one_line_exit_2(["run", "--out", str(other), "--force"], capsys, "other files in it")
+    assert (other / "notes.txt").read_text() == "keep me"
+
+
+def test_force_replaces_a_run_and_leaves_nothing_stale(tmp_path, capsys):
+    from astropark.cli.main import main
+
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "summary.json").write_text("{}")
+    (run_dir / "animation.gif").write_text("old")
+    with pytest.raises(SystemExit):
+        main(["run", "--duration-s", "0.05", "--set", "scenario.start=catch", "--out", str(run_dir), "--force"])
+    capsys.readouterr()
+    assert not (run_dir / "animation.gif").exists()
+    assert json.loads((run_dir / "summary.json").read_text())["config"]["scenario"]["start"] == "catch"

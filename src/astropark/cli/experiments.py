@@ -38,6 +38,10 @@ def study(
         raise ParameterError(f"--jobs must be >= 1, got {jobs}")
     base = resolve_config(config, sets)
     studies = resolve_studies(name)
+    if out_dir is not None:
+        from .run import check_writable_folder
+
+        check_writable_folder(out_dir)  # before the work, not after it
     err = Console(stderr=True)
     with (
         err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots")

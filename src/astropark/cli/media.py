@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 
 from .. import __version__
+from ..config import ConfigError
 from .common import app, out
 
 
@@ -21,7 +22,12 @@ def animate(
 ) -> None:
     """Render a run: MuJoCo offscreen (EGL/OSMesa), else a matplotlib drawing."""
     from ..reporting.animation import animate as _animate
+    from .run import check_writable_folder
 
+    if out_path is not None:
+        if out_path.is_dir():
+            raise ConfigError(f"--out {out_path} is a folder; name the animation file, e.g. {out_path / 'run.mp4'}")
+        check_writable_folder(out_path.parent, option=str(out_path))  # before rendering, not after it
     path, used = _animate(run_dir, fmt=fmt, out=out_path, renderer=renderer)
     note = ""
     if used != "mujoco" and renderer == "auto":

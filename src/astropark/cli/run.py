@@ -76,12 +76,41 @@ def resolve_config(
 FILE_SUFFIXES = (".txt", ".json", ".csv", ".parquet", ".toml", ".png", ".gif", ".mp4", ".html")
 
 
-def check_out_folder(folder: Path) -> None:
-    """Refuse an --out that cannot be a run folder, before any work."""
+def check_out_folder(folder: Path, *, force: bool = False) -> None:
+    """Refuse, before any work, an --out that cannot be a run folder, one that already holds a
+    run (unless ``force``: then its old files are removed, so that nothing stale, such as an
+    old animation, stays beside the new run), or one that cannot be written."""
     if folder.exists() and not folder.is_dir():
         raise ConfigError(f"--out {folder} exists and is not a folder")
     if not folder.exists() and folder.suffix.lower() in FILE_SUFFIXES:
         raise ConfigError(f"--out names a folder for the run's files; {folder} looks like a file name")
+    if folder.is_dir() and any(folder.iterdir()):
+        if not (folder / "summary.json").is_file():
+            raise ConfigError(f"--out {folder} is a folder with other files in it; name a new or empty folder")
+        if not force:
+            raise ConfigError(f"--out {folder} already holds a run; pass --force to replace it, or name another folder")
+        for old in folder.iterdir():
+            if old.is_file() and old.suffix.lower() in RUN_FILE_SUFFIXES:
+                old.unlink()
+    check_writable_folder(folder)
+
+
+#: The kinds of file a run folder holds (replaced with ``--force``).
+RUN_FILE_SUFFIXES = (".json", ".parquet", ".csv", ".png", ".gif", ".mp4")
+
+
+def check_writable_folder(folder: Path, *, option: str | None = None) -> None:
+    """Create ``folder`` (and its parents) now and check that it can be written, so that a bad
+    --out fails before any work rather than after it (``option``: the --out value, when
+    ``folder`` is the folder of the file it names)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / ".astropark-write-check"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        where = f"--out {option}: its folder {folder}" if option else f"--out {folder}"
+        raise ConfigError(f"{where} cannot be written: {exc.strerror or exc}") from None
 
 
 @config_app.command("show")
@@ -102,6 +131,7 @@ def run_cmd(
         str | None, typer.Option("--scaling", help="Shortcut: expected.scaling (paper | travel-limited).")
     ] = None,
     out_dir: Annotated[Path | None, typer.Option("--out", help="Output folder (default runs/run-<time>).")] = None,
+    force: Annotated[bool, typer.Option("--force", help="Replace the run already in --out.")] = False,
     json_out: JsonOpt = False,
 ) -> None:
     """Simulate one robot parking (study B.1 by default) and score it.
@@ -119,7 +149,7 @@ def run_cmd(
         config, sets, {"--mass-kg": mass_kg, "--v0": v0, "--vy": vy, "--duration-s": duration_s, "--scaling": scaling}
     )
     folder = out_dir or Path("runs") / datetime.datetime.now().strftime("run-%Y%m%d-%H%M%S")
-    check_out_folder(folder)
+    check_out_folder(folder, force=force)
     mjcf_path(cfg.robot)  # inputs are checked before any work
     load_human(cfg.expected)
     err = Console(stderr=True)
