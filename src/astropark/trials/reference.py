@@ -195,7 +195,7 @@ def generate_trial(
     t_clock = clock_origin_s + np.arange(n) / rate_hz
     meta = {
         "synthetic": "true",
-        "generator": "astropark.reference.generate_trial (arm model, not the expected model)",
+        "generator": "astropark.trials.reference.generate_trial (arm model, not the expected model)",
         "seed": str(seed),
         "true_contact_time_s": f"{clock_origin_s + pre_contact_s - shift:.9f}",
         "force_noise_n": repr(force_noise_n),
@@ -212,7 +212,7 @@ def write_reference(path: str, *, seed: int = DEFAULT_SEED) -> str:
         path,
         comments=[
             "SYNTHETIC reference human parking trial (the paper's raw data are not public).",
-            "Made by astropark's arm model calibrated to the paper's human (Table IV); see astropark.reference.",
+            "Made by astropark's arm model calibrated to the paper's human (Table IV); see astropark.trials.reference.",
             f"Regenerate: astropark make-reference --seed {seed} --out FILE",
         ],
     )

@@ -7,7 +7,7 @@
   astropark.simulation.contact. The wall position and the contact pose are set by
   astropark.simulation.robot. The names below are the ones every astropark robot must have
   (see the README: "Bring your own robot").
-  Link lengths are an engineering choice (human-like; see astropark.robot): with the elbow
+  Link lengths are an engineering choice (human-like; see astropark.simulation.robot): with the elbow
   limit of 150 deg and the initial pose they give the paper's travel limit s_max = 0.433 m.
 -->
 <mujoco model="robot_astronaut">
