@@ -118,28 +118,26 @@ def _backend(cluster: str | None) -> tuple[str, dict[str, Any], Callable[[], Non
     """(joblib backend name, its kwargs, cleanup) for ``cluster``."""
     if cluster is None:
         return "loky", {}, lambda: None
+    check_cluster(cluster)  # a malformed value, or a back end that is not installed
     if cluster.startswith("tcp://"):
-        _require_cluster_extra("dask.distributed", "Dask")
         from dask.distributed import Client
 
         client = Client(cluster, timeout="10s")
         return "dask", {}, client.close
-    if cluster == "ray" or cluster.startswith("ray://"):
-        _require_cluster_extra("ray", "Ray")
-        import ray
-        from ray.util.joblib import register_ray
+    import ray
+    from ray.util.joblib import register_ray
 
-        ray.init(
-            address=None if cluster == "ray" else cluster,
-            ignore_reinit_error=True,
-            runtime_env=None,
-            log_to_driver=False,
-            logging_level=logging.ERROR,
-            include_dashboard=False,
-        )
-        register_ray()
-        return "ray", {}, ray.shutdown
-    raise ParameterError(f"cluster must be tcp://HOST:PORT (Dask), ray://HOST:PORT or ray, got {cluster!r}")
+    # ray or ray://HOST:PORT (check_cluster refused anything else)
+    ray.init(
+        address=None if cluster == "ray" else cluster,
+        ignore_reinit_error=True,
+        runtime_env=None,
+        log_to_driver=False,
+        logging_level=logging.ERROR,
+        include_dashboard=False,
+    )
+    register_ray()
+    return "ray", {}, ray.shutdown
 
 
 def iter_results(
