@@ -61,6 +61,7 @@ def test_evaluate_json_contract(tmp_path, capsys):
         "failure_kind",
         "human",
         "s_max_m",
+        "features",
     }
     assert abs(doc["gamma"] - 1.0) < 0.02 and doc["failed"] is False
 
@@ -104,6 +105,11 @@ SUMMARY_KEYS = {
     "robot",
     "quality_bar",
     "bar_passed",
+    "parked",
+    "limit_reason",
+    "bar_missed",
+    "verdict",
+    "robot_cleaned",
     "expected_parameters",
     "wall_x_m",
 }
@@ -146,15 +152,14 @@ def test_run_json_keys_and_reproduction_from_summary(tmp_path, capsys):
     import pandas as pd
 
     first = tmp_path / "a"
-    code, out, err = run(
-        ["run", "--duration-s", "0.3", "--set", "contact.mu_s=0.9", "--out", str(first), "--json"], capsys
-    )
+    code, out, err = run(["run", "--set", "contact.mu_s=0.9", "--out", str(first), "--json"], capsys)
     doc = json.loads(out)
     assert set(doc) == SUMMARY_KEYS and set(doc["robot"]) == ROBOT_KEYS
     assert set(doc["human"]) == FEATURE_KEYS | {"gamma"} and set(doc["expected"]) == FEATURE_KEYS | {"gamma"}
-    assert {"check", "value", "limit", "passed"} == set(doc["quality_bar"][0])
-    assert doc["config"]["contact"]["mu_s"] == 0.9 and doc["config"]["scenario"]["duration_s"] == 0.3
-    assert code == (1 if doc["robot"]["failed"] else 0), err
+    assert {"check", "value", "limit", "passed", "label"} == set(doc["quality_bar"][0])
+    assert doc["config"]["contact"]["mu_s"] == 0.9 and doc["config"]["scenario"]["duration_s"] is None
+    assert code == (1 if doc["robot"]["failed"] else 0 if doc["bar_passed"] else 3), err
+    assert doc["parked"] is not doc["robot"]["failed"]
     assert (first / "robot_trial.csv").is_file()
     second = tmp_path / "b"
     code2, out2, _ = run(["run", "--config", str(first / "summary.json"), "--out", str(second), "--json"], capsys)
@@ -165,16 +170,40 @@ def test_run_json_keys_and_reproduction_from_summary(tmp_path, capsys):
 
 
 def test_run_failed_parking_exits_1_with_its_reason(tmp_path, capsys):
-    """Too short a run to stop in: a failed parking is a result (exit 1), not an error (exit 2)."""
-    code, out, err = run(["run", "--duration-s", "0.1", "--out", str(tmp_path / "r")], capsys)
-    assert code == 1 and "FAILED (did not stop)" in out and "Traceback" not in err
+    """B.2 at 3.5 m/s from free flight fails: a result (exit 1) with its typed reason as the
+    last line, not an error (exit 2)."""
+    code, out, err = run(["run", "--v0", "3.5", "--out", str(tmp_path / "r")], capsys)
+    last = out.strip().splitlines()[-1]
+    assert code == 1 and last.startswith("FAILED (") and "Traceback" not in err, out
+
+
+def test_a_record_too_short_to_judge_is_refused_with_the_duration_to_use(tmp_path, capsys):
+    """An explicit duration that ends before the expected model stops is refused before the
+    run (exit 2, one line giving the least duration and the default); unset, the record fits
+    the expected model (B.2 at 0.8 m/s needs more than the 1.2 s of B.1)."""
+    code, _, err = run(["run", "--duration-s", "0.3", "--out", str(tmp_path / "r")], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert "scenario.duration_s = 0.3 s ends before the expected model stops (t_d = 0.791 s" in err
+    assert "use at least 0.89 s, or leave it unset for 1.20 s" in err
+    assert not (tmp_path / "r" / "summary.json").exists()
+    from astropark.config import ParkingConfig
+    from astropark.expected.provenance import load_human
+    from astropark.experiments.parking import build_simulator, record_duration_s
+
+    cfg = ParkingConfig().replace({"scenario.v_x_m_s": 0.8})
+    human = load_human(cfg.expected)
+    _, params = build_simulator(cfg, human)
+    duration, t_d = record_duration_s(None, params, human.thresholds)
+    assert t_d > 1.2 and duration == pytest.approx(1.25 * t_d + 0.2)
 
 
 @pytest.mark.slow
 def test_study_json_keys_and_exit_status(capsys):
     code, out, err = run(["study", "B.1", "--json"], capsys)
     rows = json.loads(out)
-    assert code == 0, err
+    # every run parks; the default robot misses B.1's human-likeness bar (t_d, s, Gamma, slip)
+    assert code == 3, err
+    assert all(r["parked"] and not r["bar_passed"] for r in rows)
     assert len(rows) == 2 and {r["scaling"] for r in rows} == {"paper", "travel-limited"}
     for r in rows:
         assert {

@@ -23,7 +23,7 @@ def run_dir(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("run") / "b1"
     with pytest.raises(SystemExit) as exc:
         main(["run", "--out", str(d), "--json"])
-    assert exc.value.code == 0
+    assert exc.value.code == 3  # B.1 parks; the default robot misses its human-likeness bar
     return d
 
 
@@ -42,6 +42,10 @@ def test_evaluate_scores_a_run_folder_against_its_own_human(run_dir, capsys):
     # `run` scores the robot cleaned like a measured trial: evaluate of its folder agrees
     # (up to the CSV's rounding of the signals)
     assert doc["gamma"] == pytest.approx(summary["robot"]["gamma"], abs=2e-3)
+    # and `run` shows the cleaned features its Gamma comes from: the ones evaluate finds
+    for key, value in summary["robot_cleaned"].items():
+        if isinstance(value, float):
+            assert doc["features"][key] == pytest.approx(value, rel=2e-3, abs=1e-4), key
 
 
 def test_evaluate_defaults_to_the_embedded_reference(run_dir, capsys):
@@ -162,7 +166,7 @@ def test_table_iv_fits_80_columns(tmp_path):
         env=env,
         timeout=300,
     )
-    assert done.returncode == 0, done.stderr
+    assert done.returncode == 3, done.stderr  # parked, the bar missed
     lines = done.stdout.splitlines()
     assert max(len(line) for line in lines) <= 80
     assert "…" not in done.stdout
@@ -195,7 +199,7 @@ def test_force_replaces_a_run_and_leaves_nothing_stale(tmp_path, capsys):
     (run_dir / "summary.json").write_text("{}")
     (run_dir / "animation.gif").write_text("old")
     with pytest.raises(SystemExit):
-        main(["run", "--duration-s", "0.05", "--set", "scenario.start=catch", "--out", str(run_dir), "--force"])
+        main(["run", "--set", "scenario.start=catch", "--out", str(run_dir), "--force"])
     capsys.readouterr()
     assert not (run_dir / "animation.gif").exists()
     assert json.loads((run_dir / "summary.json").read_text())["config"]["scenario"]["start"] == "catch"

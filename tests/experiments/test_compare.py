@@ -10,7 +10,7 @@ from astropark.cli.main import main
 from astropark.config.sections import CONTROLLER_KINDS
 from astropark.experiments.compare import write_specs
 from astropark.experiments.sweep import load_spec
-from astropark.metrics.limits import REASONS
+from astropark.metrics.outcome import REASONS
 
 KEYS = {
     "controller",
@@ -30,9 +30,11 @@ KEYS = {
 
 def test_every_controller_meets_the_same_scenarios(tmp_path):
     """Each spec grids over the controllers; the Monte Carlo draws are shared by all of them."""
-    paths = write_specs(tmp_path, samples=3)
-    assert len(paths) == 8  # 7 distinct study cases (B.3 at 80 kg is B.2 at 2 m/s) + the Monte Carlo
-    mc = load_spec(paths[-1]).runs()
+    specs = write_specs(tmp_path, samples=3)
+    assert len(specs) == 8  # 7 distinct study cases (B.3 at 80 kg is B.2 at 2 m/s) + the Monte Carlo
+    for spec in specs:  # each is written where it can be read and rerun as it is
+        assert load_spec(tmp_path / f"{spec.name}.toml").fingerprint == spec.fingerprint
+    mc = specs[-1].runs()
     assert len(mc) == 3 * len(CONTROLLER_KINDS)
     by_draw = {}
     for r in mc:
@@ -45,11 +47,11 @@ def test_a_subset_of_controllers_on_the_same_draws(tmp_path):
     from astropark.errors import ParameterError
     from astropark.experiments.compare import write_fault_specs
 
-    some = load_spec(write_specs(tmp_path / "a", samples=3, controllers=("paper", "humanoid"))[-1]).runs()
-    every = load_spec(write_specs(tmp_path / "b", samples=3)[-1]).runs()
+    some = write_specs(tmp_path / "a", samples=3, controllers=("paper", "humanoid"))[-1].runs()
+    every = write_specs(tmp_path / "b", samples=3)[-1].runs()
     assert {r.controller.kind for r in some} == {"humanoid", "paper"}
     assert {r.hash for r in some} <= {r.hash for r in every}
-    faults = load_spec(write_fault_specs(tmp_path / "c", draws=2, controllers=("humanoid",))["none"]).runs()
+    faults = write_fault_specs(tmp_path / "c", draws=2, controllers=("humanoid",))["none"].runs()
     assert {r.controller.kind for r in faults} == {"humanoid"} and len(faults) == 2
     with pytest.raises(ParameterError, match="controllers must be among .* got pid"):
         write_specs(tmp_path / "d", samples=1, controllers=("humanoid", "pid"))
@@ -65,7 +67,7 @@ def test_compare_json_contract_and_resume(tmp_path, capsys):
     rows = json.loads(first.out)
     assert [r["controller"] for r in rows] == list(CONTROLLER_KINDS)
     for r in rows:
-        assert set(r) == KEYS and r["runs"] == 8
+        assert set(r) == KEYS | {"bar_fraction"} and r["runs"] == 8
         assert set(r["failures"]) <= set(REASONS) - {"parked"}
         assert 0.0 <= r["parked_fraction"] <= 1.0
         assert sum(r["failures"].values()) == round(r["runs"] * (1.0 - r["parked_fraction"]))
@@ -89,11 +91,12 @@ def test_one_fault_at_a_time_on_shared_draws(tmp_path):
     every controller and level meets the same physical draws with the same noise seed."""
     from astropark.experiments.compare import FAULTS, write_fault_specs
 
-    paths = write_fault_specs(tmp_path, draws=2)
-    assert list(paths) == ["none", *FAULTS]
+    specs = write_fault_specs(tmp_path, draws=2)
+    assert list(specs) == ["none", *FAULTS]
     physical = None
-    for name, p in paths.items():
-        runs = load_spec(p).runs()
+    for name, spec in specs.items():
+        assert load_spec(tmp_path / f"{spec.name}.toml").fingerprint == spec.fingerprint
+        runs = spec.runs()
         levels = FAULTS[name][1] if name in FAULTS else (None,)
         assert len(runs) == 2 * len(CONTROLLER_KINDS) * len(levels)
         draws = {

@@ -331,3 +331,25 @@ def test_a_missing_cluster_extra_is_one_line_with_the_install(tmp_path, monkeypa
     assert exc.value.code == 2
     assert len(err) == 1 and name in err[0] and 'pip install -e ".[cluster]"' in err[0]
     assert not (out / "parts").exists() or not any((out / "parts").iterdir())
+
+
+def test_a_spec_written_by_to_toml_reads_back_equal(tmp_path):
+    """Specs built in code are written as files that load to the same spec (strings escaped)."""
+    from astropark.experiments.sweep_spec import spec_from_tables
+
+    spec = spec_from_tables(
+        {
+            "sweep": {"name": 'odd "name"\\x', "seed": 3, "samples": 2},
+            "fixed": {"expected.scaling": "travel-limited", "robot.mjcf": "builtin"},
+            "grid": {"contact.mu_s": [0.8, 0.9]},
+            "random": {
+                "scenario.v_x_m_s": {"uniform": [0.6, 1.6]},
+                "scenario.v_y_m_s": {"uniform": [-0.3, 0.3], "per": "scenario.v_x_m_s", "within": [-0.2, 0.2]},
+            },
+        }
+    )
+    path = tmp_path / "s.toml"
+    path.write_text(spec.to_toml())
+    back = load_spec(path)
+    assert back == spec
+    assert [r.hash for r in back.runs()] == [r.hash for r in spec.runs()]

@@ -31,7 +31,7 @@ CHROME_FLAGS = [
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("run")
-    write_run(run_parking(ParkingConfig().replace({"scenario.duration_s": 0.3})), d, figures=False)
+    write_run(run_parking(ParkingConfig().replace({"scenario.duration_s": 0.3}), partial_record=True), d, figures=False)
     return d
 
 

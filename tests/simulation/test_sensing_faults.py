@@ -13,7 +13,9 @@ from astropark.experiments.parking import build_simulator, run_parking
 def test_loop_delay_delays_the_contact_detection():
     """With a 5 ms loop delay the controller acts on pad readings 5 ms old: each contact is
     detected exactly 5 ms after the first tick whose (true) pad reading exceeds the threshold."""
-    res = run_parking(ParkingConfig().replace({"scenario.duration_s": 0.05, "sensing.delay_s": 0.005}))
+    res = run_parking(
+        ParkingConfig().replace({"scenario.duration_s": 0.05, "sensing.delay_s": 0.005}), partial_record=True
+    )
     traj, td = res.trajectory, res.summary.touchdown
     threshold = res.config.touchdown.contact_force_n
     for arm in ("left", "right"):
@@ -52,7 +54,9 @@ def test_actuation_delay_applies_each_command_that_much_later(delay_s):
 def test_mass_error_scales_the_force_the_controller_asks(error):
     """A controller that believes the robot (1 + e) times heavier maps (1 + e) times the expected
     model's force: in the elastic phase the logged reference force is (1 + e) f_model(t)."""
-    res = run_parking(ParkingConfig().replace({"scenario.duration_s": 0.06, "controller.mass_error": error}))
+    res = run_parking(
+        ParkingConfig().replace({"scenario.duration_s": 0.06, "controller.mass_error": error}), partial_record=True
+    )
     t_det = min(res.summary.touchdown.detected_contact_time_s.values())
     traj = res.trajectory
     after = traj[(traj.time_s >= t_det) & (traj.time_s < t_det + 0.05)]
@@ -64,8 +68,10 @@ def test_mass_error_scales_the_force_the_controller_asks(error):
 def test_force_pad_bias_is_seen_by_the_controller_only():
     """A +2 N pad bias makes the controller detect contact earlier (the pad reads 3 N at 1 N);
     the physics' own record of the first contact is the same."""
-    base = run_parking(ParkingConfig().replace({"scenario.duration_s": 0.05}))
-    biased = run_parking(ParkingConfig().replace({"scenario.duration_s": 0.05, "sensing.force_bias_n": 2.0}))
+    base = run_parking(ParkingConfig().replace({"scenario.duration_s": 0.05}), partial_record=True)
+    biased = run_parking(
+        ParkingConfig().replace({"scenario.duration_s": 0.05, "sensing.force_bias_n": 2.0}), partial_record=True
+    )
     a, b = base.summary.touchdown, biased.summary.touchdown
     assert a.first_contact_time_s == pytest.approx(b.first_contact_time_s, abs=1e-12)
     assert max(b.detection_delay_s.values()) <= max(a.detection_delay_s.values())

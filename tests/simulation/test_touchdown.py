@@ -158,7 +158,7 @@ def test_the_kalman_estimate_follows_the_torso_through_a_compliant_palm():
             "scenario.duration_s": 0.15,
         }
     )
-    tr = run_parking(cfg).simulation
+    tr = run_parking(cfg, partial_record=True).simulation
     t, t_c = tr.column("time_s"), float(tr.meta["first_contact_time_s"])
     after = (t > t_c) & (t < t_c + 0.15)
     assert tr.column("fn_left_n")[after].max() > 30.0  # the pads carried the landing
@@ -242,7 +242,9 @@ def test_b1_approach_meets_the_touchdown_bar(b1_approach):
 def test_hands_land_at_different_times_and_each_is_detected():
     """A yawed approach: one hand lands first, each contact is its own and detected within the
     bound, and the parking force starts at the first."""
-    res = run_parking(ParkingConfig().replace({"scenario.yaw_rad": 0.02, "scenario.duration_s": 0.1}))
+    res = run_parking(
+        ParkingConfig().replace({"scenario.yaw_rad": 0.02, "scenario.duration_s": 0.1}), partial_record=True
+    )
     td = res.summary.touchdown
     left, right = td.contact_time_s["left"], td.contact_time_s["right"]
     assert abs(left - right) > 3e-3  # the left hand is ahead with a counter-clockwise yaw

@@ -15,13 +15,11 @@ from rich.table import Table
 
 from ..constants import TABLE_IV
 from ..errors import ParameterError
+from ..formatting import format_number
 from ..trials.features import Features
 from ..trials.preprocess import PreparedTrial
 from ..trials.reference import reference_trial
 from ..trials.trial import Trial, read_trial
-
-#: Exit status of a parking that failed (a result, not an error); bad input exits 2.
-EXIT_PARKING_FAILED = 1
 
 app = typer.Typer(
     name="astropark",
@@ -127,10 +125,6 @@ def trial_options(
     )
 
 
-def _fmt(x: float, digits: int = 4) -> str:
-    return f"{x:.{digits}g}" if math.isfinite(x) else "inf" if x > 0 else "n/a"
-
-
 FEATURE_ROWS = (
     ("v0_m_s", "v0 (m/s)", None),
     ("peak_force_n", "f_max (N)", "peak_force_n"),
@@ -149,11 +143,25 @@ def _features_table(title: str, columns: dict[str, Features], paper_col: int | N
     if paper_col is not None:
         table.add_column("paper's " + ("human" if paper_col == 0 else "expected model"), justify="right")
     for key, label, paper_key in FEATURE_ROWS:
-        row = [label] + [_fmt(getattr(f, key)) for f in columns.values()]
+        row = [label] + [format_number(getattr(f, key)) for f in columns.values()]
         if paper_col is not None:
-            row.append(_fmt(TABLE_IV[paper_key][paper_col]) if paper_key else "")
+            row.append(format_number(TABLE_IV[paper_key][paper_col]) if paper_key else "")
         table.add_row(*row)
     return table
+
+
+def share_text(k: int, n: int) -> str:
+    """``k`` of ``n`` as a share with one binomial standard error: ``19/20 (95 +- 5 %)``."""
+    if n <= 0:
+        return "0/0"
+    p = k / n
+    return f"{k}/{n} ({100 * p:.0f} +- {100 * math.sqrt(p * (1 - p) / n):.0f} %)"
+
+
+def print_verdict(line: str, exit_code: int) -> None:
+    """The command's last line: its verdict, green when it parked and met the bar."""
+    colour = {0: "green", 3: "yellow"}.get(exit_code, "red")
+    out.print(f"[{colour}]{line}[/{colour}]", highlight=False, soft_wrap=True)
 
 
 def _thresholds_line(p: PreparedTrial) -> str:

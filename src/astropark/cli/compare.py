@@ -8,11 +8,12 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
 from ..errors import ParameterError
-from .common import JsonOpt, _fmt, app, out
+from ..formatting import format_number
+from .common import JsonOpt, app, out, print_verdict, share_text
 from .run import ConfigOpt, SetOpt, resolve_config
+from .tables import Column, print_table
 
 
 @app.command()
@@ -96,9 +97,7 @@ def compare(
     if json_out:
         typer.echo(json.dumps(rows, indent=2))
         return
-    table = Table(title=f"controllers compared ({len(df)} runs; the same scenarios for each)")
     cols = (
-        "controller",
         "runs",
         "parked",
         "Gamma median",
@@ -110,18 +109,17 @@ def compare(
         "touchdown (N)",
         "max torque (N m)",
     )
-    for c in (*cols, "failures"):
-        table.add_column(c, justify="left" if c in ("controller", "failures") else "right", overflow="fold")
-    for r in rows:
-        table.add_row(
+    columns = [Column("controller", text=True), *(Column(c) for c in cols), Column("failures", text=True)]
+    cells = [
+        [
             r["controller"],
             str(r["runs"]),
             f"{100 * r['parked_fraction']:.0f} %",
-            _fmt(r["gamma_median"]) if r["gamma_median"] is not None else "-",
-            _fmt(r["gamma_q90"]) if r["gamma_q90"] is not None else "-",
             *(
-                _fmt(r[k]) if r[k] is not None else "-"
+                format_number(r[k])
                 for k in (
+                    "gamma_median",
+                    "gamma_q90",
                     "peak_force_n_median",
                     "peak_force_n_median_no_failure",
                     "t_d_s_median",
@@ -131,24 +129,31 @@ def compare(
                 )
             ),
             ", ".join(f"{k} {v}" for k, v in r["failures"].items()) or "-",
-        )
-    out.print(table)
+        ]
+        for r in rows
+    ]
+    print_table(out, f"controllers compared ({len(df)} runs; the same scenarios for each)", columns, cells)
     if faults:
-        out.print(_fault_table(faults))
+        _print_fault_table(faults)
     out.print(f"results and specs in {out_dir}/ (compare.json holds this table)")
+    parts = [
+        f"{r['controller']} {share_text(round(r['parked_fraction'] * r['runs']), r['runs'])}"
+        f" (bar met {round(r['bar_fraction'] * r['runs'])})"
+        for r in rows
+    ]
+    print_verdict("parked: " + "; ".join(parts), 0)
 
 
-def _fault_table(faults: list[dict[str, Any]]) -> Table:
+def _print_fault_table(faults: list[dict[str, Any]]) -> None:
     """Share parked per fault and level (rows) and controller (columns)."""
     kinds = list(dict.fromkeys(f["controller"] for f in faults))
-    table = Table(title="share parked, one fault at a time (same draws for every controller)")
-    table.add_column("fault", justify="left")
-    table.add_column("level", justify="right")
-    for k in kinds:
-        table.add_column(k, justify="right")
     cells: dict[tuple[str, float], dict[str, float]] = {}
     for f in faults:
         cells.setdefault((f["fault"], f["level"]), {})[f["controller"]] = f["parked_fraction"]
-    for (fault, level), by in cells.items():
-        table.add_row(fault, "-" if fault == "none" else f"{level:g}", *(f"{100 * by[k]:.0f} %" for k in kinds))
-    return table
+    rows = [
+        [fault, "-" if fault == "none" else f"{level:g}", *(f"{100 * by[k]:.0f} %" for k in kinds)]
+        for (fault, level), by in cells.items()
+    ]
+    columns = [Column("fault", text=True), Column("level"), *(Column(k) for k in kinds)]
+    title = "share parked, one fault at a time (same draws for every controller)"
+    print_table(out, title, columns, rows, key=2)

@@ -14,54 +14,90 @@ from rich.console import Console
 from rich.table import Table
 
 from ..errors import ParameterError
-from .common import EXIT_PARKING_FAILED, JsonOpt, _fmt, app, out
+from ..formatting import format_number
+from .common import JsonOpt, app, out, print_verdict, share_text
 from .run import ConfigOpt, SetOpt, resolve_config
+from .tables import Column, print_table
 
 
 @app.command()
 def study(
     name: Annotated[str, typer.Argument(help="B.1 .. B.4, 'all', or a study .toml file.")],
     json_out: JsonOpt = False,
-    out_dir: Annotated[Path | None, typer.Option("--out", help="Write study.json here too.")] = None,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="Write study.json here, run by run; rerunning resumes from it.")
+    ] = None,
     jobs: Annotated[int, typer.Option("--jobs", help="Parallel processes (joblib).")] = 1,
     config: ConfigOpt = None,
     sets: SetOpt = None,
 ) -> None:
     """Run the paper's studies (Table III) with the paper's and the travel-limited scaling.
 
-    Each case overrides a base configuration (--config, --set). Exit status: 0 every run
-    parked, 1 some run failed to park (its reason is printed), 2 bad input.
+    Each case overrides a base configuration (--config, --set). With --out, every finished run
+    is stored at once and a rerun of the same command reuses the stored runs of the same
+    configuration. Ends with one verdict line. Exit status: 0 every run parked and met the
+    quality bar, 3 every run parked but some missed the bar, 1 some run failed to park (its
+    reason is printed), 2 bad input, 130 interrupted (what was kept is said).
     """
-    from ..experiments.studies import any_failed, resolve_studies, run_studies
+    from ..experiments.studies import resolve_studies, run_studies, study_exit_code, study_jobs, study_verdict
 
     if jobs < 1:
         raise ParameterError(f"--jobs must be >= 1, got {jobs}")
     base = resolve_config(config, sets)
     studies = resolve_studies(name)
+    total = len(study_jobs(studies, base=base))
+    stored: dict[str, dict[str, Any]] = {}
+    path = None if out_dir is None else out_dir / "study.json"
     if out_dir is not None:
         from .run import check_writable_folder
 
         check_writable_folder(out_dir)  # before the work, not after it
+        stored = _stored_study_rows(path)  # type: ignore[arg-type]
+    finished: list[dict[str, Any]] = []
+
+    def keep(row: dict[str, Any]) -> None:
+        finished.append(row)
+        if path is not None:
+            by_hash = stored | {str(r["config_hash"]): r for r in finished}
+            path.write_text(json.dumps(list(by_hash.values()), indent=2))
+        if status is not None:
+            status.update(f"running {total} parkings: {len(finished)} done")
+
     err = Console(stderr=True)
-    with (
-        err.status(f"running {sum(len(s.cases) for s in studies) * 2} parkings", spinner="dots")
-        if not json_out
-        else contextlib.nullcontext()
-    ):
-        rows = run_studies(studies, n_jobs=jobs, base=base)
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "study.json").write_text(json.dumps(rows, indent=2))
+    status = err.status(f"running {total} parkings", spinner="dots") if not json_out else None
+    try:
+        with status or contextlib.nullcontext():
+            rows = run_studies(studies, n_jobs=jobs, base=base, done=stored, on_row=keep)
+    except KeyboardInterrupt:
+        kept = f"stored in {path}; run the same command again to resume" if path else "not kept (no --out)"
+        print(f"astropark: interrupted: {len(finished)} of {total} runs finished, {kept}", file=sys.stderr)
+        raise typer.Exit(130) from None
     if json_out:
         typer.echo(json.dumps(rows, indent=2))
     else:
+        reused = sum(str(r["config_hash"]) in stored for r in rows)
         _print_study(rows)
-    if any_failed(rows):
-        raise typer.Exit(EXIT_PARKING_FAILED)
+        if reused:
+            out.print(f"{reused} of {total} runs reused from {path}")
+    code = study_exit_code(rows)
+    if not json_out:
+        print_verdict(study_verdict(rows), code)
+    raise typer.Exit(code)
 
 
-def _fixed(x: object, digits: int) -> str:
-    return f"{x:+.{digits}f}" if isinstance(x, (int, float)) else "-"
+def _stored_study_rows(path: Path) -> dict[str, dict[str, Any]]:
+    """The runs a previous ``study --out`` stored, by configuration hash (none if no file)."""
+    if not path.is_file():
+        return {}
+    try:
+        rows = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ParameterError(
+            f"--out {path.parent}: its study.json cannot be read ({exc}); remove it or name another folder"
+        ) from None
+    if not isinstance(rows, list) or not all(isinstance(r, dict) and "config_hash" in r for r in rows):
+        raise ParameterError(f"--out {path.parent}: its study.json is not a study's; remove it or name another folder")
+    return {str(r["config_hash"]): r for r in rows}
 
 
 def _ratio(a: object, b: object) -> str:
@@ -71,49 +107,54 @@ def _ratio(a: object, b: object) -> str:
 
 
 def _print_study(rows: list[dict[str, Any]]) -> None:
-    """The studies as one table; failures are numbered in it, with their full reasons below it."""
-    table = Table(title="studies: robot (top) and its expected model (below)")
-    cols = ("case", "scaling", "f_max (N)", "t_d (s)", "s (m)", "Gamma", "touchdown / f_max", "yaw end (deg)")
-    for c in (*cols, "v_y end (m/s)", "limit", "bar"):
-        table.add_column(c, justify="left" if c in ("case", "scaling", "limit", "bar") else "right", overflow="fold")
+    """The studies as one table (split by columns where the console is narrow); the runs that
+    missed the bar or failed are numbered in it, with their verdicts below it."""
+    columns = [
+        Column("case", text=True),
+        Column("scaling", text=True),
+        *(Column(c) for c in ("f_max (N)", "t_d (s)", "s (m)", "Gamma", "touchdown / f_max")),
+        *(Column(c) for c in ("yaw end (deg)", "v_y end (m/s)")),
+        Column("limit", text=True),
+        Column("bar", text=True),
+    ]
+    cells: list[list[str]] = []
     notes: list[str] = []
     for row in rows:
         r, e = row.get("robot") or {}, row.get("expected") or {}
 
         def pair(k: str, r: dict = r, e: dict = e) -> str:
-            a, b = r.get(k), e.get(k)
-            return f"{_fmt(a) if a is not None else '-'}\n{_fmt(b) if b is not None else '-'}"
+            return f"{format_number(r.get(k))}\n{format_number(e.get(k))}"
 
         if row.get("bar_passed"):
-            verdict = "pass"
+            bar = "pass"
         else:
-            failed = [c["check"] for c in row.get("quality_bar", []) if not c["passed"]]
-            kind = row.get("failure_kind")
-            verdict = f"FAIL [{len(notes) + 1}]"
-            why = f"({kind.lower().replace('_', ' ')}) {row['reason']}" if kind else "missed " + ", ".join(failed)
-            limit = row.get("limit_reason")
-            notes.append(
-                f"[{len(notes) + 1}] {row['study']} {row['case']} {row['scaling']}"
-                + (f" (limited by {limit})" if limit and limit != "parked" else "")
-                + f": {why}"
-            )
-        table.add_row(
-            f"{row['study']} {row['case']}",
-            str(row["scaling"]),
-            pair("peak_force_n"),
-            pair("stabilization_time_s"),
-            pair("parking_distance_m"),
-            _fmt(row["gamma"]) if row["gamma"] is not None else "inf",
-            _ratio(row.get("touchdown_peak_force_n"), e.get("peak_force_n")),
-            _fixed(row.get("final_yaw_deg"), 3),
-            _fixed(row.get("final_vy_m_s"), 4),
-            str(row.get("limit_reason") or "-"),
-            verdict,
+            bar = f"{'FAIL' if row.get('failed') else 'miss'} [{len(notes) + 1}]"
+            notes.append(f"[{len(notes) + 1}] {row['study']} {row['case']} {row['scaling']}: {row.get('verdict')}")
+        missed = row.get("bar_missed") or []
+        limit = (
+            str(row.get("limit_reason") or "-")
+            if row.get("failed")
+            else ("bar: " + ", ".join(missed) if missed else "-")
         )
-    out.print(table)
+        cells.append(
+            [
+                f"{row['study']} {row['case']}",
+                str(row["scaling"]),
+                pair("peak_force_n"),
+                pair("stabilization_time_s"),
+                pair("parking_distance_m"),
+                format_number(row["gamma"]) if row["gamma"] is not None else "inf",
+                _ratio(row.get("touchdown_peak_force_n"), e.get("peak_force_n")),
+                format_number(row.get("final_yaw_deg"), floor=1e-3),
+                format_number(row.get("final_vy_m_s"), floor=1e-4),
+                limit,
+                bar,
+            ]
+        )
+    print_table(out, "studies: robot (top) and its expected model (below)", columns, cells, key=2)
     out.print("Gamma: the robot's against the human (1 = the human's parking). yaw and v_y: the robot's at the end.")
     for note in notes:
-        out.print(note)
+        out.print(note, highlight=False)
 
 
 @app.command()
@@ -200,9 +241,8 @@ def sweep_summary(
     t = Table(title=f"sweep {folder}: {summary['runs']} runs")
     t.add_column("outcome")
     t.add_column("runs", justify="right")
-    t.add_row("parked (finite Gamma, at rest, |yaw| < 2 deg)", str(summary["parked"]))
-    t.add_row("stopped but sliding along the wall or turned", str(summary["not_at_rest"]))
-    t.add_row("met the quality bar", str(summary["bar_passed"]))
+    t.add_row("parked (at rest and square at the wall, no failure)", str(summary["parked"]))
+    t.add_row("parked and met the quality bar", str(summary["bar_passed"]))
     for reason, n in summary["failed_by_reason"].items():
         t.add_row(f"failed: {reason}", str(n))
     out.print(t)
@@ -211,3 +251,7 @@ def sweep_summary(
             "Gamma quantiles (parked runs): " + ", ".join(f"{k} {v:.3f}" for k, v in summary["gamma_quantiles"].items())
         )
     out.print("wrote " + ", ".join(str(p) for p in paths))
+    n = summary["runs"]
+    print_verdict(
+        f"parked: {share_text(summary['parked'], n)}; met the quality bar: {share_text(summary['bar_passed'], n)}", 0
+    )

@@ -9,12 +9,13 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
 from ..config import REFERENCE_HUMAN, ConfigError, ParkingConfig
 from ..constants import TABLE_IV
 from ..errors import ParameterError
-from .common import EXIT_PARKING_FAILED, FEATURE_ROWS, JsonOpt, _fmt, app, out
+from ..formatting import format_number
+from .common import FEATURE_ROWS, JsonOpt, app, out, print_verdict
+from .tables import Column, print_table
 
 config_app = typer.Typer(
     help="The run configuration: every key, its default and its unit.", no_args_is_help=True, rich_markup_mode=None
@@ -136,7 +137,9 @@ def run_cmd(
 ) -> None:
     """Simulate one robot parking (study B.1 by default) and score it.
 
-    Exit status: 0 parked, 1 the parking failed (the reason is printed), 2 bad input.
+    Ends with one verdict line. Exit status: 0 parked and the quality bar met, 3 parked with
+    the bar missed (the checks that missed are named), 1 the parking failed (its reason is
+    printed), 2 bad input.
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -153,7 +156,8 @@ def run_cmd(
     mjcf_path(cfg.robot)  # inputs are checked before any work
     load_human(cfg.expected)
     err = Console(stderr=True)
-    with Progress(
+    # the bar appears with the simulation, after the run's inputs are checked
+    prog = Progress(
         TextColumn("simulating"),
         BarColumn(),
         TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
@@ -161,17 +165,28 @@ def run_cmd(
         console=err,
         disable=json_out,
         transient=True,
-    ) as prog:
-        task = prog.add_task("sim", total=cfg.scenario.duration_s)
-        result = run_parking(cfg, progress=lambda t: prog.update(task, completed=t))
+    )
+    task = prog.add_task("sim", total=1.0)
+
+    def show(t_s: float, end_s: float) -> None:
+        if not prog.live.is_started:
+            prog.start()
+        prog.update(task, completed=t_s, total=end_s)
+
+    try:
+        result = run_parking(cfg, progress=show)
+    finally:
+        if prog.live.is_started:
+            prog.stop()
     write_run(result, folder)
     doc = result.to_json_dict()
+    verdict = result.summary.outcome
     if json_out:
         typer.echo(json.dumps(doc, indent=2))
     else:
         _print_run(result, doc, folder)
-    if result.summary.failed:
-        raise typer.Exit(EXIT_PARKING_FAILED)
+        print_verdict(verdict.verdict(), verdict.exit_code)
+    raise typer.Exit(verdict.exit_code)
 
 
 def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
@@ -180,24 +195,30 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
     paper = s.at_human_case and cfg.expected.human_trial == REFERENCE_HUMAN and cfg.expected.identification == "refined"
     human = "the SYNTHETIC reference human" if cfg.expected.human_trial == REFERENCE_HUMAN else cfg.expected.human_trial
     title = f"m = {sc.mass_kg:g} kg, v_x = {sc.v_x_m_s:g} m/s, v_y = {sc.v_y_m_s:g} m/s; human: {human}"
-    table = Table(title=("Table IV comparison, " if paper else "") + title)
-    cols = ["feature", "human", "expected", "robot"] + (["paper: human", "expected", "robot"] if paper else [])
-    for c in cols:
-        table.add_column(c, justify="right")
+    cleaned = s.robot_cleaned
+    heads = ["human", "expected", "robot"] + (["robot cleaned"] if cleaned is not None else [])
+    heads += ["paper: human", "paper: expected", "paper: robot"] if paper else []
+    rows = []
     for key, label, paper_key in FEATURE_ROWS:
-        if paper_key is None:
-            continue
-        row = [label, *(_fmt(getattr(f, key)) for f in (s.human, s.expected, s.robot))]
+        row = [label, *(format_number(getattr(f, key)) for f in (s.human, s.expected, s.robot))]
+        row += [format_number(getattr(cleaned, key))] if cleaned is not None else []
         if paper:
-            row += [_fmt(v) for v in TABLE_IV[paper_key]]
-        table.add_row(*row)
-    row = ["Gamma", "1", _fmt(s.expected_gamma), _fmt(s.gamma)]
-    table.add_row(*(row + ([_fmt(v) for v in TABLE_IV["gamma"]] if paper else [])))
-    out.print(table)
+            row += [format_number(v) for v in TABLE_IV[paper_key]] if paper_key else ["", "", ""]
+        rows.append(row)
+    row = ["Gamma", "1", format_number(s.expected_gamma)]
+    row += ["-", format_number(s.gamma)] if cleaned is not None else [format_number(s.gamma)]
+    rows.append(row + ([format_number(v) for v in TABLE_IV["gamma"]] if paper else []))
+    columns = [Column("feature", text=True), *(Column(h) for h in heads)]
+    print_table(out, ("Table IV comparison, " if paper else "") + title, columns, rows)
     out.print(
-        f"Gamma of the robot against its expected model: {_fmt(s.gamma_vs_expected)} (1 = parked exactly as "
+        "robot: features of the simulator's signals (the quality bar compares them with the expected model's); "
+        "robot cleaned: of its record cleaned as the human's is, the features its Gamma against the human "
+        "is computed from."
+    )
+    out.print(
+        f"Gamma of the robot against its expected model: {format_number(s.gamma_vs_expected)} (1 = parked exactly as "
         f"the model asked); two-sided Gamma against the human (parts cannot cancel, >= 1): "
-        f"{_fmt(s.gamma_two_sided)}"
+        f"{format_number(s.gamma_two_sided)}"
     )
     if not s.at_human_case:
         out.print(
@@ -229,14 +250,9 @@ def _print_run(result: Any, doc: dict[str, Any], folder: Path) -> None:
             f"drives, max |torque| / limit (N m): {joints}; torque-limited in {100 * act.limited_fraction:.1f} % "
             "of the control ticks"
         )
-    if s.failed:
-        out.print(f"[red]robot parking FAILED ({s.failure.kind.value}): {s.failure.detail}[/red]")
-    qt = Table(title="quality bar")
-    for c, justify in (("check", "left"), ("value", "right"), ("limit", "left"), ("", "center")):
-        qt.add_column(c, justify=justify)  # type: ignore[arg-type]
-    for c in result.quality_checks():
-        qt.add_row(c.name, _fmt(c.value), c.limit, "[green]pass[/green]" if c.passed else "[red]FAIL[/red]")
-    out.print(qt)
+    checks = [[c.name, c.value_text(), c.limit, "pass" if c.passed else "FAIL"] for c in result.quality_checks()]
+    columns = [Column("check", text=True), Column("value"), Column("limit", text=True), Column("", text=True)]
+    print_table(out, "quality bar", columns, checks)
     out.print(
         f"wrote {folder}/: trajectory.parquet, summary.json (configuration {doc['config_hash']}), "
         "robot_trial.csv and fig15-18 PNGs"

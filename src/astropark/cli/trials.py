@@ -12,6 +12,7 @@ from rich.table import Table
 from ..constants import PAPER_S_MAX_M
 from ..errors import ParameterError
 from ..expected.identification import METHODS, fit_expected_model
+from ..formatting import format_number
 from ..metrics.score import score
 from ..trials.reference import DEFAULT_SEED, write_reference
 from .common import (
@@ -26,7 +27,6 @@ from .common import (
     NoCheckOpt,
     UnitsOpt,
     _features_table,
-    _fmt,
     _thresholds_line,
     app,
     out,
@@ -116,12 +116,12 @@ def fit(
         ("c_ts_n_s_per_m", "c_ts (N s/m)"),
         ("s_c_n_s_per_m2", "s_c (N s/m^2)"),
     ):
-        row = [label_, _fmt(getattr(paper.params, key), 5)]
+        row = [label_, format_number(getattr(paper.params, key), 5)]
         if result.method == "refined":
-            row.append(_fmt(getattr(result.params, key), 5))
+            row.append(format_number(getattr(result.params, key), 5))
         ptab.add_row(*row)
     out.print(ptab)
-    out.print(f"c_ts from the trial's own x(t_s), v(t_s): {_fmt(result.c_ts_data_n_s_per_m, 5)} N s/m")
+    out.print(f"c_ts from the trial's own x(t_s), v(t_s): {format_number(result.c_ts_data_n_s_per_m, 5)} N s/m")
     cols = {"trial": prepared.features, "model (paper)": paper.features}
     if result.method == "refined":
         cols["model (refined)"] = result.features
@@ -131,7 +131,7 @@ def fit(
         gt.add_column(c, justify="right")
     for r in [paper] if result.method == "paper" else [paper, result]:
         s = r.score
-        gt.add_row(r.method, *(_fmt(x) for x in (s.gamma, s.gamma_f, s.gamma_t, s.gamma_s, s.gamma_v)))
+        gt.add_row(r.method, *(format_number(x) for x in (s.gamma, s.gamma_f, s.gamma_t, s.gamma_s, s.gamma_v)))
     out.print(gt)
 
 
@@ -180,13 +180,15 @@ def evaluate(
     limit = s_max_m if s_max_m is not None else (run_s_max if run_s_max is not None else PAPER_S_MAX_M)
     sc = score(r.record, h.record, human_features=h.features, s_max_m=limit)
     if json_out:
-        typer.echo(json.dumps(sc.to_json_dict() | {"human": human_label, "s_max_m": limit}, indent=2))
+        doc = sc.to_json_dict() | {"human": human_label, "s_max_m": limit, "features": r.features.to_json_dict()}
+        typer.echo(json.dumps(doc, indent=2))
         return
     out.print(f"human: {human_label}; s_max {limit:.3f} m")
     out.print(_features_table("features", {"run": r.features, "human": h.features}))
+    parts = ", ".join(f"{k} {format_number(getattr(sc, f'gamma_{k}'))}" for k in ("f", "t", "s", "v"))
     out.print(
-        f"Gamma = {_fmt(sc.gamma)} (f {_fmt(sc.gamma_f)}, t {_fmt(sc.gamma_t)}, s {_fmt(sc.gamma_s)}, "
-        f"v {_fmt(sc.gamma_v)}); 1 = the human's parking" + (f"  FAILED: {sc.reason}" if sc.failed else "")
+        f"Gamma = {format_number(sc.gamma)} ({parts}); 1 = the human's parking"
+        + (f"  FAILED: {sc.reason}" if sc.failed else "")
     )
 
 

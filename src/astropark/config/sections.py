@@ -91,7 +91,10 @@ class ScenarioConfig(_Section):
         yaw_rad: torso yaw at the start, rad (counter-clockwise positive).
         yaw_rate_rad_s: torso yaw rate at the start, rad/s (counter-clockwise positive). In free
             flight the whole robot turns rigidly at this rate about its centre of mass.
-        duration_s: simulated time after the first contact, s.
+        duration_s: simulated time after the first contact, s. Unset (the default): what the
+            expected model needs, its stabilization time t_d with a margin
+            (max(1.2, 1.25 t_d + 0.2) s). A duration shorter than t_d + 0.1 s is refused
+            before the run: the robot could not be seen to stop.
         start: ``approach`` (default): the robot starts in free flight, its nearest hand tip
             ``approach_gap_m`` from the wall, and the touchdown is simulated; ``catch``: it
             starts at the instant of contact with its hand tips at rest on the wall.
@@ -105,12 +108,14 @@ class ScenarioConfig(_Section):
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
     yaw_rate_rad_s: float = 0.0
-    duration_s: float = 1.2
+    duration_s: float | None = None
     start: str = "approach"
     approach_gap_m: float = 0.10
 
     def __post_init__(self) -> None:
-        self._positive("mass_kg", "v_x_m_s", "duration_s", "approach_gap_m")
+        self._positive("mass_kg", "v_x_m_s", "approach_gap_m")
+        if self.duration_s is not None:
+            self._positive("duration_s")
         self._finite("v_y_m_s", "yaw_rad", "yaw_rate_rad_s")
         self._choice("start", STARTS)
         if abs(self.yaw_rad) > 0.5:

@@ -227,7 +227,7 @@ class ParkingConfig:
                 if value is None:
                     lines.append(f"# {name} = (unset: {_UNSET_NOTE.get(f'{s}.{name}', 'default')})")
                 else:
-                    lines.append(f"{name} = {_toml_value(value)}")
+                    lines.append(f"{name} = {toml_value(value)}")
             lines.append("")
         return "\n".join(lines)
 
@@ -272,7 +272,13 @@ _UNSET_NOTE = {
 }
 
 
-def _toml_value(value: Any) -> str:
+def toml_value(value: Any) -> str:
+    """``value`` as a TOML value: booleans, numbers (nan and inf too), strings (escaped), lists
+    and inline tables of them."""
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{k} = {toml_value(v)}" for k, v in value.items()) + " }"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):

@@ -28,33 +28,35 @@ from ..config import ParkingConfig
 from ..config.sections import CONTROLLER_KINDS
 from ..errors import ParameterError
 from .studies import builtin_studies
-from .sweep import load_spec, read_results, run_sweep
+from .sweep import read_results, run_sweep
+from .sweep_spec import SweepSpec, spec_from_tables
 
 #: The Monte Carlo's distributions (TOML inline tables of the sweep spec): a calibrated robot,
 #: each fault within the range where the policies still park most draws when it is alone (the
 #: one-fault-at-a-time study, :data:`FAULTS`, shows where each one breaks them).
-MONTE_CARLO = {
-    "scenario.v_x_m_s": "{ uniform = [0.6, 1.6] }",
-    "scenario.v_y_m_s": "{ uniform = [0.0, 0.2] }",
-    "scenario.mass_kg": "{ uniform = [60.0, 100.0] }",
-    "contact.mu_s": "{ uniform = [0.78, 0.9] }",
-    "sensing.accel_noise_m_s2": "{ uniform = [0.0, 0.05] }",
-    "sensing.accel_bias_m_s2": "{ uniform = [-0.1, 0.1] }",
-    "sensing.position_noise_m": "{ uniform = [0.0, 0.002] }",
-    "sensing.force_noise_n": "{ uniform = [0.0, 0.5] }",
-    "sensing.delay_s": "{ choice = [0.0, 0.001, 0.002] }",
-    "actuators.delay_s": "{ choice = [0.0, 0.001] }",
-    "controller.mass_error": "{ uniform = [-0.1, 0.1] }",
-    "controller.length_error": "{ uniform = [-0.002, 0.002] }",
+MONTE_CARLO: dict[str, dict[str, list[float]]] = {
+    "scenario.v_x_m_s": {"uniform": [0.6, 1.6]},
+    "scenario.v_y_m_s": {"uniform": [0.0, 0.2]},
+    "scenario.mass_kg": {"uniform": [60.0, 100.0]},
+    "contact.mu_s": {"uniform": [0.78, 0.9]},
+    "sensing.accel_noise_m_s2": {"uniform": [0.0, 0.05]},
+    "sensing.accel_bias_m_s2": {"uniform": [-0.1, 0.1]},
+    "sensing.position_noise_m": {"uniform": [0.0, 0.002]},
+    "sensing.force_noise_n": {"uniform": [0.0, 0.5]},
+    "sensing.delay_s": {"choice": [0.0, 0.001, 0.002]},
+    "actuators.delay_s": {"choice": [0.0, 0.001]},
+    "controller.mass_error": {"uniform": [-0.1, 0.1]},
+    "controller.length_error": {"uniform": [-0.002, 0.002]},
 }
-DURATION_S = 1.5
 #: The fault-by-fault study's physical draws (shared by every fault and level).
-FAULT_DRAWS = {
-    "scenario.v_x_m_s": "{ uniform = [0.6, 1.27] }",
-    "scenario.v_y_m_s": "{ uniform = [0.0, 0.2] }",
-    "scenario.mass_kg": "{ uniform = [60.0, 100.0] }",
-    "contact.mu_s": "{ uniform = [0.78, 0.9] }",
+FAULT_DRAWS: dict[str, dict[str, list[float]]] = {
+    "scenario.v_x_m_s": {"uniform": [0.6, 1.27]},
+    "scenario.v_y_m_s": {"uniform": [0.0, 0.2]},
+    "scenario.mass_kg": {"uniform": [60.0, 100.0]},
+    "contact.mu_s": {"uniform": [0.78, 0.9]},
 }
+#: Every policy meets a draw with the same noise seed (common random numbers).
+SHARED_SEED = {"sensing.seed": {"choice": list(range(1, 1000))}}
 #: A Kalman estimate with a good IMU and pose sensor, the base of the estimator's faults.
 _KALMAN = {"sensing.estimator": "kalman", "sensing.accel_noise_m_s2": 0.02, "sensing.position_noise_m": 5e-4}
 #: One fault at a time: name -> (configuration key, levels, what else the fault's runs set).
@@ -75,10 +77,6 @@ FAULTS: dict[str, tuple[str, tuple[float, ...], dict[str, object]]] = {
 }
 
 
-def _kinds_toml(kinds: tuple[str, ...] = CONTROLLER_KINDS) -> str:
-    return "[" + ", ".join(f'"{k}"' for k in kinds) + "]"
-
-
 def _checked_kinds(kinds: tuple[str, ...] | None) -> tuple[str, ...]:
     """The policies to run, in their canonical order (None: all of them)."""
     if kinds is None:
@@ -95,32 +93,46 @@ def _slug(name: str) -> str:
     return "".join(c if c.isalnum() else "-" for c in name.split(" (")[0].lower()).strip("-")
 
 
+def _spec(
+    out: Path,
+    name: str,
+    *,
+    seed: int,
+    samples: int,
+    fixed: dict[str, Any],
+    grid: dict[str, list[Any]],
+    random: dict[str, Any] | None = None,
+) -> SweepSpec:
+    """A validated spec, written to ``out / NAME.toml`` to be read and rerun as it is."""
+    tables = {"sweep": {"name": name, "seed": seed, "samples": samples}, "fixed": fixed, "grid": grid}
+    spec = spec_from_tables(tables | ({"random": random} if random else {}), source=f"{name}.toml", stem=name)
+    (out / f"{name}.toml").write_text(spec.to_toml())
+    return spec
+
+
 def write_fault_specs(
     out: Path, draws: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None
-) -> dict[str, Path]:
-    """The fault-by-fault study's specs in ``out``: ``none`` (no fault) and one per fault in
-    :data:`FAULTS`, each over the policies (default: every one) and the fault's levels on the
-    same ``draws``."""
-    kinds = _kinds_toml(_checked_kinds(controllers))
+) -> dict[str, SweepSpec]:
+    """The fault-by-fault study's specs, written into ``out``: ``none`` (no fault) and one per
+    fault in :data:`FAULTS`, each over the policies (default: every one) and the fault's levels
+    on the same ``draws``."""
+    kinds = list(_checked_kinds(controllers))
     out.mkdir(parents=True, exist_ok=True)
-    rand = "\n".join(f"{k} = {v}" for k, v in FAULT_DRAWS.items())
-    paths = {}
+    specs = {}
     for name, (key, levels, extra) in {"none": ("", (), {}), **FAULTS}.items():
-        fixed = {"scenario.duration_s": DURATION_S, "expected.scaling": "travel-limited"} | extra
+        fixed = {"expected.scaling": "travel-limited"} | extra
         fixed.pop(key, None)  # the fault's own key is the grid's
-        grid = f"controller.kind = {kinds}\n"
-        if key:
-            grid += f"{key} = [{', '.join(repr(v) for v in levels)}]\n"
-        body = "\n".join(f"{k} = {_toml_value(v)}" for k, v in sorted(fixed.items()))
-        spec_name = f"faults-{_slug(name)}"
-        text = (
-            f'[sweep]\nname = "{spec_name}"\nseed = {seed}\nsamples = {draws}\n\n[fixed]\n{body}\n\n'
-            f"[grid]\n{grid}\n[random]\n{rand}\n{_SHARED_SEED}\n"
+        grid: dict[str, list[Any]] = {"controller.kind": kinds} | ({key: list(levels)} if key else {})
+        specs[name] = _spec(
+            out,
+            f"faults-{_slug(name)}",
+            seed=seed,
+            samples=draws,
+            fixed=fixed,
+            grid=grid,
+            random=FAULT_DRAWS | SHARED_SEED,
         )
-        p = out / f"{spec_name}.toml"
-        p.write_text(text)
-        paths[name] = p
-    return paths
+    return specs
 
 
 def run_fault_study(
@@ -138,8 +150,8 @@ def run_fault_study(
     ``level`` (the fault's value)."""
     out_p = Path(out)
     frames = []
-    for name, spec_path in write_fault_specs(out_p, draws, controllers=controllers).items():
-        df = _run_spec(spec_path, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
+    for name, spec in write_fault_specs(out_p, draws, controllers=controllers).items():
+        df = _run_spec(spec, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
         df["fault"] = name
         df["level"] = df[FAULTS[name][0]].astype(float) if name in FAULTS else 0.0
         frames.append(df)
@@ -147,10 +159,9 @@ def run_fault_study(
 
 
 def _run_spec(
-    spec_path: Path, out: Path, *, workers: int, cluster: str | None, restart: bool, base: ParkingConfig | None
+    spec: SweepSpec, out: Path, *, workers: int, cluster: str | None, restart: bool, base: ParkingConfig | None
 ) -> pd.DataFrame:
     """Run (or resume) one spec in ``out / its name``; the rows of its runs."""
-    spec = load_spec(spec_path, base)
     folder = out / spec.name
     run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base)
     df = read_results(folder)
@@ -190,24 +201,14 @@ def summarize_faults(df: pd.DataFrame) -> list[dict[str, Any]]:
     return rows
 
 
-#: Every policy meets a draw with the same noise seed (common random numbers).
-_SHARED_SEED = "sensing.seed = { choice = [" + ", ".join(str(i) for i in range(1, 1000)) + "] }"
-
-
-def _toml_value(v: object) -> str:
-    if isinstance(v, str):
-        return f'"{v}"'
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    return repr(v)
-
-
-def write_specs(out: Path, samples: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None) -> list[Path]:
+def write_specs(
+    out: Path, samples: int, seed: int = 0, *, controllers: tuple[str, ...] | None = None
+) -> list[SweepSpec]:
     """The sweep specs of a comparison over ``controllers`` (default: every policy), written into
     ``out`` (one per study case, one Monte Carlo)."""
     out.mkdir(parents=True, exist_ok=True)
-    kinds = _kinds_toml(_checked_kinds(controllers))
-    paths = []
+    grid: dict[str, list[Any]] = {"controller.kind": list(_checked_kinds(controllers))}
+    specs = []
     seen: set[tuple[object, ...]] = set()
     for study in builtin_studies().values():
         for case in study.cases:
@@ -217,25 +218,20 @@ def write_specs(out: Path, samples: int, seed: int = 0, *, controllers: tuple[st
                 continue
             seen.add(key)
             name = f"compare-{study.name}-{case.name}".replace(".", "_")
-            fixed = "\n".join(f"{k} = {_toml_value(v)}" for k, v in sorted(overrides.items()))
-            text = (
-                f'[sweep]\nname = "{name}"\nseed = {seed}\nsamples = 1\n\n[fixed]\n{fixed}\n\n'
-                f"[grid]\ncontroller.kind = {kinds}\n"
-            )
-            p = out / f"{name}.toml"
-            p.write_text(text)
-            paths.append(p)
-    rand = "\n".join(f"{k} = {v}" for k, v in MONTE_CARLO.items())
-    text = (
-        f'[sweep]\nname = "compare-montecarlo"\nseed = {seed}\nsamples = {samples}\n\n[fixed]\n'
-        f'scenario.duration_s = {DURATION_S}\nexpected.scaling = "travel-limited"\nsensing.estimator = "kalman"\n\n'
-        "[grid]\n"
-        f"controller.kind = {kinds}\n\n[random]\n{rand}\n{_SHARED_SEED}\n"
+            specs.append(_spec(out, name, seed=seed, samples=1, fixed=overrides, grid=grid))
+    fixed = {"expected.scaling": "travel-limited", "sensing.estimator": "kalman"}
+    specs.append(
+        _spec(
+            out,
+            "compare-montecarlo",
+            seed=seed,
+            samples=samples,
+            fixed=fixed,
+            grid=grid,
+            random=MONTE_CARLO | SHARED_SEED,
+        )
     )
-    p = out / "compare-montecarlo.toml"
-    p.write_text(text)
-    paths.append(p)
-    return paths
+    return specs
 
 
 def run_compare(
@@ -252,9 +248,9 @@ def run_compare(
     return every run's row (column ``source``: ``studies`` or ``montecarlo``)."""
     out_p = Path(out)
     frames = []
-    for spec_path in write_specs(out_p, samples, controllers=controllers):
-        df = _run_spec(spec_path, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
-        df["source"] = "montecarlo" if spec_path.stem.endswith("montecarlo") else "studies"
+    for spec in write_specs(out_p, samples, controllers=controllers):
+        df = _run_spec(spec, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
+        df["source"] = "montecarlo" if spec.name.endswith("montecarlo") else "studies"
         frames.append(df)
     return _concat(frames)
 
@@ -290,6 +286,7 @@ def summarize_controllers(df: pd.DataFrame) -> list[dict[str, Any]]:
                 "controller": kind,
                 "runs": int(len(d)),
                 "parked_fraction": float((reasons == "parked").mean()),
+                "bar_fraction": float(d["bar_passed"].astype(bool).mean()),
                 "gamma_median": float(gamma.median()) if len(gamma) else None,
                 "gamma_q90": float(gamma.quantile(0.9)) if len(gamma) else None,
                 "peak_force_n_median": _median(d["robot_peak_force_n"]),

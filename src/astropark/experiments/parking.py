@@ -22,18 +22,19 @@ from ..constants import ARMS
 from ..control import ArmKinematics, build_controller
 from ..control.torque_limits import JointLimits
 from ..control.touchdown import TouchdownControl, build_touchdown
+from ..errors import ParameterError
 from ..expected.model import ExpectedModelParams, simulate
 from ..expected.provenance import at_human_case, expected_model_for, fitted_model, load_human
 from ..expected.scaling import travel_m
 from ..metrics.actuation import ActuationSummary, TouchdownSummary, touchdown_window_s
-from ..metrics.failure import bounced, hand_left_wall
+from ..metrics.failure import FailureKind, bounced, did_not_stop, hand_left_wall, not_settled
 from ..metrics.lateral import lateral_bound_ratio
 from ..metrics.quality import Check, quality_checks
 from ..metrics.score import ParkingScore, score
 from ..metrics.summary import RunSummary
 from ..simulation import Robot, Simulator, Trajectory, build_robot_for
 from ..simulation.delays import whole_ticks
-from ..trials.features import extract_features
+from ..trials.features import StopThresholds, extract_features
 from ..trials.preprocess import PreparedTrial, prepare_trial
 from ..trials.record import ParkingRecord
 
@@ -84,44 +85,81 @@ class ParkingResult:
 
 
 def run_parking(
-    config: ParkingConfig | None = None, *, progress: Callable[[float], None] | None = None
+    config: ParkingConfig | None = None,
+    *,
+    progress: Callable[[float, float], None] | None = None,
+    partial_record: bool = False,
 ) -> ParkingResult:
     """Simulate one parking and score it (see the module docstring).
 
     Args:
         config: the run (default: study B.1 with the built-in robot and reference human).
-        progress: called now and then with the simulated time, s.
+        progress: called now and then with the simulated time and the time the run will end
+            (an estimate until the first contact), s.
+        partial_record: accept a ``scenario.duration_s`` that ends before the expected model
+            stops (to look at the touchdown alone, or in a sweep that fixes the duration); the
+            run then fails "did not stop", its detail naming the record and t_d.
 
     Raises:
         PhysicsError: the simulation diverged.
+        ParameterError: ``scenario.duration_s`` is too short to judge the parking (unless
+            ``partial_record``); the message gives the duration to use.
     """
     cfg = config or ParkingConfig()
     sc = cfg.scenario
     human = load_human(cfg.expected)
     sim, params = build_simulator(cfg, human)
     robot = sim.robot
-    traj = sim.run(sc.duration_s, progress=progress)
     th = human.thresholds
-    expected = simulate(params, duration_s=max(sc.duration_s, 1.5))
+    duration_s, t_d_expected = record_duration_s(sc.duration_s, params, th, partial_record=partial_record)
+    traj = sim.run(duration_s, progress=progress)
+    expected = simulate(params, duration_s=max(duration_s, 1.5))
     exp_features = extract_features(expected, th)
     robot_rec = traj.to_record()
     final_gap = float(max(traj.column("gap_left_m")[-1], traj.column("gap_right_m")[-1]))
     bounce = traj.meta.get("bounce")
-    failure = traj.failure or (bounced(*bounce) if bounce else None) or hand_left_wall(final_gap)  # type: ignore[misc]
+    # a bounce comes first: what follows it (the torso at the wall, no stop) is its consequence
+    failure = (bounced(*bounce) if bounce else None) or traj.failure or hand_left_wall(final_gap)  # type: ignore[misc]
     rf = extract_features(robot_rec, th)
     # Gamma against the human compares like with like: the robot's signals pass through the same
     # cleaning as the human's (force and position filtered, velocity and acceleration from
-    # them), as `astropark evaluate` does with the run folder's robot_trial.csv. A failed run
-    # scores +inf whatever its record; it is not filtered (it may be too short for the filter).
+    # them), as `astropark evaluate` does with the run folder's robot_trial.csv; the cleaned
+    # features are kept beside the raw ones. The quality bar compares the raw features with the
+    # expected model's, both noise-free simulations. A failed run scores +inf whatever its
+    # record; it is not filtered (it may be too short for the filter).
     cleaned = robot_rec if failure is not None else prepare_trial(traj.to_trial(), check_consistency=False).record
-    robot_score = score(cleaned, human.record, human_features=human.features, s_max_m=robot.s_max_m, failure=failure)
+    cleaned_features = rf if failure is not None else extract_features(cleaned, th)
+    final = {k: float(traj.column(f"torso_{k}")[-1]) for k in ("vx_m_s", "vy_m_s", "yaw_rad")}
+    robot_score = score(
+        cleaned,
+        human.record,
+        human_features=human.features,
+        robot_features=cleaned_features,
+        s_max_m=robot.s_max_m,
+        failure=failure,
+    )
+    if robot_score.failure is not None and robot_score.failure.kind is FailureKind.DID_NOT_STOP:
+        failure = did_not_stop(duration_s, t_d_expected)
+        robot_score = score(cleaned, human.record, human_features=human.features, failure=failure)
+    if robot_score.failure is None:  # it stopped its approach; did it come to rest, square?
+        unsettled = not_settled(final["vx_m_s"], final["vy_m_s"], math.degrees(final["yaw_rad"]))
+        if unsettled is not None:
+            failure = unsettled
+            robot_score = score(cleaned, human.record, human_features=human.features, failure=failure)
+    failure = robot_score.failure
     expected_score = score(expected, human.record, human_features=human.features, s_max_m=robot.s_max_m)
     # like for like at any mass and speed: the robot against the model it was asked to follow
     # (undefined, nan, when the model itself does not stop within the record)
     gamma_vs_expected = math.nan
     if exp_features.stopped:
         gamma_vs_expected = score(
-            robot_rec, expected, human_features=exp_features, thresholds=th, s_max_m=robot.s_max_m, failure=failure
+            robot_rec,
+            expected,
+            human_features=exp_features,
+            robot_features=rf,
+            thresholds=th,
+            s_max_m=robot.s_max_m,
+            failure=failure,
         ).gamma
     plan = robot.approach_plan.to_json_dict() if sc.start == "approach" and robot.approach_plan else {}
     touchdown = _touchdown_summary(traj, params, plan)
@@ -133,11 +171,11 @@ def run_parking(
         gamma=robot_score.gamma,
         expected_gamma=expected_score.gamma,
         gamma_vs_expected=gamma_vs_expected,
-        failure=robot_score.failure,
+        failure=failure,
         touchdown_peak_force_n=touchdown.peak_force_n,
-        final_yaw_deg=math.degrees(float(traj.column("torso_yaw_rad")[-1])),
-        final_vx_m_s=float(traj.column("torso_vx_m_s")[-1]),
-        final_vy_m_s=float(traj.column("torso_vy_m_s")[-1]),
+        final_yaw_deg=math.degrees(final["yaw_rad"]),
+        final_vx_m_s=final["vx_m_s"],
+        final_vy_m_s=final["vy_m_s"],
         hand_slip_m=_hand_slip_m(traj),
         final_gap_m=final_gap,
         mean_normal_force_left_n=float(traj.column("fn_left_n")[k:].mean()),
@@ -148,13 +186,54 @@ def run_parking(
         at_human_case=at_human_case(sc, fitted_model(human, cfg.expected.identification)),
         touchdown=touchdown,
         actuation=_actuation_summary(traj),
-        gamma_two_sided=robot_score.gamma_two_sided if robot_score.failure is None else math.inf,
+        gamma_two_sided=robot_score.gamma_two_sided if failure is None else math.inf,
         lateral_bound_ratio=lateral_bound_ratio(
             *robot.hand_lever_m, expected.time_s, expected.force_n, expected.position_m - expected.position_m[0]
         ),
         v_x_m_s=sc.v_x_m_s,
+        robot_cleaned=cleaned_features,
     )
     return ParkingResult(cfg, human, params, expected, traj, robot_rec, robot_score, expected_score, summary)
+
+
+#: The shortest record the default duration gives, s (the paper's B.1 record).
+MIN_DURATION_S = 1.2
+#: Time the model needs: t_d times this, plus :data:`DURATION_MARGIN_S`.
+DURATION_FACTOR = 1.25
+DURATION_MARGIN_S = 0.2
+#: An explicit duration must reach this far past the expected model's t_d, s.
+MIN_SETTLE_S = 0.1
+#: How long the expected model is simulated to find its t_d, s.
+_PROBE_S = 8.0
+
+
+def record_duration_s(
+    duration_s: float | None, params: ExpectedModelParams, thresholds: StopThresholds, *, partial_record: bool = False
+) -> tuple[float, float]:
+    """The record's length after the first contact, s: ``duration_s`` if set, else what the
+    expected model needs (``max(1.2, 1.25 t_d + 0.2)``); and the expected model's t_d, s.
+
+    Raises:
+        ParameterError: ``duration_s`` ends before the expected model could stop (t_d + 0.1 s;
+            unless ``partial_record``), or the expected model does not stop at all; the message
+            gives the duration to use.
+    """
+    probe = extract_features(simulate(params, duration_s=_PROBE_S), thresholds)
+    if not probe.stopped:
+        raise ParameterError(
+            f"the expected model does not stop within {_PROBE_S:g} s of contact (m {params.mass_kg:g} kg, "
+            f"v0 {params.v0_m_s:g} m/s); no record can judge this parking"
+        )
+    t_d = probe.stabilization_time_s
+    auto = max(MIN_DURATION_S, DURATION_FACTOR * t_d + DURATION_MARGIN_S)
+    if duration_s is None:
+        return auto, t_d
+    if duration_s < t_d + MIN_SETTLE_S and not partial_record:
+        raise ParameterError(
+            f"scenario.duration_s = {duration_s:g} s ends before the expected model stops (t_d = {t_d:.3f} s "
+            f"after contact): use at least {t_d + MIN_SETTLE_S:.2f} s, or leave it unset for {auto:.2f} s"
+        )
+    return float(duration_s), t_d
 
 
 def build_simulator(

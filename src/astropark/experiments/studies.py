@@ -20,6 +20,7 @@ on top of a base configuration (default: all defaults).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -29,7 +30,7 @@ from ..config import SCALINGS, ConfigError, ParkingConfig, flatten
 from ..config.tree import read_toml_file
 from ..errors import AstroparkError, ParameterError, PhysicsError
 from ..metrics.failure import diverged
-from ..metrics.limits import limiting_reason
+from ..metrics.outcome import EXIT_BAR_MISSED, EXIT_FAILED, EXIT_PARKED, diverged_outcome
 from .parking import ParkingResult, run_parking
 
 
@@ -136,7 +137,7 @@ def case_row(
                 "reason": failure.detail,
                 "failure_kind": failure.kind.name,
                 "quality_bar": [],
-                "bar_passed": False,
+                **diverged_outcome(failure).to_json_dict(),
             }
         )
         return row
@@ -184,9 +185,8 @@ def case_row(
                     "approach_plan",
                 )
             },
-            "limit_reason": limiting_reason(result.summary, result.quality_checks()),
             "quality_bar": doc["quality_bar"],
-            "bar_passed": doc["bar_passed"],
+            **result.summary.outcome.to_json_dict(),
         }
     )
     return row
@@ -211,21 +211,73 @@ def _row_only(case: Case, scaling: str, base: ParkingConfig | None) -> dict[str,
     return run_case(case, scaling, base)[0]
 
 
-def run_studies(
-    studies: list[Study], *, scalings: tuple[str, ...] = SCALINGS, n_jobs: int = 1, base: ParkingConfig | None = None
-) -> list[dict[str, object]]:
-    """All cases of ``studies`` x ``scalings``, in order; ``n_jobs`` > 1 runs them with joblib."""
+def study_jobs(
+    studies: list[Study], *, scalings: tuple[str, ...] = SCALINGS, base: ParkingConfig | None = None
+) -> list[tuple[Case, str, ParkingConfig]]:
+    """Every case of ``studies`` x ``scalings``, in order, with its configuration."""
     for s in scalings:
         if s not in SCALINGS:
             raise ConfigError(f"expected.scaling must be one of {', '.join(SCALINGS)}, got {s!r}")
-    jobs = [(c, s) for st in studies for c in st.cases for s in scalings]
-    if n_jobs == 1:
-        return [_row_only(c, s, base) for c, s in jobs]
-    from joblib import Parallel, delayed
+    return [(c, s, c.config(s, base)) for st in studies for c in st.cases for s in scalings]
 
-    return list(Parallel(n_jobs=n_jobs)(delayed(_row_only)(c, s, base) for c, s in jobs))
+
+def run_studies(
+    studies: list[Study],
+    *,
+    scalings: tuple[str, ...] = SCALINGS,
+    n_jobs: int = 1,
+    base: ParkingConfig | None = None,
+    done: dict[str, dict[str, object]] | None = None,
+    on_row: Callable[[dict[str, object]], None] | None = None,
+) -> list[dict[str, object]]:
+    """All cases of ``studies`` x ``scalings``, in order; ``n_jobs`` > 1 runs them with joblib.
+
+    Args:
+        done: rows already run, by configuration hash; they are reused, not run again.
+        on_row: called with each row as it is ready (reused rows first), e.g. to store it.
+    """
+    jobs = study_jobs(studies, scalings=scalings, base=base)
+    done = done or {}
+    rows: dict[int, dict[str, object]] = {}
+    for i, (_, _, cfg) in enumerate(jobs):
+        if cfg.hash in done:
+            rows[i] = done[cfg.hash]
+            if on_row is not None:
+                on_row(rows[i])
+    todo = [i for i in range(len(jobs)) if i not in rows]
+    if n_jobs == 1:
+        results: Iterable[dict[str, object]] = (_row_only(jobs[i][0], jobs[i][1], base) for i in todo)
+    else:
+        from joblib import Parallel, delayed
+
+        results = Parallel(n_jobs=n_jobs, return_as="generator")(
+            delayed(_row_only)(jobs[i][0], jobs[i][1], base) for i in todo
+        )
+    for i, row in zip(todo, results, strict=True):
+        rows[i] = row
+        if on_row is not None:
+            on_row(row)
+    return [rows[i] for i in range(len(jobs))]
 
 
 def any_failed(rows: list[dict[str, object]]) -> bool:
     """True if any run of a study failed to park."""
     return any(bool(r.get("failed")) for r in rows)
+
+
+def study_exit_code(rows: list[dict[str, object]]) -> int:
+    """The studies' exit status: a failed parking if any failed, else the bar missed if any
+    missed it, else parked (:mod:`astropark.metrics.outcome`)."""
+    if any_failed(rows):
+        return EXIT_FAILED
+    return EXIT_PARKED if all(r.get("bar_passed") for r in rows) else EXIT_BAR_MISSED
+
+
+def study_verdict(rows: list[dict[str, object]]) -> str:
+    """One line for a set of study runs: how many parked and met the bar, and what failed."""
+    n = len(rows)
+    parked = sum(not r.get("failed") for r in rows)
+    bar = sum(bool(r.get("bar_passed")) for r in rows)
+    head = f"{parked} of {n} runs PARKED, {bar} met the quality bar"
+    failed = [f"{r['study']} {r['case']} {r['scaling']} ({r.get('limit_reason')})" for r in rows if r.get("failed")]
+    return head + (f"; FAILED: {', '.join(failed)}" if failed else "")

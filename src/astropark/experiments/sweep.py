@@ -24,8 +24,7 @@ from ..config import ParkingConfig
 from ..constants import ARMS
 from ..errors import ParameterError, PhysicsError
 from ..metrics.failure import FailureKind, diverged
-from ..metrics.limits import limiting_reason
-from ..metrics.quality import REST_SPEED_M_S, YAW_DEG_LATERAL
+from ..metrics.outcome import diverged_outcome
 from .parking import run_parking
 from .sweep_spec import SweepSpec, SweepSpecError, load_spec
 from .sweep_store import prepare_output, read_results, stored_keys, write_row
@@ -42,9 +41,9 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
     t0 = time.perf_counter()
     row: dict[str, Any] = {"key": config.hash, **config.to_flat_dict()}
     try:
-        res = run_parking(config)
+        res = run_parking(config, partial_record=True)  # a fixed short record fails 'did not stop'
         s = res.summary
-        bar = bool(res.to_json_dict()["bar_passed"])
+        verdict = s.outcome
         row.update({f"robot_{k}": v for k, v in s.robot.to_json_dict().items()})
         failure = s.failure
         row.update(
@@ -59,8 +58,9 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
                 "s_max_m": s.s_max_m,
                 "lateral_bound_ratio": s.lateral_bound_ratio,
                 "beyond_lateral_bound": s.beyond_lateral_bound,
-                "bar_passed": bar,
-                "limit_reason": limiting_reason(s, res.quality_checks()),
+                "bar_passed": verdict.bar_passed,
+                "limit_reason": verdict.reason,
+                "bar_missed": ",".join(c.label or c.name for c in verdict.missed),
                 "first_contact_time_s": s.touchdown.first_contact_time_s if s.touchdown else None,
                 "bounced": bool(s.touchdown and s.touchdown.bounced),
                 "torque_limited": bool(s.actuation and s.actuation.torque_limited),
@@ -73,7 +73,7 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
         )
     except PhysicsError as exc:
         failure = diverged(str(exc))
-        row.update({"gamma": None, "bar_passed": False, "limit_reason": "diverged"})
+        row.update({"gamma": None, "bar_passed": False, "limit_reason": diverged_outcome(failure).reason})
     row.update(
         {
             "failed": failure is not None,
@@ -215,26 +215,17 @@ def run_sweep(
 
 
 def outcome(row: pd.Series | dict[str, Any]) -> str:
-    """``parked`` (finite Gamma, at rest: |v_x|, |v_y| < 0.01 m/s, |yaw| < 2 deg),
-    ``not at rest`` (finite Gamma but still sliding along the wall or turned), or the
-    failure kind's phrase."""
-    if bool(row["failed"]):
-        kind = row.get("failure_kind")
-        return FailureKind[kind].value if isinstance(kind, str) and kind in FailureKind.__members__ else "unknown"
-    at_rest = True
-    for key, limit in (
-        ("final_vx_m_s", REST_SPEED_M_S),
-        ("final_vy_m_s", REST_SPEED_M_S),
-        ("final_yaw_deg", YAW_DEG_LATERAL),
-    ):
-        value = row.get(key)
-        if value is None or pd.isna(value) or abs(float(value)) >= limit:
-            at_rest = False
-    return "parked" if at_rest else "not at rest"
+    """``parked``, or the phrase of the run's failure kind (the definition of
+    :mod:`astropark.metrics.outcome`, which the row's ``failed`` holds)."""
+    if not bool(row["failed"]):
+        return "parked"
+    kind = row.get("failure_kind")
+    return FailureKind[kind].value if isinstance(kind, str) and kind in FailureKind.__members__ else "unknown"
 
 
 def summarize(df: pd.DataFrame) -> dict[str, Any]:
-    """Counts by outcome (parked / not at rest / failure kinds) and Gamma quantiles of parked runs."""
+    """Counts by outcome (parked / failure kinds), the quality bar, and Gamma quantiles of
+    parked runs."""
     kinds = df.apply(outcome, axis=1)
     parked = kinds == "parked"
     g = pd.to_numeric(df.loc[parked, "gamma"], errors="coerce").dropna()
@@ -244,7 +235,6 @@ def summarize(df: pd.DataFrame) -> dict[str, Any]:
     return {
         "runs": int(len(df)),
         "parked": int(parked.sum()),
-        "not_at_rest": int(counts.pop("not at rest", 0)),
         "bar_passed": int(bar.sum()),
         "failed_by_reason": {str(k): int(v) for k, v in counts.items() if k != "parked"},
         "gamma_quantiles": q,

@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from ..config import ParkingConfig, flatten
-from ..config.tree import read_toml_file
+from ..config.tree import read_toml_file, toml_value
 from ..errors import AstroparkError, ParameterError
 
 
@@ -94,6 +94,14 @@ class SweepSpec:
     grid: dict[str, list[Any]]
     random: dict[str, dict[str, list[Any]]]
     fingerprint: str
+
+    def to_toml(self) -> str:
+        """The spec as a file :func:`load_spec` reads back to an equal spec."""
+        lines = ["[sweep]", f"name = {toml_value(self.name)}", f"seed = {self.seed}", f"samples = {self.samples}"]
+        for table, entries in (("fixed", self.fixed), ("grid", self.grid), ("random", self.random)):
+            if entries:
+                lines += ["", f"[{table}]", *(f"{k} = {toml_value(v)}" for k, v in sorted(entries.items()))]
+        return "\n".join(lines) + "\n"
 
     def runs(self, base: ParkingConfig | None = None) -> list[ParkingConfig]:
         """Every run's configuration, in a fixed order (draw-major, then grid points).
@@ -187,33 +195,41 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
     """Load and validate a sweep spec (a file, or a built-in name such as ``envelope``); every
     resolved run is checked before returning."""
     p = builtin_spec_path(str(path)) if str(path) in BUILTIN_SWEEPS and not Path(path).exists() else Path(path)
-    doc = read_toml_file(p, "sweep spec", SweepSpecError)
+    return spec_from_tables(read_toml_file(p, "sweep spec", SweepSpecError), source=p.name, stem=p.stem, base=base)
+
+
+def spec_from_tables(
+    doc: dict[str, Any], *, source: str = "sweep spec", stem: str = "sweep", base: ParkingConfig | None = None
+) -> SweepSpec:
+    """A validated spec from its tables (``sweep``, ``fixed``, ``grid``, ``random``), as a spec
+    file holds them, with dotted or nested keys; ``source`` names it in errors, ``stem`` is the
+    name when ``[sweep]`` gives none. Every resolved run is checked before returning."""
     unknown = set(doc) - {"sweep", "fixed", "grid", "random"}
     if unknown:
-        raise SweepSpecError(f"{p.name}: unknown table(s) {', '.join(sorted(unknown))}")
+        raise SweepSpecError(f"{source}: unknown table(s) {', '.join(sorted(unknown))}")
     head = doc.get("sweep", {})
     bad_head = set(head) - {"name", "seed", "samples"}
     if bad_head:
-        raise SweepSpecError(f"{p.name}: unknown [sweep] key(s) {', '.join(sorted(bad_head))}")
+        raise SweepSpecError(f"{source}: unknown [sweep] key(s) {', '.join(sorted(bad_head))}")
     seed, samples = head.get("seed", 0), head.get("samples", 1)
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        raise SweepSpecError(f"{p.name}: sweep seed must be an integer >= 0, got {seed!r}")
+        raise SweepSpecError(f"{source}: sweep seed must be an integer >= 0, got {seed!r}")
     if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
-        raise SweepSpecError(f"{p.name}: sweep samples must be an integer >= 1, got {samples!r}")
-    fixed = _flat_table("fixed", doc.get("fixed", {}), p.name)
-    grid = _flat_table("grid", doc.get("grid", {}), p.name)
-    rand = _flat_table("random", doc.get("random", {}), p.name)
+        raise SweepSpecError(f"{source}: sweep samples must be an integer >= 1, got {samples!r}")
+    fixed = _flat_table("fixed", doc.get("fixed", {}), source)
+    grid = _flat_table("grid", doc.get("grid", {}), source)
+    rand = _flat_table("random", doc.get("random", {}), source)
     seen: dict[str, str] = {}
     for table, entries in (("fixed", fixed), ("grid", grid), ("random", rand)):
         for name in entries:
             if name in seen:
-                raise SweepSpecError(f"{p.name}: {name} is in both [{seen[name]}] and [{table}]")
+                raise SweepSpecError(f"{source}: {name} is in both [{seen[name]}] and [{table}]")
             seen[name] = table
     for name, values in grid.items():
         if not isinstance(values, list) or not values:
-            raise SweepSpecError(f"{p.name}: [grid] {name} needs a non-empty list")
+            raise SweepSpecError(f"{source}: [grid] {name} needs a non-empty list")
     for name, value in rand.items():
-        where = f"{p.name}: [random] {name}"
+        where = f"{source}: [random] {name}"
         kinds = [k for k in value if k in DISTRIBUTIONS] if isinstance(value, dict) else []
         if len(kinds) != 1:
             raise SweepSpecError(f"{where} needs one of {', '.join(DISTRIBUTIONS)}, e.g. {{ uniform = [low, high] }}")
@@ -253,7 +269,7 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
             if kind == "normal" and args[1] < 0:
                 raise SweepSpecError(f"{where}: normal std must be >= 0")
     spec = SweepSpec(
-        name=str(head.get("name", p.stem)),
+        name=str(head.get("name", stem)),
         seed=seed,
         samples=samples,
         fixed=fixed,
@@ -268,7 +284,7 @@ def load_spec(path: str | Path, base: ParkingConfig | None = None) -> SweepSpec:
     try:
         spec.runs(base)  # every resolved run must be a valid configuration
     except SweepSpecError as exc:
-        raise SweepSpecError(f"{p.name}: {exc}") from None
+        raise SweepSpecError(f"{source}: {exc}") from None
     except ParameterError as exc:
-        raise SweepSpecError(f"{p.name}: impossible run configuration: {exc}") from None
+        raise SweepSpecError(f"{source}: impossible run configuration: {exc}") from None
     return spec

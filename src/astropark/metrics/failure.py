@@ -14,6 +14,10 @@ import numpy as np
 
 #: A hand tip farther than this from the wall at the end of a run has left it, m.
 HAND_OFF_WALL_GAP_M = 2e-3
+#: At rest at the end: the torso slower than this along and across the wall, m/s.
+REST_SPEED_M_S = 0.01
+#: Square at the end: the torso's yaw within this, degrees.
+SQUARE_YAW_DEG = 2.0
 
 
 class FailureKind(enum.Enum):
@@ -27,6 +31,7 @@ class FailureKind(enum.Enum):
     DIVERGED = "diverged"
     NO_CONTACT = "no hand reached the wall"
     BOUNCE = "a hand bounced off the wall"
+    NOT_SETTLED = "not at rest and square at the end"
 
 
 @dataclass(frozen=True)
@@ -67,8 +72,36 @@ def hand_left_wall(final_gap_m: float) -> Failure | None:
     return None
 
 
-def did_not_stop() -> Failure:
-    return Failure(FailureKind.DID_NOT_STOP, "did not stop within the record")
+def not_settled(final_vx_m_s: float, final_vy_m_s: float, final_yaw_deg: float) -> Failure | None:
+    """A failure if the torso ends still moving (faster than :data:`REST_SPEED_M_S` along or
+    across the wall) or turned (beyond :data:`SQUARE_YAW_DEG`): it stopped its approach but did
+    not come to rest square at the wall."""
+    parts = [
+        f"{name} {value:+.3f} m/s"
+        for name, value in (("v_x", final_vx_m_s), ("v_y", final_vy_m_s))
+        if not abs(value) < REST_SPEED_M_S
+    ]
+    if not abs(final_yaw_deg) < SQUARE_YAW_DEG:
+        parts.append(f"yaw {final_yaw_deg:+.1f} deg")
+    if not parts:
+        return None
+    return Failure(
+        FailureKind.NOT_SETTLED,
+        f"not at rest and square at the end: {', '.join(parts)} (limits {REST_SPEED_M_S:g} m/s, "
+        f"{SQUARE_YAW_DEG:g} deg)",
+    )
+
+
+def did_not_stop(record_s: float | None = None, expected_t_d_s: float | None = None) -> Failure:
+    """The run did not stop within its record (``record_s`` after contact, s), which may end
+    before the expected model stops (``expected_t_d_s``, s): then the detail says so."""
+    detail = "did not stop within the record"
+    if record_s is not None and expected_t_d_s is not None and record_s < expected_t_d_s:
+        detail += (
+            f" ({record_s:g} s after contact, which ends before the expected model stops at t_d = "
+            f"{expected_t_d_s:.3f} s: a partial record)"
+        )
+    return Failure(FailureKind.DID_NOT_STOP, detail)
 
 
 def travel_limit(distance_m: float, s_max_m: float) -> Failure | None:

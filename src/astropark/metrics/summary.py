@@ -11,6 +11,7 @@ from .failure import Failure
 
 if TYPE_CHECKING:
     from .actuation import ActuationSummary, TouchdownSummary
+    from .outcome import Outcome
 
 
 def finite_or_none(x: float) -> float | None:
@@ -23,7 +24,9 @@ class RunSummary:
     """One robot parking against its human and its expected model (SI units, yaw in degrees).
 
     Attributes:
-        human, expected, robot: the three parkings' features (same stop thresholds).
+        human, expected, robot: the three parkings' features (same stop thresholds); the
+            robot's from its raw record, as the quality bar compares them with the expected
+            model's.
         gamma: the robot's Gamma against the human (+inf if it failed).
         expected_gamma: the expected model's Gamma against the human.
         gamma_vs_expected: the robot's Gamma against its expected model (1 = it parked exactly as
@@ -48,6 +51,9 @@ class RunSummary:
         lateral_bound_ratio: the largest |v_y| / v_x the robot's hands can stop in the plane
             with the expected model's force profile (:mod:`astropark.metrics.lateral`).
         v_x_m_s: the scenario's speed toward the wall, m/s.
+        robot_cleaned: the robot's features from its record cleaned as the human's is (the
+            features its Gamma against the human is computed from; ``astropark evaluate`` of the
+            run folder gives the same).
     """
 
     human: Features
@@ -74,6 +80,7 @@ class RunSummary:
     gamma_two_sided: float = math.nan
     lateral_bound_ratio: float = math.nan
     v_x_m_s: float = math.nan
+    robot_cleaned: Features | None = None
 
     @property
     def beyond_lateral_bound(self) -> bool:
@@ -84,11 +91,19 @@ class RunSummary:
     def failed(self) -> bool:
         return self.failure is not None
 
+    @property
+    def outcome(self) -> Outcome:
+        """Parked or failed, and the quality bar (:mod:`astropark.metrics.outcome`)."""
+        from .outcome import outcome_of
+
+        return outcome_of(self)
+
     def to_json_dict(self) -> dict[str, object]:
         """Nested JSON-ready dict: ``human``, ``expected``, ``robot`` and the run-level values."""
         from .quality import quality_checks
 
         checks = quality_checks(self)
+        outcome = self.outcome
         robot = self.robot.to_json_dict() | {
             "gamma": finite_or_none(self.gamma),
             "gamma_vs_expected": finite_or_none(self.gamma_vs_expected),
@@ -118,6 +133,7 @@ class RunSummary:
             "human": self.human.to_json_dict() | {"gamma": 1.0},
             "expected": self.expected.to_json_dict() | {"gamma": finite_or_none(self.expected_gamma)},
             "robot": robot,
+            "robot_cleaned": None if self.robot_cleaned is None else self.robot_cleaned.to_json_dict(),
             "quality_bar": [c.to_json_dict() for c in checks],
-            "bar_passed": all(c.passed for c in checks),
+            **outcome.to_json_dict(),
         }

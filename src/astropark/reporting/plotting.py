@@ -14,6 +14,7 @@ import pandas as pd  # noqa: E402
 from ..config.sections import CONTROLLER_KINDS  # noqa: E402
 from ..experiments.parking import ParkingResult  # noqa: E402
 from ..experiments.sweep import outcome  # noqa: E402
+from ..metrics.failure import FailureKind  # noqa: E402
 
 
 def _save(fig: plt.Figure, path: Path) -> Path:
@@ -186,10 +187,10 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
 
     kinds = df.apply(outcome, axis=1).to_numpy()
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    parked, loose = kinds == "parked", kinds == "not at rest"
-    ax.scatter(vx[parked], vy[parked], color="g", s=24, label="parked (at rest)")
+    parked, loose = kinds == "parked", kinds == FailureKind.NOT_SETTLED.value
+    ax.scatter(vx[parked], vy[parked], color="g", s=24, label="parked (at rest, square)")
     ax.scatter(vx[loose], vy[loose], color="orange", s=24, label="stopped, still sliding or turned")
-    ax.scatter(vx[failed], vy[failed], color="r", marker="x", s=28, label="failed")
+    ax.scatter(vx[failed & ~loose], vy[failed & ~loose], color="r", marker="x", s=28, label="failed otherwise")
     xs = np.linspace(max(vx.min(), 1e-3), vx.max(), 50) if len(vx) else np.array([0.0, 1.0])
     ax.plot(xs, 0.3 * xs, "k--", lw=1, label="paper's claim: v_y = 0.3 v_x")
     ax.set(xlabel="v_x at contact (m/s)", ylabel="v_y at contact (m/s)", title="Where parking works")

@@ -34,6 +34,7 @@ from ..expected.scaling import paper_table_params, scale_paper, scale_travel_lim
 from ..experiments.parking import ParkingResult, run_parking  # noqa: E402
 from ..experiments.studies import builtin_studies, run_case  # noqa: E402
 from ..experiments.sweep_store import code_fingerprint  # noqa: E402
+from ..formatting import format_number  # noqa: E402
 from .plotting import write_figures  # noqa: E402
 from .report_text import ENGINEERING_CHOICES, PAPER_NOTES  # noqa: E402
 
@@ -148,14 +149,6 @@ def _b4_figs(cr: CaseRun) -> dict[str, str]:
         ),
         "fig26": _lines(t, {"yaw": np.degrees(d["torso_yaw_rad"])}, "torso yaw (deg)", "Fig. 26: torso orientation"),
     }
-
-
-def _fmt(x: object, digits: int = 4) -> str:
-    if x is None:
-        return "-"
-    if isinstance(x, float):
-        return f"{x:.{digits}g}" if math.isfinite(x) else "inf"
-    return str(x)
 
 
 def write_run_folder(result: ParkingResult, folder: Path) -> None:
@@ -453,7 +446,7 @@ def build_report(
     env = Environment(
         loader=PackageLoader("astropark.reporting", "templates"), autoescape=select_autoescape(["html", "j2"])
     )
-    env.filters["f"] = _fmt
+    env.filters["f"] = format_number
     env.filters["pct"] = lambda x: f"{100 * x:+.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["fixed"] = lambda x, n=3: f"{x:+.{n}f}" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["share"] = lambda x: f"{100 * x:.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"

@@ -166,7 +166,7 @@ class Simulator:
             "speed_limits_rad_s": dict(robot.speed_limits_rad_s),
         }
 
-    def run(self, duration_s: float, *, progress: Callable[[float], None] | None = None) -> Trajectory:
+    def run(self, duration_s: float, *, progress: Callable[[float, float], None] | None = None) -> Trajectory:
         """Simulate from the start state until ``duration_s`` seconds after the first contact
         (a run that never touches the wall ends after :meth:`_max_ticks`) and return the log."""
         require_positive("duration_s", duration_s)
@@ -225,9 +225,9 @@ class Simulator:
                 break
             self.step_control_period(data, hands)
             if progress is not None and k % 50 == 0:
-                progress(t)
+                progress(t, t_end if t_end is not None else t + duration_s)
         if progress is not None:
-            progress(float(data.time) - t0)
+            progress(float(data.time) - t0, float(data.time) - t0)
         if int(sum(w.number for w in data.warning)) > warn0:
             names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")

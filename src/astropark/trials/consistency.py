@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import TrialFormatError
+from ..formatting import format_number as _fmt
 from .features import Features
 from .record import ParkingRecord
 
@@ -28,10 +29,6 @@ IMPULSE_RATIO_RANGE = (0.5, 1.5)
 
 class TrialConsistencyError(TrialFormatError):
     """A trial is not physically consistent; the message names the likely cause and the fix."""
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.4g}"
 
 
 def check_consistency(record: ParkingRecord, features: Features, source: str) -> None:
