@@ -1,6 +1,11 @@
 from __future__ import annotations
 
+import os
+
 import pytest
+
+# The tests render offscreen as the command does (a library user chooses their own back end).
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 from astropark.expected.identification import fit_expected_model
 from astropark.trials.preprocess import prepare_trial

@@ -20,14 +20,13 @@ The package follows the data flow, one subpackage per stage:
 
 from __future__ import annotations
 
-import os as _os
+from importlib.metadata import PackageNotFoundError as _NotInstalled
+from importlib.metadata import version as _version
 
-# Offscreen rendering only (no windows): MuJoCo picks its GL back end when it is imported, so
-# the default is set here, before anything imports mujoco. EGL works on CPU-only machines with
-# Mesa (llvmpipe); set MUJOCO_GL=osmesa to use OSMesa instead.
-_os.environ.setdefault("MUJOCO_GL", "egl")
-
-__version__ = "0.2.0"
+try:  # one source of the version: the installed package's metadata (pyproject.toml)
+    __version__ = _version("astropark")
+except _NotInstalled:  # a source tree on sys.path, not installed
+    __version__ = "0+unknown"
 
 from .config import ContactParams, ParkingConfig  # noqa: E402
 from .errors import (  # noqa: E402

@@ -168,7 +168,9 @@ def test_table_iv_fits_80_columns(tmp_path):
     )
     assert done.returncode == 3, done.stderr  # parked, the bar missed
     lines = done.stdout.splitlines()
-    assert max(len(line) for line in lines) <= 80
+    # every line fits, but the verdict: one logical line, for `tail -1` and scripts
+    assert lines[-1].startswith("PARKED, quality bar missed:")
+    assert max(len(line) for line in lines[:-1]) <= 80
     assert "…" not in done.stdout
     for label in ("f_max (N)", "t_d (s)", "s (m)", "Gamma"):
         assert any(label in line for line in lines), label
@@ -203,3 +205,21 @@ def test_force_replaces_a_run_and_leaves_nothing_stale(tmp_path, capsys):
     capsys.readouterr()
     assert not (run_dir / "animation.gif").exists()
     assert json.loads((run_dir / "summary.json").read_text())["config"]["scenario"]["start"] == "catch"
+
+
+def test_importing_the_package_changes_no_global_state():
+    """`import astropark` and its report modules set no environment variable and leave
+    matplotlib's backend as the program chose it (a fresh process)."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import os, matplotlib\n"
+        "import astropark, astropark.reporting.report, astropark.reporting.plotting\n"
+        "print('MUJOCO_GL' in os.environ, matplotlib.get_backend())\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"} | {"MPLBACKEND": "pdf"}
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "pdf"]

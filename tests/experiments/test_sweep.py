@@ -265,9 +265,9 @@ def test_outcome_classes():
 
     base = {"failed": False, "failure_kind": None, "final_vx_m_s": 0.001, "final_vy_m_s": 0.002, "final_yaw_deg": 0.5}
     assert outcome(base) == "parked"
-    assert outcome(base | {"final_vy_m_s": 0.05}) == "not at rest"
-    assert outcome(base | {"final_yaw_deg": -3.0}) == "not at rest"
-    assert outcome(base | {"final_vy_m_s": None}) == "not at rest"  # missing is not zero
+    # at rest and square is part of the run's own verdict (its failure), not re-judged here
+    unsettled = base | {"failed": True, "failure_kind": "NOT_SETTLED", "final_vy_m_s": 0.05}
+    assert outcome(unsettled) == "not at rest and square at the end"
     assert outcome(base | {"failed": True, "failure_kind": "HAND_LEFT_WALL"}) == "a hand left the wall"
     assert outcome(base | {"failed": True, "failure_kind": "TRAVEL_LIMIT"}) == "travel beyond s_max"
 
@@ -283,7 +283,7 @@ def test_summary_cli(tmp_path, capsys):
         main(["sweep-summary", str(tmp_path / "o"), "--json"])
     assert exc.value.code == 0
     doc = _json.loads(capsys.readouterr().out)
-    assert set(doc) == {"runs", "parked", "not_at_rest", "bar_passed", "failed_by_reason", "gamma_quantiles", "figures"}
+    assert set(doc) == {"runs", "parked", "bar_passed", "failed_by_reason", "gamma_quantiles", "figures"}
     assert doc["runs"] == 2 and len(doc["figures"]) == 2
     assert all(Path(f).exists() for f in doc["figures"])
 

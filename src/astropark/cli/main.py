@@ -1,12 +1,14 @@
 """The ``astropark`` command line (typer + rich): the entry point and its error handling.
 
-Exit status: 0 success; 1 a parking failed (a result: ``run`` and ``study`` print its typed
-reason); 2 bad input (one line on stderr naming the problem, never a traceback); 130
+Exit status: 0 success (for ``run`` and ``study``: parked and the quality bar met); 3 parked
+with the quality bar missed; 1 a parking failed (a result: ``run`` and ``study`` print its
+typed reason); 2 bad input (one line on stderr naming the problem, never a traceback); 130
 interrupted.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 
 import typer
@@ -26,6 +28,10 @@ def _one_line(msg: str) -> str:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning every user error into one line and exit status 2."""
+    # The command renders offscreen only (no windows): MuJoCo picks its GL back end when it is
+    # imported, so the program's default is set before any command imports it. EGL works on
+    # CPU-only machines with Mesa (llvmpipe); set MUJOCO_GL=osmesa to use OSMesa instead.
+    os.environ.setdefault("MUJOCO_GL", "egl")
     try:
         rv = app(args=argv, prog_name="astropark", standalone_mode=False)
     except typer.Abort:

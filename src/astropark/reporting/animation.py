@@ -122,10 +122,7 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
 
 def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[int, int]) -> list[np.ndarray]:
     """The same scene drawn with matplotlib (no GL needed)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from .plotting import subplots
 
     robot = _robot_for(summary)
     g = robot.geometry
@@ -134,7 +131,7 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
     t = df["time_s"].to_numpy()
     x_exp = _expected_x(summary, t) + df["torso_x_m"].iloc[0]
     w, h = size
-    fig, ax = plt.subplots(figsize=(w / 100, h / 100), dpi=100)
+    fig, ax = subplots(figsize=(w / 100, h / 100), dpi=100)
     frames = []
     for i in idx:
         row = df.iloc[int(i)]
@@ -169,7 +166,6 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
         ax.set_title(caption(row))
         fig.canvas.draw()
         frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
-    plt.close(fig)
     return frames
 
 

@@ -1,26 +1,36 @@
-"""Figures (matplotlib, Agg): the paper's Figs. 15-18 for one run, and a sweep's maps."""
+"""Figures (matplotlib): the paper's Figs. 15-18 for one run, and a sweep's maps.
+
+Figures are made with matplotlib's object API on an Agg canvas of their own
+(:func:`subplots`), so nothing here touches pyplot's global state or the backend a program
+using the package has chosen.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
-import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from ..config.sections import CONTROLLER_KINDS  # noqa: E402
-from ..experiments.parking import ParkingResult  # noqa: E402
-from ..experiments.sweep import outcome  # noqa: E402
-from ..metrics.failure import FailureKind  # noqa: E402
+from ..config.sections import CONTROLLER_KINDS
+from ..experiments.parking import ParkingResult
+from ..experiments.sweep import outcome
+from ..metrics.failure import FailureKind
 
 
-def _save(fig: plt.Figure, path: Path) -> Path:
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float], **kw: Any) -> tuple[Figure, Any]:
+    """A figure on its own Agg canvas and its axes (``Figure.subplots``'s arguments)."""
+    fig = Figure(figsize=figsize, dpi=kw.pop("dpi", None))
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(nrows, ncols, **kw)
+
+
+def _save(fig: Figure, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -30,12 +40,12 @@ def contact_time_s(result: ParkingResult) -> float:
     return float(t_c) if np.isfinite(t_c) else 0.0
 
 
-def drives_figure(result: ParkingResult, title: str = "Fig. 15: the drives") -> plt.Figure:
+def drives_figure(result: ParkingResult, title: str = "Fig. 15: the drives") -> Figure:
     """Left-arm torques with their limits, joint speeds and powers, over time from contact."""
     tr = result.simulation
     t = tr.column("time_s") - contact_time_s(result)
     act = result.summary.actuation
-    fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.2), sharex=True)
+    fig, axes = subplots(3, 1, figsize=(6.4, 7.2), sharex=True)
     for k, j in enumerate(("shoulder", "elbow")):
         name = f"{j}_left"
         color = f"C{k}"
@@ -71,7 +81,7 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     h = result.human.record
     e = result.expected
     paths = [_save(drives_figure(result), out / "fig15_torques.png")]
-    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig, ax = subplots(figsize=(6, 3.5))
     ax.plot(h.time_s, h.force_n, label="human (synthetic reference)", color="k")
     ax.plot(e.time_s, e.force_n, "--", label="expected model")
     ax.plot(t, tr.column("fn_left_n") + tr.column("fn_right_n"), label="robot")
@@ -83,7 +93,7 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     )
     ax.legend()
     paths.append(_save(fig, out / "fig16_contact_force.png"))
-    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig, ax = subplots(figsize=(6, 3.5))
     ax.plot(h.time_s, h.position_m, label="human (synthetic reference)", color="k")
     ax.plot(e.time_s, e.position_m, "--", label="expected model")
     ax.plot(t, tr.column("torso_x_m") - tr.column("torso_x_m")[k], label="robot")
@@ -96,7 +106,7 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
     )
     ax.legend()
     paths.append(_save(fig, out / "fig17_torso_position.png"))
-    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig, ax = subplots(figsize=(6, 3.5))
     for name in ("q_shoulder_left_rad", "q_elbow_left_rad"):
         ax.plot(t, np.degrees(tr.column(name)), label=name.replace("q_", "").replace("_rad", ""))
     ax.set(xlabel="time since first contact (s)", ylabel="joint angle (deg)", title="Fig. 18: left shoulder and elbow")
@@ -118,12 +128,12 @@ REASON_COLORS = {
 }
 
 
-def envelope_figure(df: pd.DataFrame) -> plt.Figure:
+def envelope_figure(df: pd.DataFrame) -> Figure:
     """What limits each arrival of an envelope sweep, coloured by ``limit_reason`` (one marker
     per actuator set, sized by mass): sideways share |v_y| / v_x over v_x, with the planar
     lateral bound each run's robot and force profile allow (a band over the runs), and yaw over
     yaw rate at the start."""
-    fig, (ax, ax_yaw) = plt.subplots(1, 2, figsize=(11.0, 4.6), gridspec_kw={"width_ratios": [1.5, 1.0]})
+    fig, (ax, ax_yaw) = subplots(1, 2, figsize=(11.0, 4.6), gridspec_kw={"width_ratios": [1.5, 1.0]})
     vx = df["scenario.v_x_m_s"].astype(float)
     share = df["scenario.v_y_m_s"].astype(float).abs() / vx
     yaw = np.degrees(df["scenario.yaw_rad"].astype(float)) if "scenario.yaw_rad" in df else 0.0 * vx
@@ -166,7 +176,7 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     vy = df["scenario.v_y_m_s"].to_numpy(dtype=float)
     mass = df["scenario.mass_kg"].to_numpy(dtype=float)
     gamma = pd.to_numeric(df["gamma"], errors="coerce").to_numpy(dtype=float)
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = subplots(figsize=(6, 4.2))
     ok = ~failed & np.isfinite(gamma)
     sc = ax.scatter(
         vx[ok],
@@ -186,7 +196,7 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     paths.append(_save(fig, out / "gamma_v0_mass.png"))
 
     kinds = df.apply(outcome, axis=1).to_numpy()
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = subplots(figsize=(6, 4.2))
     parked, loose = kinds == "parked", kinds == FailureKind.NOT_SETTLED.value
     ax.scatter(vx[parked], vy[parked], color="g", s=24, label="parked (at rest, square)")
     ax.scatter(vx[loose], vy[loose], color="orange", s=24, label="stopped, still sliding or turned")
@@ -199,7 +209,7 @@ def write_sweep_maps(df: pd.DataFrame, out_dir: str | Path) -> list[Path]:
     return paths
 
 
-def fault_figure(df: pd.DataFrame) -> plt.Figure:
+def fault_figure(df: pd.DataFrame) -> Figure:
     """One fault at a time: the share parked against each fault's level, one panel per fault,
     one line per controller, its fault-free share as the leftmost point (level 0)."""
     kinds = [k for k in CONTROLLER_KINDS if (df["controller.kind"] == k).any()]
@@ -207,7 +217,7 @@ def fault_figure(df: pd.DataFrame) -> plt.Figure:
     base = df[df["fault"] == "none"]
     ncol = 3
     nrow = -(-len(faults) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(10, 2.6 * nrow), squeeze=False, sharey=True)
+    fig, axes = subplots(nrow, ncol, figsize=(10, 2.6 * nrow), squeeze=False, sharey=True)
     for ax, fault in zip(axes.flat, faults, strict=False):
         d = df[df["fault"] == fault]
         for k in kinds:
@@ -235,7 +245,7 @@ def fault_figure(df: pd.DataFrame) -> plt.Figure:
     return fig
 
 
-def compare_figures(df: pd.DataFrame) -> dict[str, plt.Figure]:
+def compare_figures(df: pd.DataFrame) -> dict[str, Figure]:
     """The controllers compared: Gamma and peak force per controller (runs that did not fail),
     and the share parked against the loop delay (the Monte Carlo runs)."""
     kinds = [k for k in CONTROLLER_KINDS if (df["controller.kind"] == k).any()]
@@ -245,14 +255,14 @@ def compare_figures(df: pd.DataFrame) -> dict[str, plt.Figure]:
         ("gamma", "gamma", "Gamma (1 = the human)"),
         ("force", "robot_peak_force_n", "peak contact force (N)"),
     ):
-        fig, ax = plt.subplots(figsize=(6.4, 3.6))
+        fig, ax = subplots(figsize=(6.4, 3.6))
         data = [pd.to_numeric(ok.loc[ok["controller.kind"] == k, col], errors="coerce").dropna() for k in kinds]
         ax.boxplot(data, showfliers=False)
         ax.set_xticks(range(1, len(kinds) + 1), kinds)
         ax.set(ylabel=label, title=f"{label.split(' (')[0]} per controller (runs that did not fail)")
         figs[key] = fig
     mc = df[df["source"] == "montecarlo"]
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = subplots(figsize=(6.4, 3.6))
     for k in kinds:
         d = mc[mc["controller.kind"] == k]
         delay = d["sensing.delay_s"].astype(float) + d.get("actuators.delay_s", 0.0).astype(float)

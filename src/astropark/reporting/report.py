@@ -18,32 +18,28 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from .. import __version__  # noqa: E402
-from ..config import ParkingConfig  # noqa: E402
-from ..config.sections import CONTROLLER_KINDS  # noqa: E402
-from ..constants import PAPER_SCALING_TABLE, TABLE_IV  # noqa: E402
-from ..expected.model import ExpectedModelParams, simulate  # noqa: E402
-from ..expected.scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m  # noqa: E402
-from ..experiments.parking import ParkingResult, run_parking  # noqa: E402
-from ..experiments.studies import builtin_studies, run_case  # noqa: E402
-from ..experiments.sweep_store import code_fingerprint  # noqa: E402
-from ..formatting import format_number  # noqa: E402
-from .plotting import write_figures  # noqa: E402
-from .report_text import ENGINEERING_CHOICES, PAPER_NOTES  # noqa: E402
+from .. import __version__
+from ..config import ParkingConfig
+from ..config.sections import CONTROLLER_KINDS
+from ..constants import PAPER_SCALING_TABLE, TABLE_IV
+from ..expected.model import ExpectedModelParams, simulate
+from ..expected.scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m
+from ..experiments.parking import ParkingResult, run_parking
+from ..experiments.studies import builtin_studies, run_case
+from ..experiments.sweep_store import code_fingerprint
+from ..formatting import format_number
+from .plotting import subplots, write_figures
+from .report_text import ENGINEERING_CHOICES, PAPER_NOTES
 
 
-def _png(fig: plt.Figure) -> str:
+def _png(fig: Figure) -> str:
     buf = io.BytesIO()
     fig.tight_layout()
     fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
 
 
@@ -89,8 +85,8 @@ def _from_contact(cr: CaseRun) -> tuple[np.ndarray, int]:
 
 
 def _force_position_figs(runs: list[CaseRun], label_key: str, title: str, s_max_m: float) -> tuple[str, str]:
-    f1, a1 = plt.subplots(figsize=(6.4, 3.6))
-    f2, a2 = plt.subplots(figsize=(6.4, 3.6))
+    f1, a1 = subplots(figsize=(6.4, 3.6))
+    f2, a2 = subplots(figsize=(6.4, 3.6))
     for k, cr in enumerate(runs):
         if cr.traj.empty or cr.row.get("expected_parameters") is None:
             continue
@@ -117,7 +113,7 @@ def _force_position_figs(runs: list[CaseRun], label_key: str, title: str, s_max_
 
 def _lines(t: pd.Series, series: dict[str, pd.Series], ylabel: str, title: str) -> str:
     """One time-series figure as a data URI."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = subplots(figsize=(6.4, 3.6))
     for label, y in series.items():
         ax.plot(t, y, label=label)
     ax.set(xlabel="time since first contact (s)", ylabel=ylabel, title=title)
