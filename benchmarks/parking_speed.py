@@ -39,11 +39,10 @@ def main() -> None:
     def simulator() -> Simulator:
         return build_simulator(cfg, human)[0]
 
+    # the baseline: bare mj_step of the same model at 1e-5 s, the explicit law's stable step
     ref = PhysicsConfig.reference()
     bare_robot = build_robot_for(
-        cfg.replace(
-            {"physics.mode": ref.mode, "physics.timestep_s": ref.timestep_s, "physics.integrator": ref.integrator}
-        )
+        cfg.replace({"physics.mode": ref.mode, "physics.timestep_s": 1e-5, "physics.integrator": ref.integrator})
     )
     model = bare_robot.model
     data = mujoco.MjData(model)
@@ -55,7 +54,7 @@ def main() -> None:
         traj = sim.run(SIM_S)
         loop = min(loop, time.perf_counter() - t0)
         simulated = float(traj.column("time_s")[-1])
-        n = int(round(simulated / ref.timestep_s))
+        n = int(round(simulated / bare_robot.model.opt.timestep))
         mujoco.mj_resetDataKeyframe(model, data, bare_robot.ids["approach_key"])
         t0 = time.perf_counter()
         for _ in range(n):
@@ -69,7 +68,7 @@ def main() -> None:
     buf = io.StringIO()
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(8)
     print(buf.getvalue())
-    physics = {"mode": cfg.physics.mode, "timestep_s": cfg.physics.timestep_s, "integrator": cfg.physics.integrator}
+    physics = {"mode": cfg.physics.mode, "timestep_s": cfg.physics.step_s, "integrator": cfg.physics.integrator}
     print(
         json.dumps(
             {

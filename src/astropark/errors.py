@@ -19,6 +19,11 @@ class ParameterError(AstroparkError, ValueError):
     """
 
 
+class UnstableStepError(ParameterError):
+    """A physics step beyond the stability limit of the explicit contact law; the message gives
+    the step to use."""
+
+
 class TrialFormatError(AstroparkError, ValueError):
     """A trial file is malformed: missing column, non-numeric value, non-increasing time, ..."""
 

@@ -16,7 +16,8 @@ def test_implicit_mode_needs_implicitfast_and_reference_is_explicit():
     with pytest.raises(ParameterError, match="physics.integrator must be implicitfast"):
         PhysicsConfig(mode="implicit", integrator="euler")
     ref = PhysicsConfig.reference()
-    assert (ref.mode, ref.timestep_s, ref.integrator) == ("reference", 1e-5, "euler")
+    assert (ref.mode, ref.timestep_s, ref.step_s, ref.integrator) == ("reference", None, 2.5e-6, "euler")
+    assert PhysicsConfig().step_s == 1e-4
     implicit = build_robot_for(ParkingConfig())
     explicit = build_robot_for(
         ParkingConfig().replace(
@@ -145,3 +146,31 @@ def test_implicit_actuators_carry_the_adams_law(slip):
     assert m.actuator_biasprm[n, 2] == pytest.approx(
         -(theta * p.c_max_n_s_per_m + theta * h * p.exponent * spring / delta), rel=1e-12
     )
+
+
+def test_the_explicit_step_limit_is_where_euler_on_the_contact_damping_diverges():
+    """Analytic oracle: explicit Euler on m v' = -c v with the law's stiffest damping decays
+    just under the limit and grows just over it."""
+    from astropark.simulation.contact import explicit_step_limit_s
+
+    p = ContactParams()
+    m, f = 0.5, 240.0
+    limit = explicit_step_limit_s(m, f, p)
+    c = max(p.c_max_n_s_per_m, 1.5 * p.mu_s * f / p.v_stiction_m_s)
+    assert limit == pytest.approx(2 * m / c)
+    for factor, grows in ((0.99, False), (1.01, True)):
+        v, h = 1.0, factor * limit
+        for _ in range(2000):
+            v += h * (-c * v / m)
+        assert (abs(v) > 1.0) is grows, factor
+
+
+def test_reference_mode_refuses_an_unstable_step_and_defaults_to_a_converged_one():
+    from astropark.errors import UnstableStepError
+    from astropark.experiments.parking import run_parking
+
+    cfg = ParkingConfig().replace({"physics.mode": "reference", "physics.integrator": "euler"})
+    assert cfg.physics.step_s == 2.5e-6
+    with pytest.raises(UnstableStepError, match=r"physics.timestep_s = 0.0001 s is beyond the stability limit") as exc:
+        run_parking(cfg.replace({"physics.timestep_s": 1e-4}))
+    assert "for a 0.5 kg hand at 243 N; use at most 1e-05 s, or leave it unset for 2.5e-06 s" in str(exc.value)

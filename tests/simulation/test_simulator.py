@@ -15,6 +15,7 @@ from astropark.control import ArmKinematics, NormalForceMap, ParkingController
 from astropark.errors import ParameterError, PhysicsError
 from astropark.expected.model import ExpectedModelParams
 from astropark.experiments.parking import run_parking
+from astropark.metrics import FailureKind
 from astropark.simulation import LOG_COLUMNS, Simulator, build_robot
 
 PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
@@ -118,6 +119,14 @@ def test_b4_trajectory_unchanged():
     res = run_parking(builtin_studies()["B.4"].cases[0].config("travel-limited").replace(CATCH))
     before = pd.read_parquet(DATA / "b4_trajectory.parquet")
     np.testing.assert_allclose(_recorded_columns(res, before), before.to_numpy(), rtol=0, atol=1e-12)
+    # the outcome, not only the trajectory: the trailing (right) hand, nearly unloaded to turn
+    # the torso against the friction moment, lifts about 0.1 mm off the wall for 16 ms and lands
+    # again; the run then ends at rest and square, but a hand that left the wall is a bounce
+    s = res.summary
+    assert s.failure is not None and s.failure.kind is FailureKind.BOUNCE
+    assert s.failure.detail.startswith("the right hand bounced off the wall at t = 0.0770 s (off it for 16 ms")
+    assert "then landed again" in s.failure.detail
+    assert abs(s.final_vy_m_s) < 0.01 and abs(s.final_yaw_deg) < 0.1 and s.final_gap_m < 5e-4
 
 
 @pytest.mark.slow
@@ -134,3 +143,4 @@ def test_b1_meets_quality_bar(b1):
     assert abs(s.final_yaw_deg) < 1.0 and s.hand_slip_m < 5e-3
     checks = b1.quality_checks()
     assert s.at_human_case and len(checks) == 8 and all(c.passed for c in checks)
+    assert s.outcome.bar_passed and s.outcome.exit_code == 0 and s.outcome.verdict() == "PARKED, quality bar met"

@@ -224,7 +224,7 @@ def test_contact_detection_delay_is_bounded(b1_approach):
     s = b1_approach.summary
     td = s.touchdown
     cfg = b1_approach.config
-    bound = cfg.controller.control_period_s + cfg.physics.timestep_s
+    bound = cfg.controller.control_period_s + cfg.physics.step_s
     assert set(td.contact_time_s) == set(td.detected_contact_time_s) == {"left", "right"}
     for arm, delay in td.detection_delay_s.items():
         assert 0.0 <= delay <= bound + 1e-12, arm

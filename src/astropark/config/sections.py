@@ -483,7 +483,10 @@ class ExpectedConfig(_Section):
 INTEGRATORS = ("euler", "implicitfast")
 PHYSICS_MODES = ("implicit", "reference")
 #: The explicit reference: the contact law as applied forces at a 10 us Euler step.
-REFERENCE_TIMESTEP_S = 1e-5
+#: Default physics steps, s: implicit contact damping, and the explicit reference (converged
+#: from free flight).
+IMPLICIT_TIMESTEP_S = 1e-4
+REFERENCE_TIMESTEP_S = 2.5e-6
 
 
 @dataclass(frozen=True)
@@ -495,29 +498,42 @@ class PhysicsConfig(_Section):
             friction slope near zero slip, are carried by actuators at the hand tips whose
             velocity derivatives MuJoCo's ``implicitfast`` integrates implicitly, so the step can
             be large. ``reference``: the whole law applied explicitly as forces, the check
-            (use ``timestep_s = 1e-5``, see :meth:`reference`).
-        timestep_s: physics step, s. The default 1e-4 s keeps B.1, B.2 at 3.5 m/s and B.4 within
-            0.4 % of the converged reference in peak force, t_d and s
-            (``benchmarks/step_convergence.py``); 2e-4 s is unstable for B.4.
+            (see :meth:`reference`); a step beyond the explicit law's stability limit on the
+            robot's hands is refused before the run.
+        timestep_s: physics step, s; unset: :attr:`step_s`'s default for the mode. In
+            ``implicit`` mode 1e-4 s keeps B.1, B.2 at 3.5 m/s and B.4 within 0.4 % of the
+            converged reference in peak force, t_d and s (``benchmarks/step_convergence.py``);
+            2e-4 s is unstable for B.4. In ``reference`` mode 2.5e-6 s is converged from free
+            flight (B.1's peak force agrees with 5e-6 s; 1e-5 s is stable but 8 % low).
         integrator: ``implicitfast`` (needed by ``implicit`` mode) or ``euler`` (MuJoCo's
             semi-implicit Euler). RK4 cannot be split into ``mj_step1``/``mj_step2``.
     """
 
     SECTION: ClassVar[str] = "physics"
     mode: str = "implicit"
-    timestep_s: float = 1e-4
+    timestep_s: float | None = None
     integrator: str = "implicitfast"
 
     def __post_init__(self) -> None:
         self._choice("mode", PHYSICS_MODES)
-        self._positive("timestep_s")
+        if self.timestep_s is not None:
+            self._positive("timestep_s")
         if self.integrator == "rk4":
             self._fail("integrator", "euler or implicitfast (rk4 cannot be split into mj_step1/mj_step2)")
         self._choice("integrator", INTEGRATORS)
         if self.mode == "implicit" and self.integrator != "implicitfast":
             self._fail("integrator", "implicitfast in physics.mode = 'implicit' (the contact damping is implicit)")
 
+    @property
+    def step_s(self) -> float:
+        """The physics step, s: ``timestep_s`` if set, else the mode's default (1e-4 s implicit,
+        2.5e-6 s reference)."""
+        if self.timestep_s is not None:
+            return self.timestep_s
+        return REFERENCE_TIMESTEP_S if self.mode == "reference" else IMPLICIT_TIMESTEP_S
+
     @classmethod
     def reference(cls) -> PhysicsConfig:
-        """The explicit reference physics: Euler at 1e-5 s, the contact law as applied forces."""
-        return cls(mode="reference", timestep_s=REFERENCE_TIMESTEP_S, integrator="euler")
+        """The explicit reference physics: Euler at its converged step, the contact law as
+        applied forces."""
+        return cls(mode="reference", integrator="euler")

@@ -177,7 +177,7 @@ class ParkingConfig:
         require_whole_multiple(
             "controller.control_period_s",
             self.controller.control_period_s,
-            self.physics.timestep_s,
+            self.physics.step_s,
             "physics.timestep_s",
         )
 

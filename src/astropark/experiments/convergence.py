@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..config import ParkingConfig, PhysicsConfig
+from ..errors import UnstableStepError
 from .parking import run_parking
 
 #: Relative change below which the reference counts as converged.
@@ -38,7 +39,7 @@ def _run(label: str, config: ParkingConfig) -> StepResult:
     r = s.robot
     return StepResult(
         label,
-        config.physics.timestep_s,
+        config.physics.step_s,
         r.peak_force_n,
         r.peak_time_s,
         r.stabilization_time_s,
@@ -55,24 +56,23 @@ def _rel(a: float, b: float) -> float:
 
 
 def converged_reference(config: ParkingConfig, start_s: float = 1e-5, finest_s: float = 1.25e-6) -> list[StepResult]:
-    """Reference runs at start_s, start_s / 2, ... until converged (or at ``finest_s``)."""
+    """Reference runs at start_s, start_s / 2, ... until converged (or at ``finest_s``); steps
+    beyond the explicit law's stability limit for the case are skipped."""
     out: list[StepResult] = []
     dt = start_s
     while dt >= finest_s * 0.999:
         phys = PhysicsConfig(mode="reference", timestep_s=dt, integrator="euler")
-        out.append(
-            _run(
-                "reference",
-                config.replace(
-                    {
-                        "physics.mode": phys.mode,
-                        "physics.timestep_s": dt,
-                        "physics.integrator": phys.integrator,
-                        "controller.control_period_s": config.controller.control_period_s,
-                    }
-                ),
-            )
-        )
+        changes = {
+            "physics.mode": phys.mode,
+            "physics.timestep_s": dt,
+            "physics.integrator": phys.integrator,
+            "controller.control_period_s": config.controller.control_period_s,
+        }
+        try:
+            out.append(_run("reference", config.replace(changes)))
+        except UnstableStepError:
+            dt /= 2
+            continue
         if len(out) >= 2:
             a, b = out[-2], out[-1]
             if (
@@ -148,7 +148,7 @@ def step_study(cases: dict[str, ParkingConfig], steps: tuple[float, ...] = ()) -
         refs = converged_reference(cfg)
         ref = refs[-1]
         change = compare(refs[-2], ref) if len(refs) >= 2 else {}
-        for dt in (cfg.physics.timestep_s, *steps):
+        for dt in (cfg.physics.step_s, *steps):
             cand = _run("implicit", cfg.replace({"physics.timestep_s": dt}))
             m = compare(cand, ref)
             rows.append(

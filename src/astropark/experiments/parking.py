@@ -17,23 +17,25 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..config import ParkingConfig
+from ..config import ParkingConfig, PhysicsConfig
 from ..constants import ARMS
 from ..control import ArmKinematics, build_controller
 from ..control.torque_limits import JointLimits
 from ..control.touchdown import TouchdownControl, build_touchdown
-from ..errors import ParameterError
+from ..errors import ParameterError, UnstableStepError
 from ..expected.model import ExpectedModelParams, simulate
 from ..expected.provenance import at_human_case, expected_model_for, fitted_model, load_human
 from ..expected.scaling import travel_m
 from ..metrics.actuation import ActuationSummary, TouchdownSummary, touchdown_window_s
-from ..metrics.failure import FailureKind, bounced, did_not_stop, hand_left_wall, not_settled
+from ..metrics.failure import Failure, FailureKind, bounced, did_not_stop, hand_left_wall, not_settled
 from ..metrics.lateral import lateral_bound_ratio
 from ..metrics.quality import Check, quality_checks
 from ..metrics.score import ParkingScore, score
 from ..metrics.summary import RunSummary
 from ..simulation import Robot, Simulator, Trajectory, build_robot_for
+from ..simulation.contact import explicit_step_limit_s
 from ..simulation.delays import whole_ticks
+from ..simulation.hand_contact import BOUNCE_CLEARANCE_M
 from ..trials.features import StopThresholds, extract_features
 from ..trials.preprocess import PreparedTrial, prepare_trial
 from ..trials.record import ParkingRecord
@@ -112,6 +114,8 @@ def run_parking(
     robot = sim.robot
     th = human.thresholds
     duration_s, t_d_expected = record_duration_s(sc.duration_s, params, th, partial_record=partial_record)
+    if cfg.physics.mode == "reference":
+        check_explicit_step(cfg, robot, expected_peak_force_n(params, th))
     traj = sim.run(duration_s, progress=progress)
     expected = simulate(params, duration_s=max(duration_s, 1.5))
     exp_features = extract_features(expected, th)
@@ -119,7 +123,7 @@ def run_parking(
     final_gap = float(max(traj.column("gap_left_m")[-1], traj.column("gap_right_m")[-1]))
     bounce = traj.meta.get("bounce")
     # a bounce comes first: what follows it (the torso at the wall, no stop) is its consequence
-    failure = (bounced(*bounce) if bounce else None) or traj.failure or hand_left_wall(final_gap)  # type: ignore[misc]
+    failure = (_bounce(traj, *bounce) if bounce else None) or traj.failure or hand_left_wall(final_gap)  # type: ignore[misc]
     rf = extract_features(robot_rec, th)
     # Gamma against the human compares like with like: the robot's signals pass through the same
     # cleaning as the human's (force and position filtered, velocity and acceleration from
@@ -236,6 +240,27 @@ def record_duration_s(
     return float(duration_s), t_d
 
 
+def expected_peak_force_n(params: ExpectedModelParams, thresholds: StopThresholds) -> float:
+    """The expected model's peak contact force, N."""
+    return extract_features(simulate(params, duration_s=_PROBE_S), thresholds).peak_force_n
+
+
+def check_explicit_step(cfg: ParkingConfig, robot: Robot, force_n: float) -> None:
+    """Refuse a ``physics.mode = "reference"`` step beyond the explicit contact law's stability
+    limit on the robot's lightest hand pressed with ``force_n`` (the expected peak), naming
+    the step to use."""
+    model = robot.model
+    hand_kg = min(float(model.body_mass[model.site_bodyid[robot.ids[f"hand_tip_{a}"]]]) for a in ARMS)
+    limit = explicit_step_limit_s(hand_kg, force_n, cfg.contact)
+    step, default = cfg.physics.step_s, PhysicsConfig.reference().step_s
+    if step > limit:
+        raise UnstableStepError(
+            f"physics.timestep_s = {step:g} s is beyond the stability limit of the explicit contact law "
+            f"(physics.mode = 'reference') on the robot's hands: {limit:.2g} s for a {hand_kg:.3g} kg hand "
+            f"at {force_n:.0f} N; use at most {limit:.2g} s, or leave it unset for {default:g} s"
+        )
+
+
 def build_simulator(
     config: ParkingConfig,
     human: PreparedTrial | None = None,
@@ -313,6 +338,23 @@ def _limits_for(cfg: ParkingConfig, robot: Robot) -> dict[str, JointLimits] | No
     return {
         a: JointLimits((tq[f"shoulder_{a}"], tq[f"elbow_{a}"]), (sp[f"shoulder_{a}"], sp[f"elbow_{a}"])) for a in ARMS
     }
+
+
+def _bounce(traj: Trajectory, arm: str, time_s: float) -> Failure:
+    """The bounce of ``arm`` at ``time_s``, with how long the hand stayed off the wall (its tip
+    more than the bounce clearance out of it), how far it lifted, and whether it landed again."""
+    t, gap = traj.column("time_s"), traj.column(f"gap_{arm}_m")
+    after = t >= time_s - 1e-9
+    off = gap[after] > BOUNCE_CLEARANCE_M
+    if not off.any():
+        return bounced(arm, time_s)
+    back = np.flatnonzero(~off[np.argmax(off) :])
+    end = np.argmax(off) + (back[0] if back.size else off.size)
+    span = slice(int(np.argmax(off)), int(end))
+    times = t[after]
+    landed = bool(back.size)
+    off_s = float((times[end] if landed else times[-1]) - times[span.start])
+    return bounced(arm, time_s, off_s=off_s, max_gap_m=float(gap[after][span].max()), landed_again=landed)
 
 
 def _hand_slip_m(traj: Trajectory) -> float:

@@ -56,9 +56,22 @@ def no_contact(time_s: float) -> Failure:
     return Failure(FailureKind.NO_CONTACT, f"no hand reached the wall within {time_s:.3f} s of free flight")
 
 
-def bounced(arm: str, time_s: float) -> Failure:
-    """A hand that had touched the wall lost it while the robot still approached the wall."""
-    return Failure(FailureKind.BOUNCE, f"the {arm} hand bounced off the wall at t = {time_s:.4f} s")
+def bounced(
+    arm: str,
+    time_s: float,
+    *,
+    off_s: float | None = None,
+    max_gap_m: float | None = None,
+    landed_again: bool | None = None,
+) -> Failure:
+    """A hand that had touched the wall lost it while the robot still approached the wall;
+    ``off_s`` (how long it stayed off), ``max_gap_m`` (how far it lifted) and ``landed_again``
+    say what happened, where known."""
+    detail = f"the {arm} hand bounced off the wall at t = {time_s:.4f} s"
+    if off_s is not None and max_gap_m is not None:
+        then = "then landed again" if landed_again else "and did not land again"
+        detail += f" (off it for {1e3 * off_s:.0f} ms, lifting {1e3 * max_gap_m:.2f} mm, {then})"
+    return Failure(FailureKind.BOUNCE, detail)
 
 
 def diverged(message: str) -> Failure:

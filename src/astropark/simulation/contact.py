@@ -215,3 +215,16 @@ def make_palm_solver(  # type: ignore[no-untyped-def]
         return (pad if pad > 0.0 else 0.0), e1, r
 
     return solve
+
+
+def explicit_step_limit_s(mass_kg: float, normal_force_n: float, p: ContactParams) -> float:
+    """The largest physics step at which the law, applied explicitly, is stable on a body of
+    ``mass_kg`` pressed with ``normal_force_n``, s.
+
+    The law's stiffest terms are dampers: the IMPACT damping ``c_max`` along the normal, and the
+    friction's slope through zero slip, 1.5 mu_s f_n / v_s, along the wall. Explicit (Euler)
+    integration of m v' = -c v is stable for dt < 2 m / c; the limit is that of the stiffer of
+    the two. (The spring k delta^e is far softer at the forces of a parking.)
+    """
+    damping = max(p.c_max_n_s_per_m, 1.5 * p.mu_s * max(normal_force_n, 0.0) / p.v_stiction_m_s)
+    return 2.0 * mass_kg / damping

@@ -394,7 +394,7 @@ def build_robot(
             raise RobotModelError(f"{source}: the keyframe name {key!r} is reserved for the start states")
     _geometry(model, source)  # the file's own arms must be valid before they are changed
     scale = scenario.mass_kg / float(np.sum(model.body_mass))
-    spec.option.timestep = physics.timestep_s
+    spec.option.timestep = physics.step_s
     spec.option.integrator = INTEGRATORS[physics.integrator]
     _apply_overrides(spec, model, robot, scale)
     limits = _apply_actuator_limits(spec, actuators or ActuatorConfig())
