@@ -109,7 +109,7 @@ def _momentum_error(timestep_s: float, settings: dict | None = None) -> tuple[fl
 
     sim.step_control_period = step  # type: ignore[method-assign]
     sim.on_step = probe
-    p0 = _momentum_x(model, scratch, sim.reset(), com, mass)
+    p0 = _momentum_x(model, scratch, sim.start_state(), com, mass)
     traj = sim.run(0.03)
     assert traj.meta["contact_time_s"], "the hands must touch within the run"
     arr = np.array(samples)

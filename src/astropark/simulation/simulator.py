@@ -13,14 +13,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
 
 from ..config import ContactParams, SensingConfig
 from ..constants import ARMS
-from ..control.controller import SensorReadings
+from ..control.controller import ControlOutput, SensorReadings
 from ..control.protocol import Controller
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, no_contact, torso_hit_wall
@@ -72,7 +72,7 @@ class Simulator:
         self.actuation_delay_s = actuation_delay_s
         self.on_step = on_step
 
-    def reset(self) -> mujoco.MjData:
+    def start_state(self) -> mujoco.MjData:
         """A fresh start state (the robot's ``approach`` or ``contact`` keyframe, as
         ``scenario.start`` says), kinematics computed."""
         model = self.robot.model
@@ -168,80 +168,172 @@ class Simulator:
 
     def run(self, duration_s: float, *, progress: Callable[[float, float], None] | None = None) -> Trajectory:
         """Simulate from the start state until ``duration_s`` seconds after the first contact
-        (a run that never touches the wall ends after :meth:`_max_ticks`) and return the log."""
+        (a run that never touches the wall ends after :meth:`_max_ticks`) and return the log:
+        :meth:`reset`, then :meth:`step` until the run ends, then :meth:`trajectory`."""
+        self.reset(duration_s)
+        k = 0
+        while not self.step().done:
+            k += 1
+            if progress is not None and k % 50 == 0:
+                ep = self._episode
+                progress(ep.t, ep.t_end if ep.t_end is not None else ep.t + duration_s)
+        if progress is not None:
+            progress(self._episode.t, self._episode.t)
+        return self.trajectory()
+
+    def reset(self, duration_s: float) -> SensorReadings:
+        """Start a run of ``duration_s`` seconds after the first contact from the start state:
+        the controller is reset, and the readings of the first control tick are returned."""
         require_positive("duration_s", duration_s)
         robot = self.robot
-        ids = robot.ids
-        data = self.reset()
-        wall = robot.wall_x_m
-        front = ids["torso_front"]
+        data = self.start_state()
         hands = self._hands(data)
-        sensors = self._sensors()
-        # the controller acts now on what it sensed that many ticks ago (its clock is current)
-        sensed = DelayLine[SensorReadings](
-            whole_ticks(self.sensing.delay_s, self.control_period_s) if self.sensing else 0
-        )
-        # the commands on their way to the drives; none has arrived at the start
-        act_ticks = whole_ticks(self.actuation_delay_s, self.control_period_s)
-        commanded = DelayLine[dict[str, tuple[float, float]]](act_ticks, fill=_NO_TORQUE)
         n_max = self._max_ticks(duration_s) if self.approaching else whole_ticks(duration_s, self.control_period_s)
         log = TrajectoryLog(n_max + 1)
-        logger = TickLogger(log, ids, wall)
-        drives = _Drives(robot, data)
-        site_xpos = data.site_xpos
-        failure: Failure | None = None
-        bounce: tuple[str, float] | None = None
+        act_ticks = whole_ticks(self.actuation_delay_s, self.control_period_s)
+        ep = _Episode(
+            data=data,
+            hands=hands,
+            sensors=self._sensors(),
+            # the controller acts now on what it sensed that many ticks ago (its clock is current)
+            sensed=DelayLine[SensorReadings](
+                whole_ticks(self.sensing.delay_s, self.control_period_s) if self.sensing else 0
+            ),
+            # the commands on their way to the drives; none has arrived at the start
+            commanded=DelayLine[dict[str, tuple[float, float]]](act_ticks, fill=_NO_TORQUE),
+            act_ticks=act_ticks,
+            n_max=n_max,
+            log=log,
+            logger=TickLogger(log, robot.ids, robot.wall_x_m),
+            drives=_Drives(robot, data),
+            t0=float(data.time),
+            warn0=int(sum(w.number for w in data.warning)),
+            t_end=None if self.approaching else duration_s,
+            duration_s=duration_s,
+        )
+        self._episode = ep
         self.controller.reset(in_contact=not self.approaching)
-        t0 = float(data.time)
-        warn0 = int(sum(w.number for w in data.warning))
-        rows = 0
-        t_end = None if self.approaching else duration_s
-        v_stop = self.controller.declaration.v_stop_m_s
-        detected: dict[str, float] = {}  # when the controller first said each hand had landed
-        for k in range(n_max + 1):
-            t = float(data.time) - t0
-            readings = sensors.read(data.sensordata, t, hands.normal_force_n)
-            if sensed.ticks:
-                readings = replace(sensed(readings), time_s=t)
-            out = self.controller.compute(readings)
+        ep.readings = self._read(ep)
+        return ep.readings
+
+    def _read(self, ep: _Episode) -> SensorReadings:
+        """The controller's readings at the current state (delayed as the sensing says)."""
+        t = float(ep.data.time) - ep.t0
+        readings = ep.sensors.read(ep.data.sensordata, t, ep.hands.normal_force_n)
+        if ep.sensed.ticks:
+            readings = replace(ep.sensed(readings), time_s=t)
+        return readings
+
+    def step(self, torque_n_m: dict[str, tuple[float, float]] | None = None) -> StepResult:
+        """One control tick: the controller computes from the current readings, its torques (or
+        ``torque_n_m``, per arm (shoulder, elbow), N m, in their place) go to the drives, the
+        tick is logged and checked, and the physics advances one control period.
+
+        Returns:
+            The controller's output, the next readings, and whether the run has ended (its
+            duration after contact is up, the torso touched the wall, or no contact came).
+
+        Raises:
+            PhysicsError: the simulation diverged.
+            RuntimeError: no run was started with :meth:`reset`, or it has ended.
+        """
+        ep = getattr(self, "_episode", None)
+        if ep is None or ep.done:
+            raise RuntimeError("no run in progress: call reset() first")
+        data, hands, readings = ep.data, ep.hands, ep.readings
+        t = float(data.time) - ep.t0
+        out = self.controller.compute(readings)
+        if torque_n_m is not None:
+            out = replace(out, torque_n_m=torque_n_m)
+        for a in ARMS:
+            if out.contact[a] and a not in ep.detected:
+                ep.detected[a] = readings.time_s
+        applied = ep.drives.set(ep.commanded(out.torque_n_m))
+        ep.logger.write(ep.k, t, data, out, hands, applied, readings)
+        ep.rows = ep.k + 1
+        if ep.bounce is None:
+            x_dof = self.robot.ids["torso_x_dof"]
             for a in ARMS:
-                if out.contact[a] and a not in detected:
-                    detected[a] = readings.time_s
-            applied = drives.set(commanded(out.torque_n_m))
-            logger.write(k, t, data, out, hands, applied, readings)
-            rows = k + 1
-            if bounce is None:
-                for a in ARMS:
-                    # a hand off the wall while the robot still approaches it: a bounce
-                    if hands.lost_contact[a] and data.qvel[ids["torso_x_dof"]] > v_stop:
-                        bounce = (a, t)
-            hands.reset_peak()
-            if t_end is None and hands.touched_at_s:
-                t_end = min(hands.touched_at_s.values()) - t0 + duration_s
-            if k == n_max or (t_end is not None and t >= t_end - 1e-9):
-                break
-            if site_xpos[front, 0] >= wall:
-                failure = torso_hit_wall(t)
-                break
+                # a hand off the wall while the robot still approaches it: a bounce
+                if hands.lost_contact[a] and data.qvel[x_dof] > self.controller.declaration.v_stop_m_s:
+                    ep.bounce = (a, t)
+        hands.reset_peak()
+        if ep.t_end is None and hands.touched_at_s:
+            ep.t_end = min(hands.touched_at_s.values()) - ep.t0 + ep.duration_s
+        ep.t = t
+        if ep.k == ep.n_max or (ep.t_end is not None and t >= ep.t_end - 1e-9):
+            ep.done = True
+        elif data.site_xpos[self.robot.ids["torso_front"], 0] >= self.robot.wall_x_m:
+            ep.failure = torso_hit_wall(t)
+            ep.done = True
+        else:
             self.step_control_period(data, hands)
-            if progress is not None and k % 50 == 0:
-                progress(t, t_end if t_end is not None else t + duration_s)
-        if progress is not None:
-            progress(float(data.time) - t0, float(data.time) - t0)
-        if int(sum(w.number for w in data.warning)) > warn0:
+            ep.k += 1
+            ep.readings = self._read(ep)
+            ep.t = float(data.time) - ep.t0
+        return StepResult(out, ep.readings, ep.done)
+
+    def trajectory(self) -> Trajectory:
+        """The log of the run so far (the whole run once :meth:`step` said it ended).
+
+        Raises:
+            PhysicsError: MuJoCo warned during the run.
+        """
+        ep = self._episode
+        data, hands = ep.data, ep.hands
+        if int(sum(w.number for w in data.warning)) > ep.warn0:
             names = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
-        touched = {a: v - t0 for a, v in hands.touched_at_s.items()}
-        meta = self._meta(touched, detected, bounce, act_ticks)
-        if self.approaching and not touched and failure is None:
-            failure = no_contact(float(data.time) - t0)
+        touched = {a: v - ep.t0 for a, v in hands.touched_at_s.items()}
+        meta = self._meta(touched, ep.detected, ep.bounce, ep.act_ticks)
+        failure = ep.failure
+        if self.approaching and not touched and failure is None and ep.done:
+            failure = no_contact(float(data.time) - ep.t0)
         return Trajectory(
-            data=log.data[:rows].copy(),
-            mass_kg=robot.total_mass_kg,
-            s_max_m=robot.s_max_m,
+            data=ep.log.data[: ep.rows].copy(),
+            mass_kg=self.robot.total_mass_kg,
+            s_max_m=self.robot.s_max_m,
             failure=failure,
             meta=meta,  # type: ignore[arg-type]
         )
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one control tick gave: the controller's output, the readings of the next tick, and
+    whether the run has ended."""
+
+    output: ControlOutput
+    readings: SensorReadings
+    done: bool
+
+
+@dataclass(eq=False)
+class _Episode:
+    """The state of one run between :meth:`Simulator.reset` and its end."""
+
+    data: mujoco.MjData
+    hands: HandContact | ImplicitHandContact
+    sensors: SensorReader
+    sensed: DelayLine[SensorReadings]
+    commanded: DelayLine[dict[str, tuple[float, float]]]
+    act_ticks: int
+    n_max: int
+    log: TrajectoryLog
+    logger: TickLogger
+    drives: _Drives
+    t0: float
+    warn0: int
+    t_end: float | None
+    duration_s: float
+    readings: SensorReadings | None = None
+    k: int = 0
+    rows: int = 0
+    t: float = 0.0
+    done: bool = False
+    failure: Failure | None = None
+    bounce: tuple[str, float] | None = None
+    detected: dict[str, float] = field(default_factory=dict)
 
 
 _NO_TORQUE = {a: (0.0, 0.0) for a in ARMS}
