@@ -11,7 +11,18 @@ import pytest
 import astropark
 
 ROOT = Path(astropark.__file__).parent
-SUBPACKAGES = ("config", "trials", "metrics", "expected", "control", "simulation", "experiments", "reporting", "cli")
+SUBPACKAGES = (
+    "config",
+    "trials",
+    "metrics",
+    "expected",
+    "control",
+    "simulation",
+    "experiments",
+    "reporting",
+    "envs",
+    "cli",
+)
 #: Stage -> the astropark stages it may import (besides errors and constants).
 ALLOWED = {
     "config": set(),
@@ -22,6 +33,7 @@ ALLOWED = {
     "simulation": {"config", "control", "metrics", "trials"},
     "experiments": {"config", "trials", "metrics", "expected", "control", "simulation"},
     "reporting": {"config", "trials", "metrics", "expected", "control", "simulation", "experiments"},
+    "envs": {"config", "control", "metrics", "simulation", "experiments"},
     "cli": set(SUBPACKAGES),
 }
 

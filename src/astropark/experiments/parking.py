@@ -107,16 +107,56 @@ def run_parking(
         ParameterError: ``scenario.duration_s`` is too short to judge the parking (unless
             ``partial_record``); the message gives the duration to use.
     """
+    run = prepare_parking(config, partial_record=partial_record)
+    return run.score(run.simulator.run(run.duration_s, progress=progress))
+
+
+@dataclass(frozen=True, eq=False)
+class PreparedParking:
+    """A parking ready to simulate: its simulator, the human and expected model it is judged
+    against, and its record's length. :func:`run_parking` is ``prepare_parking(cfg)`` then
+    ``score(simulator.run(duration_s))``; a stepping front end (the Gymnasium environment)
+    drives ``simulator.reset``/``step`` itself and scores the trajectory the same way.
+
+    Attributes:
+        config: the run's configuration.
+        simulator: the robot, its controller and the loop.
+        human: the prepared human trial.
+        params: the expected model the robot follows.
+        duration_s: the record's length after the first contact, s.
+        expected_t_d_s: the expected model's stabilization time, s.
+    """
+
+    config: ParkingConfig
+    simulator: Simulator
+    human: PreparedTrial
+    params: ExpectedModelParams
+    duration_s: float
+    expected_t_d_s: float
+
+    def score(self, traj: Trajectory) -> ParkingResult:
+        """The run's result from its trajectory: failures, features, Gamma, the summary."""
+        return _score(self, traj)
+
+
+def prepare_parking(config: ParkingConfig | None = None, *, partial_record: bool = False) -> PreparedParking:
+    """Build a parking's simulator and check its record's length and physics step before any
+    simulation (see :func:`run_parking` for ``partial_record`` and the errors)."""
     cfg = config or ParkingConfig()
-    sc = cfg.scenario
     human = load_human(cfg.expected)
     sim, params = build_simulator(cfg, human)
-    robot = sim.robot
     th = human.thresholds
-    duration_s, t_d_expected = record_duration_s(sc.duration_s, params, th, partial_record=partial_record)
+    duration_s, t_d = record_duration_s(cfg.scenario.duration_s, params, th, partial_record=partial_record)
     if cfg.physics.mode == "reference":
-        check_explicit_step(cfg, robot, expected_peak_force_n(params, th))
-    traj = sim.run(duration_s, progress=progress)
+        check_explicit_step(cfg, sim.robot, expected_peak_force_n(params, th))
+    return PreparedParking(cfg, sim, human, params, duration_s, t_d)
+
+
+def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
+    cfg, human, params, duration_s, t_d_expected = run.config, run.human, run.params, run.duration_s, run.expected_t_d_s
+    sc = cfg.scenario
+    robot = run.simulator.robot
+    th = human.thresholds
     expected = simulate(params, duration_s=max(duration_s, 1.5))
     exp_features = extract_features(expected, th)
     robot_rec = traj.to_record()

@@ -224,10 +224,16 @@ class Simulator:
             readings = replace(ep.sensed(readings), time_s=t)
         return readings
 
-    def step(self, torque_n_m: dict[str, tuple[float, float]] | None = None) -> StepResult:
+    def step(
+        self,
+        torque_n_m: dict[str, tuple[float, float]] | None = None,
+        *,
+        extra_torque_n_m: dict[str, tuple[float, float]] | None = None,
+    ) -> StepResult:
         """One control tick: the controller computes from the current readings, its torques (or
-        ``torque_n_m``, per arm (shoulder, elbow), N m, in their place) go to the drives, the
-        tick is logged and checked, and the physics advances one control period.
+        ``torque_n_m`` in their place, plus ``extra_torque_n_m``; per arm (shoulder, elbow),
+        N m) go to the drives within their limits, the tick is logged and checked, and the
+        physics advances one control period.
 
         Returns:
             The controller's output, the next readings, and whether the run has ended (its
@@ -245,6 +251,12 @@ class Simulator:
         out = self.controller.compute(readings)
         if torque_n_m is not None:
             out = replace(out, torque_n_m=torque_n_m)
+        if extra_torque_n_m is not None:
+            tau = out.torque_n_m
+            out = replace(
+                out,
+                torque_n_m={a: (tau[a][0] + extra_torque_n_m[a][0], tau[a][1] + extra_torque_n_m[a][1]) for a in ARMS},
+            )
         for a in ARMS:
             if out.contact[a] and a not in ep.detected:
                 ep.detected[a] = readings.time_s
@@ -272,6 +284,17 @@ class Simulator:
             ep.readings = self._read(ep)
             ep.t = float(data.time) - ep.t0
         return StepResult(out, ep.readings, ep.done)
+
+    @property
+    def bounce(self) -> tuple[str, float] | None:
+        """The run's first bounce so far (the hand and its time, s), or ``None``."""
+        ep = getattr(self, "_episode", None)
+        return None if ep is None else ep.bounce
+
+    def last_row(self) -> dict[str, float]:
+        """The log's row of the last control tick, by column name (SI units in the names)."""
+        ep = self._episode
+        return dict(zip(ep.log.columns, ep.log.data[max(ep.rows - 1, 0)].tolist(), strict=True))
 
     def trajectory(self) -> Trajectory:
         """The log of the run so far (the whole run once :meth:`step` said it ended).
