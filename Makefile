@@ -3,11 +3,12 @@
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
-# The main job needs only the runtime dependencies; the tests add pytest, Dask, Ray and ruff.
+# The main job needs only the runtime dependencies; the tests add pytest, Dask, Ray, Gymnasium,
+# ruff and mypy.
 RUNTIME := $(VENV)/.astropark-runtime
 STAMP   := $(VENV)/.astropark-test
 
-.PHONY: install test lint demo bench report system-deps clean
+.PHONY: install test lint typecheck demo bench report system-deps clean
 
 $(VENV)/bin/python:
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "astropark needs Python >= 3.11, found " + sys.version.split()[0])'
@@ -24,11 +25,16 @@ $(STAMP): pyproject.toml | $(VENV)/bin/python
 
 install: $(RUNTIME)
 
-test: $(STAMP)
+# the tests begin with the linter and the type checker: a style or type error fails them too
+test: lint typecheck
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff format --check src tests benchmarks examples
+
+typecheck: $(STAMP)
+	$(BIN)/mypy
 
 demo: $(RUNTIME)
 	$(BIN)/astropark fit

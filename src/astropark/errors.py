@@ -75,7 +75,7 @@ def require_whole_multiple(name: str, period: float, step: float, step_name: str
     return int(n)
 
 
-def checked_replace(obj, label: str, **changes):  # type: ignore[no-untyped-def]
+def checked_replace(obj, label: str, **changes):
     """``dataclasses.replace`` that names unknown fields in a :class:`ParameterError` (the
     dataclass's own ``__post_init__`` validates the new values)."""
     import dataclasses

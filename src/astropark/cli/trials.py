@@ -192,7 +192,7 @@ def evaluate(
     )
 
 
-def _run_source(run: Path):  # type: ignore[no-untyped-def]
+def _run_source(run: Path):
     """(trial file, human label, the run's human, the run's s_max) for a run folder or a file."""
     if not run.is_dir():
         return run, "", None, None

@@ -48,6 +48,7 @@ b max(v_x, 0) that soaks up residual approach speed; it never keeps pushing a bo
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from ..config import ControllerConfig, TouchdownConfig
@@ -206,11 +207,12 @@ class ParkingController:
             td.detect(s.time_s, s.hand_force_n, s.hand_range_m)
             first = td.first_contact_s
             if first is None:  # free flight: both hands on the approach servo
-                torques, limited = {}, False
+                approach: dict[str, tuple[float, float]] = {}
+                limited = False
                 for arm in ARMS:
-                    torques[arm], cut = self._approach_torque(arm, states[arm], s)
+                    approach[arm], cut = self._approach_torque(arm, states[arm], s)
                     limited = limited or cut
-                return ControlOutput(torques, 0.0, v_x, 1.0, limited, {a: False for a in ARMS})
+                return ControlOutput(approach, 0.0, v_x, 1.0, limited, {a: False for a in ARMS})
             t_contact = first
         time_s = s.time_s - t_contact  # the expected model's time, from the first contact
         # the travel since contact of the body the policy follows: its velocity integrated
@@ -336,7 +338,7 @@ class ParkingController:
 
     def _qp_wall_forces(
         self,
-        states: dict[str, tuple[float, ...]],
+        states: Mapping[str, tuple[float, ...]],
         extra: dict[str, tuple[float, float, float]],
         total: float,
         v_x: float,
@@ -346,7 +348,7 @@ class ParkingController:
         d_y: float,
         press_n: float,
         xy: tuple[float, float],
-        qd: dict[str, tuple[float, ...]],
+        qd: Mapping[str, tuple[float, ...]],
     ) -> tuple[dict[str, tuple[float, float]], bool]:
         """The landed hands' wall forces from one QP (:mod:`.contact_qp`)."""
         arms = [a for a in ARMS if a in extra]

@@ -29,6 +29,6 @@ ENV_IDS = ("astropark/Parking-v0", "astropark/ParkingTorque-v0")
 
 for _id, _mode in zip(ENV_IDS, ("residual", "torque"), strict=True):
     if _id not in gymnasium.registry:
-        gymnasium.register(id=_id, entry_point=ParkingEnv, kwargs={"action_mode": _mode})
+        gymnasium.register(id=_id, entry_point="astropark.envs.parking_env:ParkingEnv", kwargs={"action_mode": _mode})
 
 __all__ = ["ENV_IDS", "OBSERVATION_NAMES", "ParkingEnv", "RewardWeights"]

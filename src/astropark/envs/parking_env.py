@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -115,7 +115,7 @@ class ParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         render_mode: none is supported (``astropark animate`` renders a run folder).
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
+    metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 (Gymnasium's class attribute)
 
     def __init__(
         self,

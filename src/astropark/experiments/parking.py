@@ -406,9 +406,9 @@ def _hand_slip_m(traj: Trajectory) -> float:
 def _touchdown_summary(traj: Trajectory, params: ExpectedModelParams, plan: dict[str, float | str]) -> TouchdownSummary:
     meta = traj.meta
     t = traj.column("time_s")
-    t_c = float(meta.get("first_contact_time_s", 0.0))  # type: ignore[arg-type]
+    t_c = float(meta.get("first_contact_time_s", 0.0))
     window = touchdown_window_s(params.t_s_s)
-    period = float(meta.get("control_period_s", 0.0))  # type: ignore[arg-type]
+    period = float(meta.get("control_period_s", 0.0))
     # each row holds the largest force of the control period ending at it, at the physics step
     rows = (t > t_c) & (t - period < t_c + window) if math.isfinite(t_c) else np.zeros_like(t, dtype=bool)
     peak = float(np.max(traj.column("fn_max_in_period_n")[rows], initial=0.0))

@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from ..config import SCALINGS, ConfigError, ParkingConfig, flatten
 from ..config.tree import read_toml_file
@@ -142,7 +142,7 @@ def case_row(
         )
         return row
     doc = result.to_json_dict()
-    robot = dict(doc["robot"])  # type: ignore[arg-type]
+    robot = dict(cast(dict[str, Any], doc["robot"]))
     reason = robot["reason"]
     travel, s_max = result.summary.expected_travel_m, result.summary.s_max_m
     if travel >= s_max:
@@ -152,7 +152,7 @@ def case_row(
     row.update(
         {
             "robot": {k: robot[k] for k in feature_keys},
-            "expected": {k: v for k, v in doc["expected"].items() if k != "gamma"},  # type: ignore[union-attr]
+            "expected": {k: v for k, v in cast(dict[str, Any], doc["expected"]).items() if k != "gamma"},
             "expected_parameters": doc["expected_parameters"],
             "expected_travel_m": travel,
             "s_max_m": s_max,

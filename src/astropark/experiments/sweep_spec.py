@@ -136,7 +136,7 @@ class SweepSpec:
         for name in (*plain, *scaled):
             entry = self.random[name]
             kind = next(k for k in entry if k in DISTRIBUTIONS)
-            factor = float(out[entry["per"]]) if "per" in entry else 1.0
+            factor = float(out[str(entry["per"])]) if "per" in entry else 1.0
             low, high = entry.get("within", (-math.inf, math.inf))
             for _ in range(_MAX_REDRAWS):
                 value = _draw(rng, kind, entry[kind])

@@ -104,7 +104,7 @@ class RunSummary:
 
         checks = quality_checks(self)
         outcome = self.outcome
-        robot = self.robot.to_json_dict() | {
+        robot: dict[str, object] = self.robot.to_json_dict() | {
             "gamma": finite_or_none(self.gamma),
             "gamma_vs_expected": finite_or_none(self.gamma_vs_expected),
             "gamma_two_sided": finite_or_none(self.gamma_two_sided),

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import pandas as pd
@@ -39,7 +40,7 @@ def _frames_index(t: np.ndarray, fps: float, slowdown: float) -> np.ndarray:
     return np.searchsorted(t, np.linspace(0.0, t[-1], n)).clip(0, len(t) - 1)
 
 
-def _robot_for(summary: dict):  # type: ignore[no-untyped-def]
+def _robot_for(summary: dict):
     from ..config import ParkingConfig
     from ..simulation import build_robot_for
 
@@ -122,6 +123,8 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
 
 def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[int, int]) -> list[np.ndarray]:
     """The same scene drawn with matplotlib (no GL needed)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     from .plotting import subplots
 
     robot = _robot_for(summary)
@@ -164,8 +167,9 @@ def render_matplotlib(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tu
                     arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 2},
                 )
         ax.set_title(caption(row))
-        fig.canvas.draw()
-        frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
+        canvas = cast(FigureCanvasAgg, fig.canvas)  # subplots gives every figure an Agg canvas
+        canvas.draw()
+        frames.append(np.asarray(canvas.buffer_rgba())[..., :3].copy())
     return frames
 
 
@@ -247,8 +251,8 @@ def animate(
     if fmt == "mp4":
         with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
             for fr in frames:
-                writer.append_data(fr)
+                cast(Any, writer).append_data(fr)
     else:
         # Pillow's GIF writer takes the frame delay in milliseconds
-        imageio.mimsave(path, frames, duration=gif_frame_delay_ms(fps), loop=0)
+        imageio.mimsave(path, list[Any](frames), duration=gif_frame_delay_ms(fps), loop=0)
     return path, used

@@ -57,7 +57,7 @@ class CaseRun:
 STARTS = ("approach", "catch")
 
 
-def _run_case(study: str, case, scaling: str, cache: Path, reuse: bool, start: str) -> CaseRun:  # type: ignore[no-untyped-def]
+def _run_case(study: str, case, scaling: str, cache: Path, reuse: bool, start: str) -> CaseRun:
     stem = f"{study}_{case.name}_{scaling}_{start}".replace("/", "_")
     tp, rp = cache / f"{stem}.parquet", cache / f"{stem}.json"
     code = code_fingerprint()
@@ -305,6 +305,8 @@ def _scaling_rows() -> list[dict[str, Any]]:
     for m, v0, k, t_s, c_ts, s_c in PAPER_SCALING_TABLE:
         ours = scale_paper(m, v0)
         limited = scale_travel_limited(m, v0)
+        printed = paper_table_params(m, v0)
+        assert printed is not None  # every row of the table is a printed case
         rows.append(
             {
                 "m": m,
@@ -318,7 +320,7 @@ def _scaling_rows() -> list[dict[str, Any]]:
                 "c_diff": ours.c_ts_n_s_per_m / c_ts - 1,
                 "sc_paper": s_c,
                 "sc_ours": ours.s_c_n_s_per_m2,
-                "travel_paper": travel_m(paper_table_params(m, v0)),
+                "travel_paper": travel_m(printed),
                 "travel_ours": travel_m(ours),
                 "travel_limited": travel_m(limited),
                 "alpha": limited.t_s_s / ours.t_s_s,

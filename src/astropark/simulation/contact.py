@@ -94,7 +94,7 @@ def tangential_force(slip_m_s: float, f_n: float, contact: ContactParams) -> flo
     return friction_coefficient(slip_m_s, contact) * f_n
 
 
-def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
+def make_hand_force(p: ContactParams):
     """A fast, closure-compiled version of the law: ``f(delta, delta_rate, slip) -> (f_n, f_t)``.
 
     Same mathematics as :func:`normal_force` and :func:`tangential_force` (the tests check them
@@ -145,9 +145,7 @@ def make_hand_force(p: ContactParams):  # type: ignore[no-untyped-def]
 # pad surface sits at the tip when relaxed), the surface's penetration is delta_h - e.
 
 
-def make_palm_solver(  # type: ignore[no-untyped-def]
-    p: ContactParams, stiffness_n_per_m: float, damping_n_s_per_m2: float, travel_m: float, h: float
-):
+def make_palm_solver(p: ContactParams, stiffness_n_per_m: float, damping_n_s_per_m2: float, travel_m: float, h: float):
     """The series pad-wall balance over one physics step of ``h`` seconds, backward Euler in the
     pad's compression: ``solve(delta_h, delta_h_rate, e0, r0) -> (force_n, e1, r)``.
 

@@ -132,7 +132,7 @@ class HandContact(_ContactRecords):
         #: Nothing to record after the step: the forces above are the ones applied.
         self.after_step = lambda: None
 
-    def _palm_hand_force(self, params: ContactParams, palm: Palm, h: float):  # type: ignore[no-untyped-def]
+    def _palm_hand_force(self, params: ContactParams, palm: Palm, h: float):
         """The law through each hand's compliant palm: (delta, rate, slip, arm) -> (f_n, f_t);
         advances the palm's compression by one step."""
         solve = make_palm_solver(params, palm.stiffness_n_per_m, palm.damping_n_s_per_m2, palm.travel_m, h)

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
 
 from ..constants import ARMS
@@ -68,7 +69,7 @@ class TrajectoryLog:
         """Column indices of ``names``, for :meth:`put` (unknown names raise ``KeyError``)."""
         return np.array([self._index[n] for n in names], dtype=int)
 
-    def put(self, row: int, group: np.ndarray, values: Iterable[float] | np.ndarray) -> None:
+    def put(self, row: int, group: np.ndarray, values: npt.ArrayLike) -> None:
         """Write ``values`` into the columns of ``group`` in ``row``."""
         self.data[row, group] = values
 
@@ -76,12 +77,12 @@ class TrajectoryLog:
         """Write one value by column name."""
         self.data[row, self._index[name]] = value
 
-    def row_writer(self, names: Iterable[str]) -> Callable[[int, Iterable[float]], None]:
+    def row_writer(self, names: Iterable[str]) -> Callable[[int, npt.ArrayLike], None]:
         """A writer of ``names``' values into a row in one assignment (for per-tick logging)."""
         group = self.group(names)
         data = self.data
 
-        def write(row: int, values: Iterable[float]) -> None:
+        def write(row: int, values: npt.ArrayLike) -> None:
             data[row, group] = values
 
         return write
@@ -141,7 +142,7 @@ class TickLogger:
         self._tips = (ids["hand_tip_left"], ids["hand_tip_right"])
         self._wall = wall_x_m
 
-    def write(self, row: int, time_s: float, data, out, hands, applied, readings) -> None:  # type: ignore[no-untyped-def]
+    def write(self, row: int, time_s: float, data, out, hands, applied, readings) -> None:
         """Log ``data`` (MuJoCo state), ``out`` (the controller's output), ``hands`` (the contact),
         ``applied`` (the four motor torques the drives give, N m) and ``readings`` (the sensors)."""
         q, v = data.qpos[self._q].tolist(), data.qvel[self._v].tolist()

@@ -11,6 +11,7 @@ White Gaussian noise (``sensing.*``) is added per reading, from the run's seed.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 
 import mujoco
@@ -84,7 +85,7 @@ class SensorReader:
             rng = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"hand_range_{a}")
             self._setback[a] = float(model.site_pos[tip][0] - model.site_pos[rng][0])
         self.noise = noise if noise is not None and noise.active else None
-        self._rng = np.random.default_rng(noise.seed) if self.noise is not None else None
+        self._rng = np.random.default_rng(self.noise.seed) if self.noise is not None else None
         self._estimator = (
             VelocityEstimator(noise.accel_noise_m_s2, noise.position_noise_m)
             if noise is not None and noise.estimator == "kalman"
@@ -120,8 +121,8 @@ class SensorReader:
             torso_omega_rad_s=sd[i["omega"]],
             torso_position_m=(sd[i["px"]], sd[i["py"]]),
             torso_velocity_m_s=(sd[i["vx"]], sd[i["vy"]]),
-            q_rad=q,  # type: ignore[arg-type]
-            qd_rad_s=qd,  # type: ignore[arg-type]
+            q_rad=q,
+            qd_rad_s=qd,
             hand_force_n=dict(hand_force_n),
             com_velocity_m_s=(sd[i["com_vx"]], sd[i["com_vy"]]),
             hand_range_m={a: (r - self._setback[a] if r >= 0.0 else None) for a, r in ranges.items()},
@@ -137,9 +138,10 @@ class SensorReader:
         bx, by = sd[i["ax"]], sd[i["ay"]]
         acc = [c * bx - s_ * by, s_ * bx + c * by]
         if n is not None and (n.accel_noise_m_s2 or n.accel_bias_m_s2):
+            assert rng is not None  # noise on: its generator exists
             acc = [
                 a + n.accel_bias_m_s2 + (rng.normal(0, n.accel_noise_m_s2) if n.accel_noise_m_s2 else 0.0) for a in acc
-            ]  # type: ignore[union-attr]
+            ]
         if not self._primed:
             self._primed = True
             if n.preroll_s > 0.0:  # type: ignore[union-attr]
@@ -227,10 +229,15 @@ def _noisy(s: SensorReadings, n: SensingConfig, rng: np.random.Generator) -> Sen
         else s.hand_force_n,
         torso_yaw_rad=s.torso_yaw_rad + g(0, ang) if ang else s.torso_yaw_rad,
         torso_omega_rad_s=s.torso_omega_rad_s + g(0, rate) if rate else s.torso_omega_rad_s,
-        torso_position_m=tuple(v + g(0, n.position_noise_m) for v in s.torso_position_m)
+        torso_position_m=_plus_noise(s.torso_position_m, g, n.position_noise_m)  # type: ignore[arg-type]
         if n.position_noise_m
         else s.torso_position_m,
         torso_velocity_m_s=velocity(s.torso_velocity_m_s) if (vel or bias) else s.torso_velocity_m_s,
-        q_rad={a: tuple(v + g(0, ang) for v in q) for a, q in s.q_rad.items()} if ang else s.q_rad,
-        qd_rad_s={a: tuple(v + g(0, rate) for v in q) for a, q in s.qd_rad_s.items()} if rate else s.qd_rad_s,
+        q_rad={a: _plus_noise(q, g, ang) for a, q in s.q_rad.items()} if ang else s.q_rad,  # type: ignore[misc]
+        qd_rad_s={a: _plus_noise(q, g, rate) for a, q in s.qd_rad_s.items()} if rate else s.qd_rad_s,  # type: ignore[misc]
     )
+
+
+def _plus_noise(values: tuple[float, ...], gauss: Callable[[float, float], float], sigma: float) -> tuple[float, ...]:
+    """``values`` plus independent zero-mean Gaussian noise of ``sigma`` each, in order."""
+    return tuple(v + gauss(0, sigma) for v in values)
