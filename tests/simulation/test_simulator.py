@@ -4,11 +4,11 @@ and against the trajectory of the previous release."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from regression_cases import CASES, DATA, recorded_with
 
 from astropark.config import ContactParams, ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
 from astropark.control import ArmKinematics, NormalForceMap, ParkingController
@@ -19,7 +19,6 @@ from astropark.metrics import FailureKind
 from astropark.simulation import LOG_COLUMNS, Simulator, build_robot
 
 PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
-DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def _sim(physics=None, control_period_s=1e-3, contact=None, noise=None):
@@ -78,13 +77,9 @@ def test_trajectory_dataframe_and_parquet(tmp_path):
     assert back.equals(df)
 
 
-#: The catch start with unlimited drives: the physics the regression data were recorded with.
-CATCH = {"scenario.start": "catch", "actuators.set": "unlimited"}
-
-
 @pytest.fixture(scope="module")
 def b1():
-    return run_parking(ParkingConfig().replace(CATCH))
+    return run_parking(CASES["b1_trajectory.parquet"]())
 
 
 def _recorded_columns(result, before: pd.DataFrame) -> np.ndarray:
@@ -99,7 +94,9 @@ def test_b1_trajectory_unchanged(b1):
     contact physics and the ADAMS friction law; the configuration redesign before them was
     checked bit-identical to astropark 0.1)."""
     before = pd.read_parquet(DATA / "b1_trajectory.parquet")
-    np.testing.assert_array_equal(before.to_numpy(), _recorded_columns(b1, before))
+    np.testing.assert_array_equal(
+        before.to_numpy(), _recorded_columns(b1, before), err_msg=recorded_with("b1_trajectory.parquet")
+    )
 
 
 @pytest.mark.slow
@@ -107,18 +104,24 @@ def test_b1_approach_trajectory_unchanged():
     """B.1 from free flight with the default drives is bit for bit its recorded trajectory
     (re-record ``tests/data/b1_approach_trajectory.parquet`` when the physics or the touchdown
     is changed on purpose)."""
-    res = run_parking(ParkingConfig())
+    res = run_parking(CASES["b1_approach_trajectory.parquet"]())
     before = pd.read_parquet(DATA / "b1_approach_trajectory.parquet")
-    np.testing.assert_array_equal(before.to_numpy(), _recorded_columns(res, before))
+    np.testing.assert_array_equal(
+        before.to_numpy(), _recorded_columns(res, before), err_msg=recorded_with("b1_approach_trajectory.parquet")
+    )
 
 
 @pytest.mark.slow
 def test_b4_trajectory_unchanged():
-    from astropark.experiments.studies import builtin_studies
-
-    res = run_parking(builtin_studies()["B.4"].cases[0].config("travel-limited").replace(CATCH))
+    res = run_parking(CASES["b4_trajectory.parquet"]())
     before = pd.read_parquet(DATA / "b4_trajectory.parquet")
-    np.testing.assert_allclose(_recorded_columns(res, before), before.to_numpy(), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        _recorded_columns(res, before),
+        before.to_numpy(),
+        rtol=0,
+        atol=1e-12,
+        err_msg=recorded_with("b4_trajectory.parquet"),
+    )
     # the outcome, not only the trajectory: the trailing (right) hand, nearly unloaded to turn
     # the torso against the friction moment, lifts about 0.1 mm off the wall for 16 ms and lands
     # again; the run then ends at rest and square, but a hand that left the wall is a bounce
@@ -144,3 +147,12 @@ def test_b1_meets_quality_bar(b1):
     checks = b1.quality_checks()
     assert s.at_human_case and len(checks) == 8 and all(c.passed for c in checks)
     assert s.outcome.bar_passed and s.outcome.exit_code == 0 and s.outcome.verdict() == "PARKED, quality bar met"
+
+
+def test_every_recording_can_be_re_recorded():
+    """Each recorded trajectory has its case in the recorder's list, and its versions noted."""
+    import json
+
+    assert {p.name for p in DATA.glob("*_trajectory.parquet")} == set(CASES)
+    assert set(json.loads((DATA / "regression.json").read_text())) == set(CASES)
+    assert "scripts/record_regression.py" in recorded_with("b4_trajectory.parquet")
