@@ -129,6 +129,9 @@ def test_b4_trajectory_unchanged():
     assert s.failure is not None and s.failure.kind is FailureKind.BOUNCE
     assert s.failure.detail.startswith("the right hand bounced off the wall at t = 0.0770 s (off it for 16 ms")
     assert "then landed again" in s.failure.detail
+    assert s.outcome.verdict().endswith(
+        'try controller.allocation = "qp", which keeps a least normal force on each landed hand'
+    )
     assert abs(s.final_vy_m_s) < 0.01 and abs(s.final_yaw_deg) < 0.1 and s.final_gap_m < 5e-4
 
 
@@ -156,3 +159,12 @@ def test_every_recording_can_be_re_recorded():
     assert {p.name for p in DATA.glob("*_trajectory.parquet")} == set(CASES)
     assert set(json.loads((DATA / "regression.json").read_text())) == set(CASES)
     assert "scripts/record_regression.py" in recorded_with("b4_trajectory.parquet")
+
+
+def test_an_impossible_arrival_is_a_failed_parking_not_an_error():
+    """At 100 m/s the hands touch for a few milliseconds between control ticks: the run fails
+    with its reason (no features to extract is not an error)."""
+    res = run_parking(ParkingConfig().replace({"scenario.v_x_m_s": 100.0}))
+    s = res.summary
+    assert s.failure is not None and s.failure.kind is FailureKind.BOUNCE and math.isinf(s.gamma)
+    assert "did not land again" in s.failure.detail and s.outcome.exit_code == 1

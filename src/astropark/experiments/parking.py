@@ -22,7 +22,7 @@ from ..constants import ARMS
 from ..control import ArmKinematics, build_controller
 from ..control.torque_limits import JointLimits
 from ..control.touchdown import TouchdownControl, build_touchdown
-from ..errors import ParameterError, UnstableStepError
+from ..errors import FeatureError, ParameterError, UnstableStepError
 from ..expected.model import ExpectedModelParams, simulate
 from ..expected.provenance import at_human_case, expected_model_for, fitted_model, load_human
 from ..expected.scaling import travel_m
@@ -36,7 +36,7 @@ from ..simulation import Robot, Simulator, Trajectory, build_robot_for
 from ..simulation.contact import explicit_step_limit_s
 from ..simulation.delays import whole_ticks
 from ..simulation.hand_contact import BOUNCE_CLEARANCE_M
-from ..trials.features import StopThresholds, extract_features
+from ..trials.features import Features, StopThresholds, extract_features
 from ..trials.preprocess import PreparedTrial, prepare_trial
 from ..trials.record import ParkingRecord
 
@@ -164,7 +164,13 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
     bounce = traj.meta.get("bounce")
     # a bounce comes first: what follows it (the torso at the wall, no stop) is its consequence
     failure = (_bounce(traj, *bounce) if bounce else None) or traj.failure or hand_left_wall(final_gap)  # type: ignore[misc]
-    rf = extract_features(robot_rec, th)
+    try:
+        rf = extract_features(robot_rec, th)
+    except FeatureError:  # no force in the record's control ticks: the contact was too brief
+        failure = failure or Failure(
+            FailureKind.NO_CONTACT, "no hand force was recorded at a control tick (the contact was too brief)"
+        )
+        rf = Features.undefined(th)
     # Gamma against the human compares like with like: the robot's signals pass through the same
     # cleaning as the human's (force and position filtered, velocity and acceleration from
     # them), as `astropark evaluate` does with the run folder's robot_trial.csv; the cleaned

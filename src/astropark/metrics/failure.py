@@ -40,6 +40,8 @@ class Failure:
 
     kind: FailureKind
     detail: str
+    #: when it happened, s from the start of the run (where one instant is known)
+    time_s: float | None = None
 
     def __str__(self) -> str:
         return self.detail
@@ -49,7 +51,7 @@ class Failure:
 
 
 def torso_hit_wall(time_s: float) -> Failure:
-    return Failure(FailureKind.TORSO_HIT_WALL, f"torso touched the wall at t = {time_s:.3f} s")
+    return Failure(FailureKind.TORSO_HIT_WALL, f"torso touched the wall at t = {time_s:.3f} s", time_s)
 
 
 def no_contact(time_s: float) -> Failure:
@@ -71,7 +73,7 @@ def bounced(
     if off_s is not None and max_gap_m is not None:
         then = "then landed again" if landed_again else "and did not land again"
         detail += f" (off it for {1e3 * off_s:.0f} ms, lifting {1e3 * max_gap_m:.2f} mm, {then})"
-    return Failure(FailureKind.BOUNCE, detail)
+    return Failure(FailureKind.BOUNCE, detail, time_s)
 
 
 def diverged(message: str) -> Failure:

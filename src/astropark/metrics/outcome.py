@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .failure import Failure, FailureKind
+from .failure import REST_SPEED_M_S, Failure, FailureKind
 from .quality import Check, quality_checks
 from .summary import RunSummary
 
@@ -70,6 +70,8 @@ class Outcome:
     failure: Failure | None
     missed: tuple[Check, ...]
     reason: str
+    #: what happened physically and what to try, for a failure (empty if nothing is known)
+    hint: str = ""
 
     @property
     def parked(self) -> bool:
@@ -88,7 +90,7 @@ class Outcome:
     def verdict(self) -> str:
         """One line, e.g. ``PARKED, quality bar missed: s +12.6 %, t_d +6.7 %``."""
         if self.failure is not None:
-            return f"FAILED ({self.reason}): {self.failure.detail}"
+            return f"FAILED ({self.reason}): {self.failure.detail}" + (f"; {self.hint}" if self.hint else "")
         if not self.missed:
             return "PARKED, quality bar met"
         return "PARKED, quality bar missed: " + ", ".join(c.brief() for c in self.missed)
@@ -111,7 +113,55 @@ def outcome_of(summary: RunSummary) -> Outcome:
         summary.failure,
         tuple(c for c in checks if not c.passed and c.name != "parked"),
         limit_reason(summary.failure, torque_limited=limited),
+        failure_hint(summary),
     )
+
+
+def failure_hint(s: RunSummary) -> str:
+    """What a failed run's numbers say happened, and the configuration keys worth trying."""
+    f = s.failure
+    if f is None:
+        return ""
+    td, act = s.touchdown, s.actuation
+    if f.kind in (FailureKind.BOUNCE, FailureKind.HAND_LEFT_WALL):
+        landing = td is not None and f.time_s is not None and f.time_s <= td.first_contact_time_s + td.window_s
+        if landing and td is not None:
+            speed = float(td.plan.get("touchdown_speed_m_s", float("nan")))
+            limited_by = td.plan.get("plan_limited_by", "-")
+            return (
+                f"the landing threw it off: touchdown peak {td.peak_force_n:.0f} N "
+                f"({td.peak_force_n / s.expected.peak_force_n:.1f}x the expected peak) with the hands planned at "
+                f"{speed:.2f} m/s (plan limited by {limited_by}); try a compliant palm "
+                "(robot.palm_stiffness_n_per_m, robot.palm_travel_m: examples/compliant_palm.toml)"
+            )
+        if act is not None and act.torque_limited:
+            share = 100 * act.limited_fraction
+            return f"after the landing, with the drives at their torque limits in {share:.0f} % of the ticks"
+        if s.v_y_m_s == 0.0 and abs(s.final_yaw_deg) < 1e-6:
+            return ""
+        return (
+            "the contact phase unloaded the hand (the attitude control trades one hand's push for a yaw "
+            'moment); try controller.allocation = "qp", which keeps a least normal force on each landed hand'
+        )
+    if f.kind in (FailureKind.TRAVEL_LIMIT, FailureKind.TORSO_HIT_WALL, FailureKind.DID_NOT_STOP):
+        if act is not None and act.torque_limited:
+            return (
+                f"the drives were at their torque limits in {100 * act.limited_fraction:.0f} % of the ticks; try "
+                'expected.scaling = "travel-limited" (a stiffer model within s_max) or actuators.set = "unlimited"'
+            )
+        if s.expected_travel_m >= s.s_max_m:
+            return (
+                f"the expected model asks for {s.expected_travel_m:.3f} m of travel, beyond s_max = "
+                f'{s.s_max_m:.3f} m; try expected.scaling = "travel-limited"'
+            )
+        return ""
+    if f.kind is FailureKind.NOT_SETTLED and abs(s.final_vy_m_s) >= REST_SPEED_M_S:
+        bound = s.lateral_bound_ratio
+        return (
+            f"friction did not stop the sideways drift; the hands' lateral bound is |v_y|/v_x <= {bound:.2f} "
+            f"and this arrival is at {abs(s.v_y_m_s) / s.v_x_m_s:.2f}"
+        )
+    return ""
 
 
 def diverged_outcome(failure: Failure) -> Outcome:

@@ -70,6 +70,12 @@ class Features:
         d = asdict(self)
         return {k: (float(d[k]) if math.isfinite(d[k]) else None) for k in self.JSON_KEYS}
 
+    @classmethod
+    def undefined(cls, thresholds: StopThresholds) -> Features:
+        """The features of a record that has none (no contact force in it): every value nan."""
+        nan = math.nan
+        return cls(nan, nan, nan, nan, nan, "none", nan, nan, thresholds.f_stop_n, thresholds.v_stop_m_s)
+
     @property
     def stopped(self) -> bool:
         """True when the stabilization time was reached inside the record."""
