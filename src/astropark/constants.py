@@ -11,6 +11,9 @@ from typing import Final
 
 #: The robot's arms, in the order used for every per-arm array.
 ARMS: Final = ("left", "right")
+#: Each arm's joints, from the torso out (the wrist is passive), and the torque-controlled ones.
+ARM_JOINTS: Final = ("shoulder", "elbow", "wrist")
+ACTUATED_JOINTS: Final = ("shoulder", "elbow")
 
 #: Weights of the parking score (eq. 24-28): force, time, distance, velocity.
 ALPHA: Final = 0.40

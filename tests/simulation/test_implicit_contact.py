@@ -174,3 +174,39 @@ def test_reference_mode_refuses_an_unstable_step_and_defaults_to_a_converged_one
     with pytest.raises(UnstableStepError, match=r"physics.timestep_s = 0.0001 s is beyond the stability limit") as exc:
         run_parking(cfg.replace({"physics.timestep_s": 1e-4}))
     assert "for a 0.5 kg hand at 243 N; use at most 1e-05 s, or leave it unset for 2.5e-06 s" in str(exc.value)
+
+
+def test_the_implicit_split_is_the_reference_law_at_every_state():
+    """The implicit contact writes the law into actuators (an explicit part and an implicit
+    damping): at the current state their force is the reference law's (the normal one plus the
+    spring's linearisation over the step, h theta e k delta^(e-1) v), on a grid of states."""
+    from astropark.simulation.contact import normal_force, tangential_force
+    from astropark.simulation.hand_contact import NORMAL_DAMPING_THETA
+
+    robot = build_robot_for(ParkingConfig().replace({"scenario.start": "catch"}))
+    m, d = robot.model, mujoco.MjData(robot.model)
+    mujoco.mj_resetDataKeyframe(m, d, robot.ids["contact_key"])
+    mujoco.mj_forward(m, d)
+    p = ContactParams(mu_s=0.8, mu_k=0.76)
+    ids = robot.ids | {"tip_left": robot.ids["hand_tip_left"], "tip_right": robot.ids["hand_tip_right"]}
+    hands = ImplicitHandContact(m, d, ids, p)
+    n, t = ids["contact_normal_left"], ids["contact_tangential_left"]
+    h, theta = float(m.opt.timestep), NORMAL_DAMPING_THETA
+    rng = np.random.default_rng(1)
+    checked = 0
+    for delta, v, w in zip(
+        rng.uniform(1e-6, 2e-3, 400), rng.normal(0, 0.2, 400), rng.normal(0, 0.01, 400), strict=True
+    ):
+        d.actuator_length[n], d.actuator_velocity[n], d.actuator_velocity[t] = delta, v, w
+        hands.apply()
+        f_law = normal_force(delta, v, p)
+        if f_law <= 0.0:
+            assert d.ctrl[n] == 0.0 and d.ctrl[t] == 0.0
+            continue
+        normal = -(d.ctrl[n] + m.actuator_biasprm[n, 2] * v)  # the actuator pushes the hand out
+        spring_slope = p.exponent * p.k_n_per_m_e * delta ** (p.exponent - 1)
+        assert normal == pytest.approx(f_law + h * theta * spring_slope * v, rel=1e-9, abs=1e-9)
+        friction = d.ctrl[t] + m.actuator_biasprm[t, 2] * w
+        assert friction == pytest.approx(tangential_force(w, f_law, p), rel=1e-9, abs=1e-9)
+        checked += 1
+    assert checked > 150  # the rest pull out of the wall faster than the spring pushes: no force

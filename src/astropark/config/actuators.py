@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+from ..constants import ACTUATED_JOINTS
 from .sections import _Section
 
 #: Named actuator sets: name -> {joint: (peak torque N m, no-load speed rad/s)}.
@@ -32,8 +33,6 @@ ACTUATOR_SETS: dict[str, dict[str, tuple[float, float]]] = {
     "human": {"shoulder": (85.0, 17.0), "elbow": (70.0, 17.0)},
     "unlimited": {"shoulder": (math.inf, math.inf), "elbow": (math.inf, math.inf)},
 }
-#: The joints the sets describe (the torque-controlled ones; the wrist is passive).
-ACTUATED_JOINTS = ("shoulder", "elbow")
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..config import ParkingConfig
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from ..control.controller import SensorReadings
 from ..errors import ParameterError, PhysicsError
 from ..experiments.parking import ParkingResult, expected_peak_force_n, prepare_parking
@@ -52,8 +52,8 @@ OBSERVATION_NAMES: tuple[str, ...] = (
     "torso_y_m",
     "torso_vx_m_s",
     "torso_vy_m_s",
-    *(f"q_{j}_{a}_rad" for a in ARMS for j in ("shoulder", "elbow", "wrist")),
-    *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in ("shoulder", "elbow", "wrist")),
+    *(f"q_{j}_{a}_rad" for a in ARMS for j in ARM_JOINTS),
+    *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in ARM_JOINTS),
     *(f"hand_force_{a}_n" for a in ARMS),
     *(f"hand_range_{a}_m" for a in ARMS),
     "com_vx_m_s",
@@ -62,7 +62,7 @@ OBSERVATION_NAMES: tuple[str, ...] = (
 #: Action scale of a drive without a torque limit, N m.
 UNLIMITED_SCALE_N_M = 120.0
 ACTION_MODES = ("residual", "torque")
-_DRIVES = tuple((a, j) for a in ARMS for j in ("shoulder", "elbow"))
+_DRIVES = tuple((a, j) for a in ARMS for j in ACTUATED_JOINTS)
 
 
 @dataclass(frozen=True)

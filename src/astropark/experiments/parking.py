@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from ..config import ParkingConfig, PhysicsConfig
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARMS
 from ..control import ArmKinematics, build_controller
 from ..control.torque_limits import JointLimits
 from ..control.touchdown import TouchdownControl, build_touchdown
@@ -431,7 +431,7 @@ def _touchdown_summary(traj: Trajectory, params: ExpectedModelParams, plan: dict
 
 
 def _actuation_summary(traj: Trajectory) -> ActuationSummary:
-    joints = [f"{j}_{a}" for a in ARMS for j in ("shoulder", "elbow")]
+    joints = [f"{j}_{a}" for a in ARMS for j in ACTUATED_JOINTS]
     return ActuationSummary.from_log(
         traj.column("time_s"),
         {j: traj.column(f"tau_{j}_n_m") for j in joints},

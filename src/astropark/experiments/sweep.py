@@ -21,7 +21,7 @@ from typing import Any
 import pandas as pd
 
 from ..config import ParkingConfig
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARMS
 from ..errors import ParameterError, PhysicsError
 from ..metrics.failure import FailureKind, diverged
 from ..metrics.outcome import diverged_outcome
@@ -66,7 +66,7 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
                 "torque_limited": bool(s.actuation and s.actuation.torque_limited),
                 **{
                     f"max_{j}_torque_n_m": max(s.actuation.max_torque_n_m[f"{j}_{a}"] for a in ARMS)
-                    for j in ("shoulder", "elbow")
+                    for j in ACTUATED_JOINTS
                     if s.actuation is not None
                 },
             }

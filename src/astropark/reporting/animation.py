@@ -17,6 +17,7 @@ from typing import Any, cast
 import numpy as np
 import pandas as pd
 
+from ..constants import ARM_JOINTS
 from ..errors import AstroparkError, ParameterError, require_positive
 from ..expected.model import ExpectedModelParams, model_state
 
@@ -69,7 +70,7 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
         "torso_x_qpos": "torso_x_m",
         "torso_y_qpos": "torso_y_m",
         "torso_yaw_qpos": "torso_yaw_rad",
-        **{f"{j}_{a}_qpos": f"q_{j}_{a}_rad" for a in ("left", "right") for j in ("shoulder", "elbow", "wrist")},
+        **{f"{j}_{a}_qpos": f"q_{j}_{a}_rad" for a in ("left", "right") for j in ARM_JOINTS},
     }
     width, height = size
     renderer = mujoco.Renderer(model, height, width)

@@ -16,6 +16,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..config.sections import CONTROLLER_KINDS
+from ..constants import ACTUATED_JOINTS
 from ..experiments.parking import ParkingResult
 from ..experiments.sweep import outcome
 from ..metrics.failure import FailureKind
@@ -46,7 +47,7 @@ def drives_figure(result: ParkingResult, title: str = "Fig. 15: the drives") -> 
     t = tr.column("time_s") - contact_time_s(result)
     act = result.summary.actuation
     fig, axes = subplots(3, 1, figsize=(6.4, 7.2), sharex=True)
-    for k, j in enumerate(("shoulder", "elbow")):
+    for k, j in enumerate(ACTUATED_JOINTS):
         name = f"{j}_left"
         color = f"C{k}"
         axes[0].plot(t, tr.column(f"tau_{name}_n_m"), color=color, label=j)

@@ -10,12 +10,12 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from ..metrics.failure import Failure
 from ..trials.record import ParkingRecord
 from ..trials.trial import Trial
 
-_J = ("shoulder", "elbow", "wrist")
+_J = ARM_JOINTS
 #: The touchdown, drive and centre-of-mass columns (written as one group per tick).
 _CONTROL_COLUMNS = (
     "range_left_m",
@@ -23,7 +23,7 @@ _CONTROL_COLUMNS = (
     "contact_left",
     "contact_right",
     "torque_limited",
-    *(f"power_{j}_{a}_w" for a in ARMS for j in ("shoulder", "elbow")),
+    *(f"power_{j}_{a}_w" for a in ARMS for j in ACTUATED_JOINTS),
     "com_x_m",
     "com_vx_m_s",
     "sensed_vx_m_s",
@@ -40,7 +40,7 @@ LOG_COLUMNS: tuple[str, ...] = (
     "torso_omega_rad_s",
     *(f"q_{j}_{a}_rad" for a in ARMS for j in _J),
     *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in _J),
-    *(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow")),
+    *(f"tau_{j}_{a}_n_m" for a in ARMS for j in ACTUATED_JOINTS),
     "fn_left_n",
     "fn_right_n",
     "ft_left_n",
@@ -88,7 +88,7 @@ class TrajectoryLog:
         return write
 
 
-_JOINTS = ("shoulder", "elbow", "wrist")
+_JOINTS = ARM_JOINTS
 _STATE_COLUMNS = (
     "torso_x_m",
     "torso_y_m",
@@ -99,7 +99,7 @@ _STATE_COLUMNS = (
     *(f"q_{j}_{a}_rad" for a in ARMS for j in _JOINTS),
     *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in _JOINTS),
 )
-_TORQUE_COLUMNS = tuple(f"tau_{j}_{a}_n_m" for a in ARMS for j in ("shoulder", "elbow"))
+_TORQUE_COLUMNS = tuple(f"tau_{j}_{a}_n_m" for a in ARMS for j in ACTUATED_JOINTS)
 _CONTACT_COLUMNS = (
     "time_s",
     "fn_left_n",
@@ -131,7 +131,7 @@ class TickLogger:
         self._torque = log.row_writer(_TORQUE_COLUMNS)
         self._contact = log.row_writer(_CONTACT_COLUMNS)
         self._control = log.row_writer(_CONTROL_COLUMNS)
-        self._motor_dofs = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ("shoulder", "elbow")]
+        self._motor_dofs = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ACTUATED_JOINTS]
         self._torso = ids["torso"]
         self._q = [ids[f"{j}_qpos"] for j in ("torso_x", "torso_y", "torso_yaw")] + [
             ids[f"{j}_{a}_qpos"] for a in ARMS for j in _JOINTS

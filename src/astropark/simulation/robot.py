@@ -62,8 +62,7 @@ from ..config import (
     ScenarioConfig,
     TouchdownConfig,
 )
-from ..config.actuators import ACTUATED_JOINTS
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from ..control.palm import Palm
 from ..control.touchdown import ApproachPlan, plan_approach
 from ..errors import ParameterError, show
@@ -84,7 +83,7 @@ ASSET = "robot_astronaut.xml"
 CONTACT_KEY = "contact"
 #: Name of the keyframe holding the free-flight start.
 APPROACH_KEY = "approach"
-JOINTS = ("shoulder", "elbow", "wrist")
+JOINTS = ARM_JOINTS
 #: Radii of the uniform-rod model used where a link length is overridden, m.
 LINK_RADIUS_M = {"upper_arm": 0.04, "forearm": 0.035, "hand": 0.02}
 INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
@@ -94,7 +93,7 @@ REQUIRED_NAMES: dict[str, tuple[str, ...]] = {
     "body": ("torso",),
     "joint": ("torso_x", "torso_y", "torso_yaw", *(f"{j}_{a}" for a in ARMS for j in JOINTS)),
     "site": ("torso_front", *(f"hand_tip_{a}" for a in ARMS)),
-    "actuator": tuple(f"{j}_{a}_motor" for a in ARMS for j in ("shoulder", "elbow")),
+    "actuator": tuple(f"{j}_{a}_motor" for a in ARMS for j in ACTUATED_JOINTS),
 }
 _OBJ_TYPES = {
     "body": _OBJ.mjOBJ_BODY,
@@ -503,7 +502,7 @@ def _ids(model: mujoco.MjModel) -> dict[str, int]:
             jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"{j}_{side}")
             ids[f"{j}_{side}_qpos"] = int(model.jnt_qposadr[jid])
             ids[f"{j}_{side}_dof"] = int(model.jnt_dofadr[jid])
-        for j in ("shoulder", "elbow"):
+        for j in ACTUATED_JOINTS:
             ids[f"{j}_{side}_motor"] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, f"{j}_{side}_motor")
     for name in contact_actuators():
         ids[name] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, name)  # -1 in reference mode

@@ -18,13 +18,13 @@ import mujoco
 import numpy as np
 
 from ..config import SensingConfig
-from ..constants import ARMS
+from ..constants import ARM_JOINTS, ARMS
 from ..control.controller import SensorReadings
 from ..control.estimator import HAND_VELOCITY_STD_FLOOR_M_S, VelocityEstimator
 from ..control.kinematics import ArmKinematics
 from ..control.protocol import is_pressed
 
-_J = ("shoulder", "elbow", "wrist")
+_J = ARM_JOINTS
 #: Time a hand must have been pressed on the wall before its kinematics are fused, s.
 HAND_SETTLE_S = 0.02
 

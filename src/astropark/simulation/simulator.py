@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from ..config import ContactParams, SensingConfig
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARMS
 from ..control.controller import ControlOutput, SensorReadings
 from ..control.protocol import Controller
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
@@ -379,7 +379,7 @@ class _Drives:
                 robot.speed_limits_rad_s.get(f"{j}_{a}", math.inf),
             )
             for a in ARMS
-            for j in ("shoulder", "elbow")
+            for j in ACTUATED_JOINTS
         ]
 
     def set(self, torque_n_m: dict[str, tuple[float, float]]) -> tuple[float, ...]:

@@ -12,10 +12,10 @@ import mujoco
 import numpy as np
 
 from ..config import RobotConfig, ScenarioConfig, TouchdownConfig
-from ..constants import ARMS
+from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from .arm_geometry import ArmGeometry, arm_ik, normal_reach
 
-JOINTS = ("shoulder", "elbow", "wrist")
+JOINTS = ARM_JOINTS
 
 
 def reach_room_m(geom: ArmGeometry, robot: RobotConfig, touchdown: TouchdownConfig) -> float:
@@ -69,7 +69,7 @@ def _normal_force_within_limits(
     ``speed_limits_rad_s`` and ``qvel``, each limit is what the torque-speed envelope leaves
     driving at that rate."""
     force = math.inf
-    for j in ("shoulder", "elbow"):
+    for j in ACTUATED_JOINTS:
         dof = ids[f"{j}_{side}_dof"]
         lever = abs(float(jac_x[dof]))
         limit = torque_limits_n_m.get(f"{j}_{side}", math.inf)
