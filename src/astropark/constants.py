@@ -14,6 +14,10 @@ ARMS: Final = ("left", "right")
 #: Each arm's joints, from the torso out (the wrist is passive), and the torque-controlled ones.
 ARM_JOINTS: Final = ("shoulder", "elbow", "wrist")
 ACTUATED_JOINTS: Final = ("shoulder", "elbow")
+#: The controller's default period, s (1 kHz).
+CONTROL_PERIOD_S: Final = 1e-3
+#: Why a MuJoCo RK4 step cannot run the loop (it has no mj_step1/mj_step2 split).
+RK4_REFUSAL: Final = "rk4 cannot be split into mj_step1/mj_step2; use euler or implicitfast"
 
 #: Weights of the parking score (eq. 24-28): force, time, distance, velocity.
 ALPHA: Final = 0.40

@@ -17,10 +17,12 @@ from ..constants import (
     CONTACT_DEPTH_M,
     CONTACT_EXPONENT,
     CONTACT_K_N_PER_M_E,
+    CONTROL_PERIOD_S,
     FRICTION_MU_K,
     FRICTION_MU_S,
     PAPER_HUMAN_MASS_KG,
     PAPER_HUMAN_V0_M_S,
+    RK4_REFUSAL,
     V_STOP_M_S,
 )
 from ..errors import ParameterError, show
@@ -285,7 +287,7 @@ class ControllerConfig(_Section):
     """
 
     SECTION: ClassVar[str] = "controller"
-    control_period_s: float = 1e-3
+    control_period_s: float = CONTROL_PERIOD_S
     velocity_kp_s_per_m: float = 20.0
     velocity_kd_s_per_m: float = 0.01
     lambda_min: float = 0.0
@@ -519,7 +521,7 @@ class PhysicsConfig(_Section):
         if self.timestep_s is not None:
             self._positive("timestep_s")
         if self.integrator == "rk4":
-            self._fail("integrator", "euler or implicitfast (rk4 cannot be split into mj_step1/mj_step2)")
+            self._fail("integrator", f"euler or implicitfast ({RK4_REFUSAL})")
         self._choice("integrator", INTEGRATORS)
         if self.mode == "implicit" and self.integrator != "implicitfast":
             self._fail("integrator", "implicitfast in physics.mode = 'implicit' (the contact damping is implicit)")

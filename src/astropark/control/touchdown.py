@@ -50,7 +50,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..config import TouchdownConfig
-from ..constants import ARMS
+from ..constants import ARMS, CONTROL_PERIOD_S
 from ..errors import require_positive
 from .protocol import is_pressed
 
@@ -215,7 +215,7 @@ def build_touchdown(
     plan: ApproachPlan,
     *,
     latency_s: float = 0.0,
-    control_period_s: float = 1e-3,
+    control_period_s: float = CONTROL_PERIOD_S,
 ) -> TouchdownControl:
     """The touchdown control for ``settings`` with the robot's apparent masses and its plan,
     for a loop of ``latency_s`` delay at ``control_period_s``."""

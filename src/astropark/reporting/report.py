@@ -23,7 +23,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from .. import __version__
-from ..config import ParkingConfig
+from ..config import SCALINGS, STARTS, ParkingConfig
 from ..config.sections import CONTROLLER_KINDS
 from ..constants import PAPER_SCALING_TABLE, TABLE_IV
 from ..expected.model import ExpectedModelParams, simulate
@@ -54,7 +54,6 @@ class CaseRun:
 
 
 #: The two starts the studies are run with: from free flight, and caught at contact.
-STARTS = ("approach", "catch")
 
 
 def _run_case(study: str, case, scaling: str, cache: Path, reuse: bool, start: str) -> CaseRun:
@@ -161,7 +160,7 @@ def _study_runs(cache: Path, reuse: bool) -> dict[tuple[str, str, str, str], Cas
     for start in STARTS:
         for st in builtin_studies().values():
             for case in st.cases:
-                for scaling in ("paper", "travel-limited"):
+                for scaling in SCALINGS:
                     runs[(st.name, case.name, scaling, start)] = _run_case(st.name, case, scaling, cache, reuse, start)
     for cr in runs.values():
         r = cr.row

@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from ..config import SensingConfig
-from ..constants import ARM_JOINTS, ARMS
+from ..constants import ARM_JOINTS, ARMS, CONTROL_PERIOD_S
 from ..control.controller import SensorReadings
 from ..control.estimator import HAND_VELOCITY_STD_FLOOR_M_S, VelocityEstimator
 from ..control.kinematics import ArmKinematics
@@ -53,7 +53,7 @@ class SensorReader:
         kinematics: ArmKinematics | None = None,
         contact_force_n: float = 3.0,
         contact_gap_m: float = 1e-3,
-        period_s: float = 1e-3,
+        period_s: float = CONTROL_PERIOD_S,
         compliant_hands: bool = False,
     ) -> None:
         sl = {}

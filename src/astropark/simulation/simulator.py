@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from ..config import ContactParams, SensingConfig
-from ..constants import ACTUATED_JOINTS, ARMS
+from ..constants import ACTUATED_JOINTS, ARMS, CONTROL_PERIOD_S, RK4_REFUSAL
 from ..control.controller import ControlOutput, SensorReadings
 from ..control.protocol import Controller
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
@@ -52,7 +52,7 @@ class Simulator:
         controller: Controller,
         *,
         contact: ContactParams | None = None,
-        control_period_s: float = 1e-3,
+        control_period_s: float = CONTROL_PERIOD_S,
         sensing: SensingConfig | None = None,
         actuation_delay_s: float = 0.0,
         on_step: Callable[[mujoco.MjData], None] | None = None,
@@ -63,7 +63,7 @@ class Simulator:
         dt = float(robot.model.opt.timestep)
         self.substeps = require_whole_multiple("control_period_s", control_period_s, dt)
         if robot.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
-            raise ParameterError("integrator rk4 cannot be split into mj_step1/mj_step2; use euler or implicitfast")
+            raise ParameterError(f"integrator {RK4_REFUSAL}")
         self.robot = robot
         self.controller = controller
         self.contact = contact or ContactParams()
