@@ -38,7 +38,8 @@ typecheck: $(STAMP)
 
 demo: $(RUNTIME)
 	$(BIN)/astropark fit
-	$(BIN)/astropark run --out runs/demo-b1 --force
+	@# the main job ends with its verdict line; exit 3 is "parked, quality bar missed" (a result)
+	$(BIN)/astropark run --out runs/demo-b1 --force || [ $$? -eq 3 ]
 
 # System packages for offscreen rendering (Mesa EGL/OSMesa) and the report's browser check
 # (Chromium). Installed with apt-get when this machine has it and we are root; otherwise a
