@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import re
 import shutil
 import subprocess
@@ -58,34 +59,53 @@ def test_animation_bad_inputs(tmp_path, short_run):
         animate(short_run, fmt="avi")
 
 
+#: Where the layout test keeps its screenshot (a test artifact; ``runs/`` is not versioned).
+ARTIFACTS = Path(__file__).resolve().parents[2] / "runs" / "test-artifacts"
+
+
 @pytest.mark.slow
 def test_report_renders_in_headless_chromium(tmp_path):
+    """The report at 1280 px in headless Chromium: every image renders, no element is wider
+    than the page, every image is shown within 2 % of its natural aspect ratio, and the page
+    prints to PDF. The screenshot is kept in runs/test-artifacts/."""
+    from astropark.reporting.progress import PlainStages
     from astropark.reporting.report import build_report
+    from astropark.reporting.report_data import ReportPlan
 
-    # a four-run envelope and no step study keep the test short; `make report` runs them in full
+    # a four-run envelope, a one-draw fault study of the default controller and no step study
+    # keep the test short; `astropark report` runs them in full
     spec = tmp_path / "envelope.toml"
     spec.write_text(
-        '[sweep]\nname = "small-envelope"\n[fixed]\nscenario.duration_s = 1.2\nexpected.scaling = "travel-limited"\n'
+        '[sweep]\nname = "small-envelope"\n[fixed]\nexpected.scaling = "travel-limited"\n'
         '[grid]\nscenario.v_x_m_s = [1.0716, 2.0]\nactuators.set = ["robot-arm", "human"]\n'
     )
-    path = build_report(
-        tmp_path / "report", animations=True, envelope_spec=spec, convergence=False, compare_samples=None
-    )
+    plan = ReportPlan(envelope_spec=spec, compare_samples=None, fault_draws=1, convergence=False, animations=True)
+    log = io.StringIO()
+    path = build_report(tmp_path / "report", plan=plan, stages=PlainStages(log), pdf=CHROMIUM is not None)
     html = path.read_text()
     n_img = len(re.findall(r"<img ", html))
     assert n_img >= 15 and "Table" in html and "synthetic" in html.lower() and "parking envelope" in html
     assert 'src="data:image/' in html and 'src="http' not in html  # self-contained: every image embedded
+    assert "Summary: what parks" in html and html.index("Summary: what parks") < html.index("<h2>Study B.1")
+    assert re.search(r"generated .* in \d+ (min \d+ )?s on this machine", html), "the page states its build time"
+    # progress: every stage announced with its count, and its end with its time
+    lines = log.getvalue().splitlines()
+    assert any("study runs" in line and "32 runs" in line for line in lines)
+    assert any("one fault at a time (1 draws)" in line for line in lines)
+    assert sum("done in" in line for line in lines) >= 4
     if CHROMIUM is None:
         pytest.skip(
             "Chromium is not installed (apt-get install chromium, or `make report`): "
             "the page was written but not rendered"
         )
+    assert (tmp_path / "report" / "report.pdf").read_bytes().startswith(b"%PDF")
     profile = tmp_path / "profile"
     dom = subprocess.run(
         [
             CHROMIUM,
             *CHROME_FLAGS,
             f"--user-data-dir={profile}",
+            "--window-size=1280,4000",
             "--virtual-time-budget=15000",
             "--dump-dom",
             path.as_uri(),
@@ -98,13 +118,20 @@ def test_report_renders_in_headless_chromium(tmp_path):
     m = re.search(r'data-images="(\d+)" data-images-ok="(\w+)"', dom.stdout)
     assert m, "the page's load script did not run"
     assert int(m.group(1)) == n_img and m.group(2) == "yes", "some images did not render"
-    shot = tmp_path / "shot.png"
+    width = re.search(r'data-page-width="(\d+)"', dom.stdout)
+    assert width and 1200 <= int(width.group(1)) <= 1280, "the page was not laid out at 1280 px"
+    too_wide = re.search(r'data-too-wide="([^"]*)"', dom.stdout)
+    assert too_wide and too_wide.group(1) == "", f"wider than the page: {too_wide.group(1) if too_wide else '?'}"
+    skewed = re.search(r'data-skewed="([^"]*)"', dom.stdout)
+    assert skewed and skewed.group(1) == "", f"images off their aspect ratio: {skewed.group(1) if skewed else '?'}"
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    shot = ARTIFACTS / "report-1280.png"
     subprocess.run(
         [
             CHROMIUM,
             *CHROME_FLAGS,
             f"--user-data-dir={profile}",
-            "--window-size=1200,3000",
+            "--window-size=1280,6000",
             f"--screenshot={shot}",
             path.as_uri(),
         ],
@@ -115,7 +142,7 @@ def test_report_renders_in_headless_chromium(tmp_path):
     import imageio.v2 as iio
 
     img = iio.imread(shot)
-    assert img.shape[0] >= 1000 and np.std(img) > 5.0
+    assert img.shape[0] >= 1000 and img.shape[1] == 1280 and np.std(img) > 5.0
 
 
 @pytest.mark.parametrize("renderer", ["auto", "matplotlib"])

@@ -6,10 +6,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.console import Console
 
 from .. import __version__
 from ..config import ConfigError
+from ..errors import ParameterError
 from .common import app, out
 
 
@@ -38,16 +38,44 @@ def animate(
 @app.command()
 def report(
     out_dir: Annotated[Path, typer.Option("--out", help="Report folder.")] = Path("runs/report"),
-    fresh: Annotated[bool, typer.Option("--fresh", help="Rerun the studies instead of reusing out/cache.")] = False,
+    fresh: Annotated[bool, typer.Option("--fresh", help="Rerun everything instead of reusing out/cache.")] = False,
     no_animations: Annotated[bool, typer.Option("--no-animations", help="Skip the animations.")] = False,
+    full: Annotated[
+        bool,
+        typer.Option(
+            "--full",
+            help="The full counts: 200 comparison draws per controller and 20 fault draws for every controller "
+            "(default: 20, and 8 for the default controller).",
+        ),
+    ] = False,
+    pdf: Annotated[bool, typer.Option("--pdf", help="Also write report.pdf with headless Chromium.")] = False,
 ) -> None:
-    """Run (or reuse) all studies and write a self-contained HTML reproduction report."""
-    from ..reporting.report import build_report
+    """Run (or reuse) every study and write a self-contained HTML reproduction report.
 
-    err = Console(stderr=True)
-    with err.status("running B.1, the studies, the convergence study and the animations", spinner="dots"):
-        path = build_report(out_dir, reuse=not fresh, animations=not no_animations)
-    out.print(f"wrote {path}")
+    Progress goes to stderr: a bar in a terminal, plain lines when piped. The page states the
+    draws of each section, their standard error, and how long it took.
+    """
+    import time
+    from dataclasses import replace
+
+    from ..reporting.progress import stages_for
+    from ..reporting.report import build_report, find_chromium
+    from ..reporting.report_data import FULL_PLAN, ReportPlan
+    from .run import check_writable_folder
+
+    if pdf and find_chromium() is None:
+        raise ParameterError("--pdf needs Chromium, which is not installed (apt-get install chromium, or make report)")
+    check_writable_folder(out_dir)
+    plan = replace(FULL_PLAN if full else ReportPlan(), animations=not no_animations)
+    t0 = time.perf_counter()
+    stages = stages_for()
+    try:
+        path = build_report(out_dir, plan=plan, reuse=not fresh, stages=stages, pdf=pdf)
+    finally:
+        stages.close()
+    built = time.perf_counter() - t0
+    extra = f" and {path.with_suffix('.pdf')}" if pdf else ""
+    out.print(f"wrote {path}{extra} in {built:.0f} s", highlight=False)
 
 
 @app.command()

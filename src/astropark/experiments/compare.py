@@ -18,6 +18,7 @@ controller is read against that controller's own fault-free share.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -144,6 +145,7 @@ def run_fault_study(
     base: ParkingConfig | None = None,
     restart: bool = False,
     controllers: tuple[str, ...] | None = None,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
 ) -> pd.DataFrame:
     """Run (or resume) the fault-by-fault study in ``out`` over ``controllers`` (default: every
     policy); every run's row, with columns ``fault`` (a name of :data:`FAULTS`, or ``none``) and
@@ -151,7 +153,7 @@ def run_fault_study(
     out_p = Path(out)
     frames = []
     for name, spec in write_fault_specs(out_p, draws, controllers=controllers).items():
-        df = _run_spec(spec, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
+        df = _run_spec(spec, out_p, workers=workers, cluster=cluster, restart=restart, base=base, on_row=on_row)
         df["fault"] = name
         df["level"] = df[FAULTS[name][0]].astype(float) if name in FAULTS else 0.0
         frames.append(df)
@@ -159,11 +161,19 @@ def run_fault_study(
 
 
 def _run_spec(
-    spec: SweepSpec, out: Path, *, workers: int, cluster: str | None, restart: bool, base: ParkingConfig | None
+    spec: SweepSpec,
+    out: Path,
+    *,
+    workers: int,
+    cluster: str | None,
+    restart: bool,
+    base: ParkingConfig | None,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
 ) -> pd.DataFrame:
-    """Run (or resume) one spec in ``out / its name``; the rows of its runs."""
+    """Run (or resume) one spec in ``out / its name``; the rows of its runs (``on_row`` is
+    called with each row run now)."""
     folder = out / spec.name
-    run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base)
+    run_sweep(spec, folder, workers=workers, cluster=cluster, restart=restart, base=base, on_row=on_row)
     df = read_results(folder)
     return df[df["key"].isin({r.hash for r in spec.runs(base)})].copy()
 
@@ -243,13 +253,14 @@ def run_compare(
     base: ParkingConfig | None = None,
     restart: bool = False,
     controllers: tuple[str, ...] | None = None,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
 ) -> pd.DataFrame:
     """Run (or resume) the comparison of ``controllers`` (default: every policy) in ``out`` and
     return every run's row (column ``source``: ``studies`` or ``montecarlo``)."""
     out_p = Path(out)
     frames = []
     for spec in write_specs(out_p, samples, controllers=controllers):
-        df = _run_spec(spec, out_p, workers=workers, cluster=cluster, restart=restart, base=base)
+        df = _run_spec(spec, out_p, workers=workers, cluster=cluster, restart=restart, base=base, on_row=on_row)
         df["source"] = "montecarlo" if spec.name.endswith("montecarlo") else "studies"
         frames.append(df)
     return _concat(frames)

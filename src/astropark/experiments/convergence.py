@@ -8,6 +8,7 @@ is the converged reference. The default physics is then compared with it. Used b
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..config import ParkingConfig, PhysicsConfig
@@ -141,8 +142,14 @@ def default_cases() -> dict[str, ParkingConfig]:
     }
 
 
-def step_study(cases: dict[str, ParkingConfig], steps: tuple[float, ...] = ()) -> list[dict[str, object]]:
-    """For each case: the converged reference, and the default step (plus ``steps``) against it."""
+def step_study(
+    cases: dict[str, ParkingConfig],
+    steps: tuple[float, ...] = (),
+    *,
+    on_case: Callable[[str], None] | None = None,
+) -> list[dict[str, object]]:
+    """For each case: the converged reference, and the default step (plus ``steps``) against it;
+    ``on_case`` is called with each case's name when it is done."""
     rows: list[dict[str, object]] = []
     for name, cfg in cases.items():
         refs = converged_reference(cfg)
@@ -163,4 +170,6 @@ def step_study(cases: dict[str, ParkingConfig], steps: tuple[float, ...] = ()) -
                     "reference_peak_force_n": ref.peak_force_n,
                 }
             )
+        if on_case is not None:
+            on_case(name)
     return rows

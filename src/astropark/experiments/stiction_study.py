@@ -5,7 +5,8 @@ rule v_d = 2.5 v_s, at the default physics step. Used by the report and
 
 from __future__ import annotations
 
-from ..metrics.quality import passed
+from collections.abc import Callable
+
 from .parking import run_parking
 from .studies import builtin_studies
 
@@ -14,8 +15,11 @@ STICTION_SPEEDS_M_S = (1e-3, 3e-3, 1e-2, 3e-2, 1e-1)
 V_D_OVER_V_S = 2.5
 
 
-def stiction_study(speeds_m_s: tuple[float, ...] = STICTION_SPEEDS_M_S) -> list[dict[str, object]]:
-    """One row per (v_s, case): peak force, t_d, s, hand slip, final v_y and yaw, Gamma, bar."""
+def stiction_study(
+    speeds_m_s: tuple[float, ...] = STICTION_SPEEDS_M_S, *, on_row: Callable[[dict[str, object]], None] | None = None
+) -> list[dict[str, object]]:
+    """One row per (v_s, case): peak force, t_d, s, hand slip, final v_y and yaw, Gamma, bar;
+    ``on_row`` is called with each row as it is ready."""
     studies = builtin_studies()
     cases = {
         "B.1": studies["B.1"].cases[0].config("travel-limited"),
@@ -39,8 +43,10 @@ def stiction_study(speeds_m_s: tuple[float, ...] = STICTION_SPEEDS_M_S) -> list[
                     "final_vy_m_s": s.final_vy_m_s,
                     "final_yaw_deg": s.final_yaw_deg,
                     "gamma": s.gamma,
-                    "bar_passed": passed(s),
+                    "bar_passed": s.outcome.bar_passed,
                     "failure": None if s.failure is None else s.failure.detail,
                 }
             )
+            if on_row is not None:
+                on_row(rows[-1])
     return rows

@@ -103,6 +103,18 @@ class SweepSpec:
                 lines += ["", f"[{table}]", *(f"{k} = {toml_value(v)}" for k, v in sorted(entries.items()))]
         return "\n".join(lines) + "\n"
 
+    def with_samples(self, samples: int) -> SweepSpec:
+        """The same spec with ``samples`` draws (its first draws are this spec's first draws:
+        the draws and the seeds come from the same streams in the same order)."""
+        tables: dict[str, Any] = {
+            "sweep": {"name": self.name, "seed": self.seed, "samples": samples},
+            "fixed": dict(self.fixed),
+            "grid": dict(self.grid),
+        }
+        if self.random:
+            tables["random"] = {k: dict(v) for k, v in self.random.items()}
+        return spec_from_tables(tables, source=f"{self.name} ({samples} samples)", stem=self.name)
+
     def runs(self, base: ParkingConfig | None = None) -> list[ParkingConfig]:
         """Every run's configuration, in a fixed order (draw-major, then grid points).
 

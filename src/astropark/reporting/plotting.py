@@ -20,6 +20,7 @@ from ..constants import ACTUATED_JOINTS
 from ..experiments.parking import ParkingResult
 from ..experiments.sweep import outcome
 from ..metrics.failure import FailureKind
+from ..metrics.outcome import REASONS
 
 
 def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float], **kw: Any) -> tuple[Figure, Any]:
@@ -117,16 +118,13 @@ def write_figures(result: ParkingResult, out_dir: str | Path) -> list[Path]:
 
 
 #: Colours of the limiting reasons in envelope maps.
-REASON_COLORS = {
-    "parked": "tab:green",
-    "bounce": "tab:purple",
-    "touchdown": "tab:red",
-    "torque": "tab:orange",
-    "travel": "tab:brown",
-    "friction/yaw": "tab:blue",
-    "other": "tab:gray",
-    "diverged": "k",
-}
+REASON_COLORS = dict(
+    zip(
+        REASONS,
+        ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:blue", "tab:red", "tab:gray", "k"),
+        strict=True,
+    )
+)
 
 
 def envelope_figure(df: pd.DataFrame) -> Figure:
@@ -218,7 +216,8 @@ def fault_figure(df: pd.DataFrame) -> Figure:
     base = df[df["fault"] == "none"]
     ncol = 3
     nrow = -(-len(faults) // ncol)
-    fig, axes = subplots(nrow, ncol, figsize=(10, 2.6 * nrow), squeeze=False, sharey=True)
+    # shown at the page's full width (about 1100 px): each panel some 360 px wide, text >= 11 px
+    fig, axes = subplots(nrow, ncol, figsize=(12, 3.3 * nrow), squeeze=False, sharey=True)
     for ax, fault in zip(axes.flat, faults, strict=False):
         d = df[df["fault"] == fault]
         for k in kinds:
@@ -235,13 +234,14 @@ def fault_figure(df: pd.DataFrame) -> Figure:
                 values = share.to_numpy()
             ax.plot(levels, values, "o-", label=k, markersize=3)
         ax.set(title=fault, ylim=(-0.02, 1.02))
-        ax.tick_params(labelsize=7)
-        ax.title.set_fontsize(8)
+        ax.tick_params(labelsize=10)
+        ax.title.set_fontsize(11)
     for ax in list(axes.flat)[len(faults) :]:
         ax.axis("off")
-    axes[0, 0].set_ylabel("share parked")
-    axes[0, 0].legend(fontsize=7)
-    fig.suptitle("One fault at a time (level 0: no fault)", fontsize=10)
+    for row in axes:
+        row[0].set_ylabel("share parked", fontsize=10)
+    axes[0, 0].legend(fontsize=10)
+    fig.suptitle("One fault at a time (level 0: no fault)", fontsize=12)
     fig.tight_layout()
     return fig
 

@@ -1,10 +1,12 @@
 """The reproduction report: one self-contained HTML page (Jinja2, figures embedded as data URIs).
 
-``build_report(out)`` runs (or, with ``reuse=True``, reuses from ``out/cache``) study B.1 and all
-of Table III with both scalings, from free flight and caught at contact, draws the paper's Figs.
-15-26 (from free flight), the touchdown table and the parking envelope under the drives' limits,
-runs the physics-step convergence study, renders the B.1 and B.4 animations, and writes
-``out/report.html``.
+``build_report(out)`` collects everything the report shows (:mod:`.report_data`: study B.1 and
+all of Table III with both scalings, from free flight and caught at contact, the stiction and
+step studies, the envelope, the controllers compared and one fault at a time, run or reused
+from ``out/cache``), draws the paper's Figs. 15-26 and the study figures, and writes
+``out/report.html``: a summary first, then each section with its draws and their standard
+error, and how long the report took. With ``pdf=True`` headless Chromium prints it to
+``out/report.pdf`` too.
 """
 
 from __future__ import annotations
@@ -12,9 +14,10 @@ from __future__ import annotations
 import base64
 import datetime
 import io
-import json
 import math
-from dataclasses import dataclass
+import shutil
+import subprocess
+import time
 from pathlib import Path
 from typing import Any
 
@@ -23,17 +26,51 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from .. import __version__
-from ..config import SCALINGS, STARTS, ParkingConfig
 from ..config.sections import CONTROLLER_KINDS
-from ..constants import PAPER_SCALING_TABLE, TABLE_IV
+from ..constants import TABLE_IV
+from ..errors import ParameterError
 from ..expected.model import ExpectedModelParams, simulate
-from ..expected.scaling import paper_table_params, scale_paper, scale_travel_limited, travel_m
-from ..experiments.parking import ParkingResult, run_parking
-from ..experiments.studies import builtin_studies, run_case
-from ..experiments.sweep_store import code_fingerprint
+from ..experiments.parking import ParkingResult
 from ..formatting import format_number
 from .plotting import subplots, write_figures
+from .progress import SilentStages, Stages
+from .report_data import (
+    CaseRun,
+    ReportPlan,
+    collect,
+    envelope_counts,
+    fault_cells,
+    table_iv,
+    touchdown_rows,
+)
 from .report_text import ENGINEERING_CHOICES, PAPER_NOTES
+
+#: Short labels of the limit reasons, and what each means (the tables' legend).
+REASON_LEGEND = {
+    "parked": "no failure: stopped within s_max, at rest and square, hands on the wall",
+    "bounce": "a hand lost the wall after touching it",
+    "torque": "reached s_max or the wall, or did not stop, with the drives at their limits",
+    "travel": "reached s_max or the wall, or did not stop, within the drives' limits",
+    "friction/yaw": "stopped but still sliding along the wall or turned beyond 2 deg",
+    "rebound": "moved back off the wall after the force peak",
+    "no contact": "no hand reached the wall",
+    "diverged": "the simulation diverged",
+}
+#: Chromium's names on Debian and elsewhere.
+CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome", "chrome")
+
+
+def find_chromium() -> str | None:
+    """The headless browser the report's PDF and layout check use, or ``None``."""
+    return next((p for p in (shutil.which(n) for n in CHROMIUM_NAMES) if p), None)
+
+
+def share_se(k: int, n: int) -> tuple[float, float]:
+    """A share and its binomial standard error."""
+    if n <= 0:
+        return math.nan, math.nan
+    p = k / n
+    return p, math.sqrt(p * (1 - p) / n)
 
 
 def _png(fig: Figure) -> str:
@@ -45,34 +82,6 @@ def _png(fig: Figure) -> str:
 
 def _file_uri(path: Path, mime: str) -> str:
     return f"data:{mime};base64," + base64.b64encode(path.read_bytes()).decode()
-
-
-@dataclass
-class CaseRun:
-    row: dict[str, Any]
-    traj: pd.DataFrame
-
-
-#: The two starts the studies are run with: from free flight, and caught at contact.
-
-
-def _run_case(study: str, case, scaling: str, cache: Path, reuse: bool, start: str) -> CaseRun:
-    stem = f"{study}_{case.name}_{scaling}_{start}".replace("/", "_")
-    tp, rp = cache / f"{stem}.parquet", cache / f"{stem}.json"
-    code = code_fingerprint()
-    if reuse and tp.is_file() and rp.is_file():
-        row = json.loads(rp.read_text())
-        if row.get("code") == code:  # only results of this very code are reused
-            return CaseRun(row, pd.read_parquet(tp))
-    base = ParkingConfig().replace({"scenario.start": start})
-    row, res = run_case(case, scaling, base)  # the same code and numbers as `astropark study`
-    row["astropark_version"] = __version__
-    row["code"] = code
-    cache.mkdir(parents=True, exist_ok=True)
-    traj = res.trajectory if res is not None else pd.DataFrame()
-    traj.to_parquet(tp)
-    rp.write_text(json.dumps(row))
-    return CaseRun(row, traj)
 
 
 def _from_contact(cr: CaseRun) -> tuple[np.ndarray, int]:
@@ -153,181 +162,6 @@ def write_run_folder(result: ParkingResult, folder: Path) -> None:
     write_run(result, folder, figures=False)
 
 
-def _study_runs(cache: Path, reuse: bool) -> dict[tuple[str, str, str, str], CaseRun]:
-    """Every built-in study case with both scalings and both starts, keyed (study, case,
-    scaling, start)."""
-    runs: dict[tuple[str, str, str, str], CaseRun] = {}
-    for start in STARTS:
-        for st in builtin_studies().values():
-            for case in st.cases:
-                for scaling in SCALINGS:
-                    runs[(st.name, case.name, scaling, start)] = _run_case(st.name, case, scaling, cache, reuse, start)
-    for cr in runs.values():
-        r = cr.row
-        failed_checks = [c["check"] for c in r.get("quality_bar", []) if not c["passed"]]
-        r["bar"] = "pass" if r.get("bar_passed") else "FAIL: " + ", ".join(failed_checks or ["diverged"])
-    return runs
-
-
-def _convergence() -> list[dict[str, Any]]:
-    """The step-convergence study of :func:`~astropark.experiments.convergence.default_cases`."""
-    from ..experiments.convergence import default_cases, step_study
-
-    return step_study(default_cases())
-
-
-def _table_iv(b1: ParkingResult, b1_catch: ParkingResult) -> list[dict[str, Any]]:
-    """Table IV: human, expected model and robot (from free flight), ours beside the paper's,
-    and the robot caught at contact beside them."""
-    s, c = b1.summary, b1_catch.summary
-    rows = []
-    for key, label in (
-        ("peak_force_n", "Peak contact force (N)"),
-        ("stabilization_time_s", "Stabilization time (s)"),
-        ("velocity_fluctuation_m_s2", "Velocity fluctuation (m/s^2)"),
-        ("parking_distance_m", "Parking distance (m)"),
-    ):
-        ours = (getattr(s.human, key), getattr(s.expected, key), getattr(s.robot, key))
-        rows.append({"label": label, "ours": ours, "catch": getattr(c.robot, key), "paper": TABLE_IV[key]})
-    rows.append(
-        {"label": "Gamma", "ours": (1.0, s.expected_gamma, s.gamma), "catch": c.gamma, "paper": TABLE_IV["gamma"]}
-    )
-    for r in rows:
-        r["diff"] = tuple(o / p - 1 for o, p in zip(r["ours"], r["paper"], strict=True))
-    return rows
-
-
-def _touchdown_rows(runs: dict[tuple[str, str, str, str], CaseRun]) -> list[dict[str, Any]]:
-    """Per study case (travel-limited), the touchdown from free flight beside the catch."""
-    rows = []
-    for (study, case, scaling, start), cr in runs.items():
-        if scaling != "travel-limited" or start != "approach":
-            continue
-        r = cr.row
-        catch = runs[(study, case, scaling, "catch")].row
-        e_peak = (r.get("expected") or {}).get("peak_force_n") or math.nan
-        lim = r.get("torque_limits_n_m") or {}
-        plan = r.get("approach_plan") or {}
-
-        def worst(joint: str, row: dict[str, Any]) -> float:
-            torques = row.get("max_joint_torque_n_m") or {}
-            return max((v for k, v in torques.items() if k.startswith(joint)), default=math.nan)
-
-        rows.append(
-            {
-                "study": study,
-                "case": case,
-                "first_contact_ms": 1e3 * (r.get("first_contact_time_s") or math.nan),
-                "touchdown_n": r.get("touchdown_peak_force_n"),
-                "expected_peak_n": e_peak,
-                "ratio": (r.get("touchdown_peak_force_n") or math.nan) / e_peak,
-                "catch_ratio": (catch.get("touchdown_peak_force_n") or math.nan) / e_peak,
-                "touchdown_speed": plan.get("touchdown_speed_m_s"),
-                "plan_limited_by": plan.get("plan_limited_by", "-"),
-                "shoulder": worst("shoulder", r),
-                "elbow": worst("elbow", r),
-                "shoulder_catch": worst("shoulder", catch),
-                "elbow_catch": worst("elbow", catch),
-                "limit_shoulder": lim.get("shoulder_left"),
-                "limit_elbow": lim.get("elbow_left"),
-                "limited_fraction": r.get("torque_limited_fraction"),
-                "bounced": r.get("bounced"),
-                "reason": r.get("limit_reason"),
-                "catch_reason": catch.get("limit_reason"),
-            }
-        )
-    return rows
-
-
-def _envelope(cache: Path, spec_path: str | Path, reuse: bool, workers: int = 2) -> tuple[str, list[dict[str, Any]]]:
-    """The envelope sweep: its map, and the count per actuator set and limiting reason. Stored in
-    ``cache/envelope-<name>`` and resumed there."""
-    from ..experiments.sweep import load_spec, read_results, run_sweep
-    from .plotting import envelope_figure
-
-    spec = load_spec(spec_path)
-    folder = cache / f"envelope-{spec.name}"
-    manifest = folder / "manifest.json"
-    # like the study runs, only results of this very code are reused
-    stale = not reuse or (manifest.exists() and json.loads(manifest.read_text()).get("code") != code_fingerprint())
-    run_sweep(spec, folder, workers=workers, restart=stale)
-    df = read_results(folder)
-    keys = {r.hash for r in spec.runs()}
-    df = df[df["key"].isin(keys)]
-    beyond = df["beyond_lateral_bound"] if "beyond_lateral_bound" in df else pd.Series(False, index=df.index)
-    counts = (
-        df.assign(bar=df["bar_passed"].astype(bool), beyond=beyond.fillna(False).astype(bool))
-        .groupby(["actuators.set", "limit_reason"])
-        .agg(runs=("key", "size"), bar=("bar", "sum"), beyond=("beyond", "sum"))
-        .reset_index()
-        .to_dict(orient="records")
-    )
-    return _png(envelope_figure(df)), counts
-
-
-def _comparison(
-    cache: Path, samples: int, fault_draws: int, reuse: bool
-) -> tuple[list[dict[str, Any]], dict[str, str], list[dict[str, Any]]]:
-    """The controllers compared (:mod:`astropark.experiments.compare`): the per-controller table,
-    its figures and (``fault_draws`` > 0) the one-fault-at-a-time table. Stored in
-    ``cache/compare`` and resumed there."""
-    from ..experiments.compare import run_compare, run_fault_study, summarize_controllers, summarize_faults
-    from .plotting import compare_figures, fault_figure
-
-    folder = cache / "compare"
-    stale = not reuse
-    for manifest in folder.glob("**/manifest.json"):
-        stale = stale or json.loads(manifest.read_text()).get("code") != code_fingerprint()
-    df = run_compare(folder, samples=samples, workers=2, restart=stale)
-    figs = {k: _png(f) for k, f in compare_figures(df).items()}
-    faults: list[dict[str, Any]] = []
-    if fault_draws:
-        fdf = run_fault_study(folder / "faults", draws=fault_draws, workers=2, restart=stale)
-        faults = _fault_cells(summarize_faults(fdf))
-        figs["faults"] = _png(fault_figure(fdf))
-    return summarize_controllers(df), figs, faults
-
-
-def _fault_cells(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The fault table's rows: fault, level, runs per controller and the share parked by each."""
-    cells: dict[tuple[str, float], dict[str, Any]] = {}
-    for r in rows:
-        c = cells.setdefault((r["fault"], r["level"]), {"fault": r["fault"], "level": r["level"], "parked": {}})
-        c["parked"][r["controller"]] = r["parked_fraction"]
-        c["runs"] = r["runs"]
-    return list(cells.values())
-
-
-def _scaling_rows() -> list[dict[str, Any]]:
-    """Tables V-VII: the paper's printed models beside our paper and travel-limited scalings."""
-    rows = []
-    for m, v0, k, t_s, c_ts, s_c in PAPER_SCALING_TABLE:
-        ours = scale_paper(m, v0)
-        limited = scale_travel_limited(m, v0)
-        printed = paper_table_params(m, v0)
-        assert printed is not None  # every row of the table is a printed case
-        rows.append(
-            {
-                "m": m,
-                "v0": v0,
-                "k_paper": k,
-                "k_ours": ours.k_n_per_m,
-                "ts_paper": t_s,
-                "ts_ours": ours.t_s_s,
-                "c_paper": c_ts,
-                "c_ours": ours.c_ts_n_s_per_m,
-                "c_diff": ours.c_ts_n_s_per_m / c_ts - 1,
-                "sc_paper": s_c,
-                "sc_ours": ours.s_c_n_s_per_m2,
-                "travel_paper": travel_m(printed),
-                "travel_ours": travel_m(ours),
-                "travel_limited": travel_m(limited),
-                "alpha": limited.t_s_s / ours.t_s_s,
-            }
-        )
-    return rows
-
-
 def _facts(b1: ParkingResult, b1_catch: ParkingResult, scaling_rows: list[dict[str, Any]]) -> dict[str, float]:
     """The numbers the report's prose quotes, computed here (see :mod:`.report_text`)."""
     from ..constants import ETA
@@ -372,12 +206,12 @@ def _facts(b1: ParkingResult, b1_catch: ParkingResult, scaling_rows: list[dict[s
     }
 
 
-def _animations(out: Path, b1_dir: Path) -> tuple[dict[str, str], str]:
+def _animations(out: Path, b1_dir: Path, b4: ParkingResult) -> tuple[dict[str, str], str]:
     """GIFs of B.1 and B.4 (travel-limited), and which renderer made them."""
     from .animation import animate
 
     b4_dir = out / "b4"
-    write_run_folder(run_parking(builtin_studies()["B.4"].cases[0].config("travel-limited")), b4_dir)
+    write_run_folder(b4, b4_dir)
     anims, used = {}, set()
     for name, d in (("B.1", b1_dir), ("B.4", b4_dir)):
         path, u = animate(d, fmt="gif", size=(480, 360), fps=20)
@@ -386,41 +220,146 @@ def _animations(out: Path, b1_dir: Path) -> tuple[dict[str, str], str]:
     return anims, "MuJoCo offscreen rendering" if used == {"mujoco"} else "matplotlib drawing (no GL context)"
 
 
+def summary_rows(runs: dict[tuple[str, str, str, str], CaseRun]) -> list[dict[str, Any]]:
+    """One line per travel-limited study case and start: the outcome, the bar, key numbers."""
+    rows = []
+    for (study, case, scaling, start), cr in runs.items():
+        if scaling != "travel-limited":
+            continue
+        r = cr.row
+        robot, expected = r.get("robot") or {}, r.get("expected") or {}
+        e_peak = expected.get("peak_force_n") or math.nan
+        rows.append(
+            {
+                "study": study,
+                "case": case,
+                "start": start,
+                "parked": bool(r.get("parked")),
+                "reason": r.get("limit_reason") or "diverged",
+                "bar_passed": bool(r.get("bar_passed")),
+                "bar_missed": ", ".join(r.get("bar_missed") or []),
+                "gamma": r.get("gamma"),
+                "peak_n": robot.get("peak_force_n"),
+                "touchdown_ratio": (r.get("touchdown_peak_force_n") or math.nan) / e_peak,
+                "t_d": robot.get("stabilization_time_s"),
+                "s": robot.get("parking_distance_m"),
+                "anchor": f"study-{study}".replace(".", ""),
+            }
+        )
+    return rows
+
+
+def _study_rows(runs: dict[tuple[str, str, str, str], CaseRun]) -> list[dict[str, Any]]:
+    """Every study run's row, with its bar as short labels and its section anchor."""
+    out = []
+    for cr in runs.values():
+        r = dict(cr.row)
+        r["bar"] = "met" if r.get("bar_passed") else ("missed: " + ", ".join(r.get("bar_missed") or ["-"]))
+        r["anchor"] = f"study-{r['study']}".replace(".", "")
+        out.append(r)
+    return out
+
+
+def _envelope_summary(df: pd.DataFrame) -> dict[str, Any]:
+    n = len(df)
+    k = int((~df["failed"].astype(bool)).sum())
+    bar = int(df["bar_passed"].astype(bool).sum())
+    p, se = share_se(k, n)
+    reasons = df.loc[df["failed"].astype(bool), "limit_reason"].astype(str).value_counts().to_dict()
+    return {"runs": n, "parked": k, "share": p, "se": se, "bar": bar, "reasons": reasons}
+
+
+def _fault_summary(fault_rows: list[dict[str, Any]], draws: int) -> list[dict[str, Any]]:
+    """Per controller: its fault-free share and the three faults (at a level) that break it most."""
+    out = []
+    kinds = [k for k in CONTROLLER_KINDS if any(k in r["parked"] for r in fault_rows)]
+    for kind in kinds:
+        none = next((r["parked"][kind] for r in fault_rows if r["fault"] == "none"), math.nan)
+        worst = sorted(
+            (r for r in fault_rows if r["fault"] != "none" and kind in r["parked"]), key=lambda r: r["parked"][kind]
+        )[:3]
+        out.append(
+            {
+                "controller": kind,
+                "none": none,
+                "se": share_se(round(none * draws), draws)[1] if math.isfinite(none) else math.nan,
+                "worst": [(r["fault"], r["level"], r["parked"][kind]) for r in worst],
+            }
+        )
+    return out
+
+
+def _duration_text(seconds: float) -> str:
+    minutes, s = divmod(int(round(seconds)), 60)
+    return f"{minutes} min {s} s" if minutes else f"{s} s"
+
+
+def write_pdf(html: Path, pdf: Path) -> Path:
+    """Print ``html`` to ``pdf`` with headless Chromium.
+
+    Raises:
+        ParameterError: no Chromium is installed, or it failed.
+    """
+    chromium = find_chromium()
+    if chromium is None:
+        raise ParameterError("--pdf needs Chromium, which is not installed (apt-get install chromium, or make report)")
+    profile = pdf.parent / ".chromium-profile"
+    done = subprocess.run(
+        [
+            chromium,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            f"--user-data-dir={profile}",
+            "--no-pdf-header-footer",
+            f"--print-to-pdf={pdf}",
+            html.resolve().as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    shutil.rmtree(profile, ignore_errors=True)
+    if done.returncode != 0 or not pdf.is_file():
+        raise ParameterError(f"Chromium could not print the report: {done.stderr.strip()[-300:]}")
+    return pdf
+
+
 def build_report(
     out: str | Path,
     *,
+    plan: ReportPlan | None = None,
     reuse: bool = True,
-    animations: bool = True,
-    envelope_spec: str | Path | None = "envelope",
-    convergence: bool = True,
-    compare_samples: int | None = 200,
-    compare_fault_draws: int = 8,
+    stages: Stages | None = None,
+    pdf: bool = False,
 ) -> Path:
-    """Run (or reuse) everything and write ``out/report.html``; returns its path.
+    """Collect (or reuse) everything for ``plan`` and write ``out/report.html`` (and, with
+    ``pdf``, ``out/report.pdf``); returns the HTML's path.
 
     Args:
         out: the report folder.
-        reuse: reuse the study runs (and the envelope sweep) stored in ``out/cache`` by this code.
-        animations: render the B.1 and B.4 animations.
-        envelope_spec: the envelope sweep spec (the built-in ``envelope``, 108 runs, by default;
-            ``None``: no envelope section).
-        convergence: run the physics-step convergence study (several minutes).
-        compare_samples: Monte Carlo draws per controller of the comparison (``None``: no
-            comparison section).
-        compare_fault_draws: shared draws per controller and level of the one-fault-at-a-time
-            study (0: none).
+        plan: how much to run (default :class:`ReportPlan`; ``FULL_PLAN`` for the full counts).
+        reuse: reuse the runs stored in ``out/cache`` by this very code.
+        stages: where progress goes (default: nowhere).
+        pdf: also print the page to PDF with headless Chromium.
     """
     from jinja2 import Environment, PackageLoader, select_autoescape
 
+    t_start = time.perf_counter()
+    plan = plan or ReportPlan()
+    st = stages or SilentStages()
+    if pdf and find_chromium() is None:
+        raise ParameterError("--pdf needs Chromium, which is not installed (apt-get install chromium, or make report)")
     out_p = Path(out)
     out_p.mkdir(parents=True, exist_ok=True)
+    data = collect(out_p, plan, reuse=reuse, stages=st)
+    st.stage("figures and animations", 3 if plan.animations else 2, unit="steps")
+    t0 = time.perf_counter()
+    b1, b1_catch, runs = data.b1, data.b1_catch, data.runs
     b1_dir = out_p / "b1"
-    b1 = run_parking(ParkingConfig())
-    b1_catch = run_parking(ParkingConfig().replace({"scenario.start": "catch"}))
     write_run_folder(b1, b1_dir)
     s_max = b1.summary.s_max_m
     figs = {p.stem.split("_")[0]: _file_uri(p, "image/png") for p in write_figures(b1, b1_dir)}
-    runs = _study_runs(out_p / "cache", reuse)
     tl = {k: v for k, v in runs.items() if k[2] == "travel-limited" and k[3] == "approach"}
     figs["fig19"], figs["fig20"] = _force_position_figs(
         [v for k, v in tl.items() if k[0] == "B.2"], "v_x_m_s", "Figs. 19-20 (B.2)", s_max
@@ -429,53 +368,83 @@ def build_report(
         [v for k, v in tl.items() if k[0] == "B.3"], "mass_kg", "Figs. 21-22 (B.3)", s_max
     )
     figs |= _b4_figs(next(v for k, v in tl.items() if k[0] == "B.4"))
-    conv = _convergence() if convergence else []
-    from ..experiments.stiction_study import stiction_study
+    st.advance()
+    from .plotting import compare_figures, envelope_figure, fault_figure
 
-    stiction = stiction_study()
-    anims, anim_note = _animations(out_p, b1_dir) if animations else ({}, "")
-    envelope_map, envelope_counts = _envelope(out_p / "cache", envelope_spec, reuse) if envelope_spec else ("", [])
-    compare_rows, compare_figs, fault_rows = (
-        _comparison(out_p / "cache", compare_samples, compare_fault_draws, reuse) if compare_samples else ([], {}, [])
-    )
-    scaling_rows = _scaling_rows()
-    facts = _facts(b1, b1_catch, scaling_rows)
+    envelope_map, env_counts, env_summary = "", [], {}
+    if data.envelope is not None:
+        envelope_map = _png(envelope_figure(data.envelope))
+        env_counts = envelope_counts(data.envelope)
+        env_summary = _envelope_summary(data.envelope)
+    compare_rows: list[dict[str, Any]] = []
+    compare_figs: dict[str, str] = {}
+    fault_rows: list[dict[str, Any]] = []
+    if data.compare is not None:
+        from ..experiments.compare import summarize_controllers
+
+        compare_rows = summarize_controllers(data.compare)
+        compare_figs = {k: _png(f) for k, f in compare_figures(data.compare).items()}
+    if data.faults is not None:
+        from ..experiments.compare import summarize_faults
+
+        fault_rows = fault_cells(summarize_faults(data.faults))
+        compare_figs["faults"] = _png(fault_figure(data.faults))
+    st.advance()
+    anims, anim_note = _animations(out_p, b1_dir, data.b4) if plan.animations and data.b4 is not None else ({}, "")
+    if plan.animations:
+        st.advance()
+    data.stage_s["figures and animations"] = time.perf_counter() - t0
+    st.close()
+    facts = _facts(b1, b1_catch, data.scaling_rows)
     env = Environment(
         loader=PackageLoader("astropark.reporting", "templates"), autoescape=select_autoescape(["html", "j2"])
     )
     env.filters["f"] = format_number
     env.filters["pct"] = lambda x: f"{100 * x:+.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["fixed"] = lambda x, n=3: f"{x:+.{n}f}" if isinstance(x, float) and math.isfinite(x) else "-"
-    env.filters["share"] = lambda x: f"{100 * x:.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"
+    env.filters["share"] = lambda x: f"{100 * x:.0f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["pct2"] = lambda x: f"{100 * x:+.2f} %" if isinstance(x, float) and math.isfinite(x) else "-"
-    html = env.get_template("report.html.j2").render(
-        version=__version__,
-        generated=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
-        table_iv=_table_iv(b1, b1_catch),
-        b1=b1,
-        b1_catch=b1_catch,
-        b1_checks=b1.quality_checks(),
-        touchdown_rows=_touchdown_rows(runs),
-        envelope_map=envelope_map,
-        envelope_counts=envelope_counts,
-        compare_rows=compare_rows,
-        compare_figs=compare_figs,
-        compare_samples=compare_samples,
-        fault_rows=fault_rows,
-        fault_draws=compare_fault_draws,
-        controller_kinds=CONTROLLER_KINDS,
-        rows=[cr.row for cr in runs.values()],
-        scaling_rows=scaling_rows,
-        figs=figs,
-        conv=conv,
-        stiction=stiction,
-        anims=anims,
-        anim_note=anim_note,
-        human=b1.human,
-        s_max_m=s_max,
-        choices=[(c, why.format(**facts)) for c, why in ENGINEERING_CHOICES],
-        paper_notes=[(c, why.format(**facts)) for c, why in PAPER_NOTES],
-    )
+    fault_draws = plan.fault_draws if data.faults is not None else 0
+    context = {
+        "version": __version__,
+        "generated": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        "plan": plan,
+        "summary_rows": summary_rows(runs),
+        "env_summary": env_summary,
+        "fault_summary": _fault_summary(fault_rows, fault_draws) if fault_rows else [],
+        "reason_legend": REASON_LEGEND,
+        "table_iv": table_iv(b1, b1_catch),
+        "b1": b1,
+        "b1_catch": b1_catch,
+        "b1_checks": b1.quality_checks(),
+        "touchdown_rows": touchdown_rows(runs),
+        "envelope_map": envelope_map,
+        "envelope_counts": env_counts,
+        "compare_rows": compare_rows,
+        "compare_figs": compare_figs,
+        "compare_samples": plan.compare_samples if data.compare is not None else None,
+        "fault_rows": fault_rows,
+        "fault_draws": fault_draws,
+        "controller_kinds": [k for k in CONTROLLER_KINDS if any(k in r["parked"] for r in fault_rows)]
+        or list(CONTROLLER_KINDS),
+        "rows": _study_rows(runs),
+        "scaling_rows": data.scaling_rows,
+        "figs": figs,
+        "conv": data.convergence,
+        "stiction": data.stiction,
+        "anims": anims,
+        "anim_note": anim_note,
+        "human": b1.human,
+        "s_max_m": s_max,
+        "choices": [(c, why.format(**facts)) for c, why in ENGINEERING_CHOICES],
+        "paper_notes": [(c, why.format(**facts)) for c, why in PAPER_NOTES],
+        "stage_s": data.stage_s,
+        "share_se": share_se,
+    }
     path = out_p / "report.html"
-    path.write_text(html, encoding="utf-8")
+    # the page states how long it took: everything above, and the rendering (a second more)
+    context["build_time"] = _duration_text(time.perf_counter() - t_start)
+    path.write_text(env.get_template("report.html.j2").render(**context), encoding="utf-8")
+    if pdf:
+        write_pdf(path, out_p / "report.pdf")
     return path
