@@ -353,3 +353,12 @@ def test_a_spec_written_by_to_toml_reads_back_equal(tmp_path):
     back = load_spec(path)
     assert back == spec
     assert [r.hash for r in back.runs()] == [r.hash for r in spec.runs()]
+
+
+def test_fewer_samples_are_the_first_draws_of_the_spec():
+    """`with_samples(n)` keeps the spec's first n draws and seeds (the report's short envelope
+    is a prefix of the full one)."""
+    spec = load_spec("envelope")
+    short = spec.with_samples(12)
+    assert short.samples == 12 and short.fingerprint != spec.fingerprint
+    assert [r.hash for r in short.runs()] == [r.hash for r in spec.runs()][:12]

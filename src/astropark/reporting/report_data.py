@@ -198,7 +198,7 @@ def envelope_runs(cache: Path, plan: ReportPlan, *, reuse: bool, stages: Stages)
     folder = cache / f"envelope-{spec.name}-{spec.samples}"
     keys = {r.hash for r in spec.runs()}
     fresh = not reuse or not _folder_is_current(folder)
-    stages.stage(f"envelope ({spec.samples} draws)", len(keys), reused=0 if fresh else len(stored_keys(folder) & keys))
+    stages.stage(f"envelope sweep {spec.name}", len(keys), reused=0 if fresh else len(stored_keys(folder) & keys))
     run_sweep(spec, folder, workers=plan.workers, restart=fresh, on_row=lambda _: stages.advance())
     df = read_results(folder)
     return df[df["key"].isin(keys)]
