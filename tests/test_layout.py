@@ -84,7 +84,8 @@ def test_stages_import_only_what_their_docstring_allows(stage):
 @pytest.mark.parametrize("stage", SUBPACKAGES)
 def test_every_stage_says_what_it_holds_and_may_import(stage):
     doc = importlib.import_module(f"astropark.{stage}").__doc__ or ""
-    assert len(doc) > 40 and ("May import" in doc)
+    assert len(doc) > 40
+    assert "May import" in doc
 
 
 def test_tests_mirror_the_layout():

@@ -16,4 +16,6 @@ def test_readme_python_example_runs(capsys):
     assert blocks, "the README has a Python example"
     exec(compile(blocks[0], "README.md", "exec"), {})
     out = capsys.readouterr().out
-    assert "[scenario]" in out and "approach" in out and "shoulder_left" in out
+    assert "[scenario]" in out
+    assert "approach" in out
+    assert "shoulder_left" in out

@@ -33,14 +33,17 @@ def test_fit_json_contract(capsys):
     doc = json.loads(out)
     assert doc["method"] == "paper"
     assert set(doc["parameters"]) == {"k_n_per_m", "t_s_s", "c_ts_n_s_per_m", "s_c_n_s_per_m2", "mass_kg", "v0_m_s"}
-    assert set(doc["trial"]) == FEATURE_KEYS and set(doc["model"]) == FEATURE_KEYS
+    assert set(doc["trial"]) == FEATURE_KEYS
+    assert set(doc["model"]) == FEATURE_KEYS
     assert doc["gamma"] > 1.0
 
 
 def test_fit_table_output(capsys):
     code, out, _ = run(["fit"], capsys)
     assert code == 0
-    assert "SYNTHETIC" in out and "refined" in out and "Gamma" in out
+    assert "SYNTHETIC" in out
+    assert "refined" in out
+    assert "Gamma" in out
 
 
 def test_evaluate_json_contract(tmp_path, capsys):
@@ -63,7 +66,8 @@ def test_evaluate_json_contract(tmp_path, capsys):
         "s_max_m",
         "features",
     }
-    assert abs(doc["gamma"] - 1.0) < 0.02 and doc["failed"] is False
+    assert abs(doc["gamma"] - 1.0) < 0.02
+    assert doc["failed"] is False
 
 
 @pytest.mark.parametrize(
@@ -81,7 +85,8 @@ def test_evaluate_json_contract(tmp_path, capsys):
 def test_bad_input_is_one_line_exit_2(argv, needle, capsys):
     code, out, err = run(argv, capsys)
     assert code == 2
-    assert err.count("\n") == 1 and needle in err
+    assert err.count("\n") == 1
+    assert needle in err
     assert "Traceback" not in err
 
 
@@ -89,7 +94,9 @@ def test_bad_trial_file_cli(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     bad.write_text("# mass_kg: 80\ntime_s,force_n\n0,1\n")
     code, _, err = run(["fit", str(bad)], capsys)
-    assert code == 2 and "missing required column" in err and err.count("\n") == 1
+    assert code == 2
+    assert "missing required column" in err
+    assert err.count("\n") == 1
 
 
 SUMMARY_KEYS = {
@@ -154,16 +161,20 @@ def test_run_json_keys_and_reproduction_from_summary(tmp_path, capsys):
     first = tmp_path / "a"
     code, out, err = run(["run", "--set", "contact.mu_s=0.9", "--out", str(first), "--json"], capsys)
     doc = json.loads(out)
-    assert set(doc) == SUMMARY_KEYS and set(doc["robot"]) == ROBOT_KEYS
-    assert set(doc["human"]) == FEATURE_KEYS | {"gamma"} and set(doc["expected"]) == FEATURE_KEYS | {"gamma"}
+    assert set(doc) == SUMMARY_KEYS
+    assert set(doc["robot"]) == ROBOT_KEYS
+    assert set(doc["human"]) == FEATURE_KEYS | {"gamma"}
+    assert set(doc["expected"]) == FEATURE_KEYS | {"gamma"}
     assert {"check", "value", "limit", "passed", "label"} == set(doc["quality_bar"][0])
-    assert doc["config"]["contact"]["mu_s"] == 0.9 and doc["config"]["scenario"]["duration_s"] is None
+    assert doc["config"]["contact"]["mu_s"] == 0.9
+    assert doc["config"]["scenario"]["duration_s"] is None
     assert code == (1 if doc["robot"]["failed"] else 0 if doc["bar_passed"] else 3), err
     assert doc["parked"] is not doc["robot"]["failed"]
     assert (first / "robot_trial.csv").is_file()
     second = tmp_path / "b"
     code2, out2, _ = run(["run", "--config", str(first / "summary.json"), "--out", str(second), "--json"], capsys)
-    assert code2 == code and json.loads(out2)["config_hash"] == doc["config_hash"]
+    assert code2 == code
+    assert json.loads(out2)["config_hash"] == doc["config_hash"]
     a = pd.read_parquet(first / "trajectory.parquet").to_numpy()
     b = pd.read_parquet(second / "trajectory.parquet").to_numpy()
     assert np.array_equal(a, b)
@@ -174,7 +185,9 @@ def test_run_failed_parking_exits_1_with_its_reason(tmp_path, capsys):
     last line, not an error (exit 2)."""
     code, out, err = run(["run", "--v0", "3.5", "--out", str(tmp_path / "r")], capsys)
     last = out.strip().splitlines()[-1]
-    assert code == 1 and last.startswith("FAILED (") and "Traceback" not in err, out
+    assert code == 1, out
+    assert last.startswith("FAILED ("), out
+    assert "Traceback" not in err, out
 
 
 def test_a_record_too_short_to_judge_is_refused_with_the_duration_to_use(tmp_path, capsys):
@@ -182,7 +195,8 @@ def test_a_record_too_short_to_judge_is_refused_with_the_duration_to_use(tmp_pat
     run (exit 2, one line giving the least duration and the default); unset, the record fits
     the expected model (B.2 at 0.8 m/s needs more than the 1.2 s of B.1)."""
     code, _, err = run(["run", "--duration-s", "0.3", "--out", str(tmp_path / "r")], capsys)
-    assert code == 2 and err.count("\n") == 1, err
+    assert code == 2, err
+    assert err.count("\n") == 1, err
     assert "scenario.duration_s = 0.3 s ends before the expected model stops (t_d = 0.791 s" in err
     assert "use at least 0.89 s, or leave it unset for 1.20 s" in err
     assert not (tmp_path / "r" / "summary.json").exists()
@@ -194,7 +208,8 @@ def test_a_record_too_short_to_judge_is_refused_with_the_duration_to_use(tmp_pat
     human = load_human(cfg.expected)
     _, params = build_simulator(cfg, human)
     duration, t_d = record_duration_s(None, params, human.thresholds)
-    assert t_d > 1.2 and duration == pytest.approx(1.25 * t_d + 0.2)
+    assert t_d > 1.2
+    assert duration == pytest.approx(1.25 * t_d + 0.2)
 
 
 @pytest.mark.slow
@@ -204,7 +219,8 @@ def test_study_json_keys_and_exit_status(capsys):
     # every run parks; the default robot misses B.1's human-likeness bar (t_d, s, Gamma, slip)
     assert code == 3, err
     assert all(r["parked"] and not r["bar_passed"] for r in rows)
-    assert len(rows) == 2 and {r["scaling"] for r in rows} == {"paper", "travel-limited"}
+    assert len(rows) == 2
+    assert {r["scaling"] for r in rows} == {"paper", "travel-limited"}
     for r in rows:
         assert {
             "study",
@@ -236,13 +252,16 @@ def test_study_json_keys_and_exit_status(capsys):
             "quality_bar",
             "bar_passed",
         } <= set(r)
-        assert r["start"] == "approach" and r["first_contact_time_s"] > 0 and r["bounced"] is False
+        assert r["start"] == "approach"
+        assert r["first_contact_time_s"] > 0
+        assert r["bounced"] is False
         assert (
             set(r["max_joint_torque_n_m"])
             == set(r["torque_limits_n_m"])
             == {f"{j}_{a}" for a in ("left", "right") for j in ("shoulder", "elbow")}
         )
-        assert r["bar_passed"] == all(c["passed"] for c in r["quality_bar"]) and set(r["robot"]) == FEATURE_KEYS
+        assert r["bar_passed"] == all(c["passed"] for c in r["quality_bar"])
+        assert set(r["robot"]) == FEATURE_KEYS
 
 
 def test_config_show_prints_every_key(capsys):
@@ -254,7 +273,9 @@ def test_config_show_prints_every_key(capsys):
         section, name = key.split(".")
         assert f"{name} = " in out, key
     back = ParkingConfig.from_toml(out)
-    assert back.scenario.mass_kg == 60.0 and back.robot.hand_m == 0.09 and back.robot.upper_arm_m is None
+    assert back.scenario.mass_kg == 60.0
+    assert back.robot.hand_m == 0.09
+    assert back.robot.upper_arm_m is None
 
 
 @pytest.mark.parametrize(
@@ -272,4 +293,6 @@ def test_config_show_prints_every_key(capsys):
 )
 def test_bad_configuration_is_one_line_exit_2(argv, needle, capsys):
     code, _, err = run(argv, capsys)
-    assert code == 2 and err.count("\n") == 1 and needle in err, err
+    assert code == 2, err
+    assert err.count("\n") == 1, err
+    assert needle in err, err

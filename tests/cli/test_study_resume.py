@@ -50,7 +50,8 @@ def test_ctrl_c_keeps_the_finished_runs_and_a_rerun_resumes(interrupted, capsys)
     capsys.readouterr()
     assert code == 130
     kept = json.loads((d / "out" / "study.json").read_text())
-    assert len(kept) == 1 and kept[0]["scaling"] == "paper"
+    assert len(kept) == 1
+    assert kept[0]["scaling"] == "paper"
     code2, out, _ = _cli(["study", str(d / "s.toml"), "--out", str(d / "out")], capsys)
     assert "1 of 2 runs reused from" in out
     rows = json.loads((d / "out" / "study.json").read_text())
@@ -73,8 +74,10 @@ def test_study_tables_fit_without_splitting_numbers(interrupted, capsys, monkeyp
     out = capsys.readouterr().out
     lines = out.splitlines()
     table_lines = [line for line in lines if line[:1] in "┏┃┡│└"]
-    assert table_lines and max(len(line) for line in table_lines) <= width
-    assert "travel-limited" in out and "travel-li" not in out.replace("travel-limited", "")
+    assert table_lines
+    assert max(len(line) for line in table_lines) <= width
+    assert "travel-limited" in out
+    assert "travel-li" not in out.replace("travel-limited", "")
     gamma = rows[0]["gamma"]
     assert re.search(rf"\b{re.escape(f'{gamma:.4g}')}\b", out), f"Gamma {gamma:.4g} split or missing"
     for r in rows:

@@ -29,7 +29,10 @@ def run_dir(tmp_path_factory) -> Path:
 
 def one_line_exit_2(argv, capsys, needle):
     code, _, err = run(argv, capsys)
-    assert code == 2 and err.count("\n") == 1 and needle in err and "Traceback" not in err, err
+    assert code == 2, err
+    assert err.count("\n") == 1, err
+    assert needle in err, err
+    assert "Traceback" not in err, err
     return err
 
 
@@ -38,7 +41,8 @@ def test_evaluate_scores_a_run_folder_against_its_own_human(run_dir, capsys):
     assert code == 0, err
     doc = json.loads(out)
     summary = json.loads((run_dir / "summary.json").read_text())
-    assert doc["human"].startswith("the run's human") and doc["s_max_m"] == summary["s_max_m"]
+    assert doc["human"].startswith("the run's human")
+    assert doc["s_max_m"] == summary["s_max_m"]
     # `run` scores the robot cleaned like a measured trial: evaluate of its folder agrees
     # (up to the CSV's rounding of the signals)
     assert doc["gamma"] == pytest.approx(summary["robot"]["gamma"], abs=2e-3)
@@ -50,7 +54,8 @@ def test_evaluate_scores_a_run_folder_against_its_own_human(run_dir, capsys):
 
 def test_evaluate_defaults_to_the_embedded_reference(run_dir, capsys):
     code, out, _ = run(["evaluate", str(run_dir / "robot_trial.csv")], capsys)
-    assert code == 0 and "embedded SYNTHETIC reference" in out
+    assert code == 0
+    assert "embedded SYNTHETIC reference" in out
 
 
 def test_evaluate_not_a_run_folder(tmp_path, capsys):
@@ -90,7 +95,8 @@ def test_invalid_mujoco_gl_stops_only_what_needs_mujoco():
     done = cli("run", "--duration-s", "0.1")
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
-    assert len(lines) == 1 and "MUJOCO_GL='bogus' is not a value MuJoCo accepts" in lines[0]
+    assert len(lines) == 1
+    assert "MUJOCO_GL='bogus' is not a value MuJoCo accepts" in lines[0]
 
 
 def test_make_reference_refuses_to_overwrite(tmp_path, capsys):
@@ -99,7 +105,8 @@ def test_make_reference_refuses_to_overwrite(tmp_path, capsys):
     one_line_exit_2(["make-reference", "--out", str(target)], capsys, "pass --force")
     assert target.read_text() == "keep me"
     code, _, _ = run(["make-reference", "--out", str(target), "--force"], capsys)
-    assert code == 0 and target.read_text().startswith("#")
+    assert code == 0
+    assert target.read_text().startswith("#")
 
 
 @pytest.mark.parametrize(
@@ -142,7 +149,9 @@ def test_c3d_with_empty_point_units(tmp_path, capsys):
 
 def test_json_is_a_flag_in_help(capsys):
     code, out, _ = run(["run", "--help"], capsys)
-    assert code == 0 and "--json " in out and "<bool>" not in out
+    assert code == 0
+    assert "--json " in out
+    assert "<bool>" not in out
 
 
 def test_explicit_matplotlib_renderer_is_not_called_a_fallback(run_dir, capsys):
@@ -150,7 +159,9 @@ def test_explicit_matplotlib_renderer_is_not_called_a_fallback(run_dir, capsys):
         ["animate", str(run_dir), "--renderer", "matplotlib", "--format", "gif", "--out", str(run_dir / "m.gif")],
         capsys,
     )
-    assert code == 0 and "matplotlib renderer" in out and "no GL context" not in out
+    assert code == 0
+    assert "matplotlib renderer" in out
+    assert "no GL context" not in out
 
 
 def test_table_iv_fits_80_columns(tmp_path):

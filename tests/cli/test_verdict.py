@@ -25,14 +25,17 @@ def test_every_front_end_gives_the_same_verdict_on_the_same_run(tmp_path, capsys
 
     code, out, err = _cli(["run", "--out", str(tmp_path / "run"), "--json"], capsys)
     doc = json.loads(out)
-    assert doc["parked"] and not doc["bar_passed"] and doc["limit_reason"] == "parked", err
+    assert doc["parked"], err
+    assert not doc["bar_passed"], err
+    assert doc["limit_reason"] == "parked", err
     assert code == 3  # parked, the bar missed
     assert doc["verdict"].startswith("PARKED, quality bar missed: ")
     missed = doc["bar_missed"]
     assert {"t_d", "s", "Gamma", "slip"} <= set(missed)
     # the same verdict line, last, in the table output
     code_t, out_t, _ = _cli(["run", "--out", str(tmp_path / "run2")], capsys)
-    assert code_t == 3 and out_t.strip().splitlines()[-1] == doc["verdict"]
+    assert code_t == 3
+    assert out_t.strip().splitlines()[-1] == doc["verdict"]
 
     study = tmp_path / "b1.toml"
     study.write_text('[study]\nname = "B1"\n\n[[case]]\nname = "b1"\nscenario.v_x_m_s = 1.0716\n')
@@ -49,12 +52,17 @@ def test_every_front_end_gives_the_same_verdict_on_the_same_run(tmp_path, capsys
     run_sweep(load_spec(spec), tmp_path / "sweep")
     df = read_results(tmp_path / "sweep")
     assert list(df["key"]) == [doc["config_hash"]]
-    assert df["limit_reason"].tolist() == ["parked"] and df["bar_missed"].tolist() == [",".join(missed)]
+    assert df["limit_reason"].tolist() == ["parked"]
+    assert df["bar_missed"].tolist() == [",".join(missed)]
     code_y, out_y, _ = _cli(["sweep-summary", str(tmp_path / "sweep"), "--json"], capsys)
     summary = json.loads(out_y)
-    assert code_y == 0 and summary["parked"] == 1 and summary["bar_passed"] == 0
+    assert code_y == 0
+    assert summary["parked"] == 1
+    assert summary["bar_passed"] == 0
     (ctrl,) = summarize_controllers(df)
-    assert ctrl["parked_fraction"] == 1.0 and ctrl["bar_fraction"] == 0.0 and ctrl["failures"] == {}
+    assert ctrl["parked_fraction"] == 1.0
+    assert ctrl["bar_fraction"] == 0.0
+    assert ctrl["failures"] == {}
 
 
 def test_the_verdict_line_names_each_missed_check_in_its_unit():
@@ -66,13 +74,17 @@ def test_the_verdict_line_names_each_missed_check_in_its_unit():
     slip = Check("hand slip (m)", 0.005323, "< 0.005", False, "slip", "m")
     missed = Outcome(None, (s, slip), "parked")
     assert missed.verdict() == "PARKED, quality bar missed: s +12.6 %, slip 5.32 mm"
-    assert missed.exit_code == EXIT_BAR_MISSED and missed.parked and not missed.bar_passed
+    assert missed.exit_code == EXIT_BAR_MISSED
+    assert missed.parked
+    assert not missed.bar_passed
     met = Outcome(None, (), "parked")
-    assert met.verdict() == "PARKED, quality bar met" and met.exit_code == EXIT_PARKED
+    assert met.verdict() == "PARKED, quality bar met"
+    assert met.exit_code == EXIT_PARKED
     bounce = Failure(FailureKind.BOUNCE, "the right hand bounced off the wall at t = 0.0770 s")
     failed = Outcome(bounce, (), "bounce")
     assert failed.verdict() == "FAILED (bounce): the right hand bounced off the wall at t = 0.0770 s"
-    assert failed.exit_code == EXIT_FAILED and not failed.bar_passed
+    assert failed.exit_code == EXIT_FAILED
+    assert not failed.bar_passed
 
 
 def test_each_failure_kind_has_one_limit_reason():
@@ -81,7 +93,8 @@ def test_each_failure_kind_has_one_limit_reason():
 
     for kind in FailureKind:
         reason = limit_reason(Failure(kind, "x"))
-        assert reason in REASONS and reason != "parked", kind
+        assert reason in REASONS, kind
+        assert reason != "parked", kind
     assert limit_reason(Failure(FailureKind.TRAVEL_LIMIT, "x"), torque_limited=True) == "torque"
     assert limit_reason(Failure(FailureKind.TORSO_HIT_WALL, "x")) == "travel"
     assert limit_reason(None) == "parked"

@@ -48,7 +48,8 @@ def test_toml_round_trip_is_exact():
         }
     )
     back = ParkingConfig.from_toml(cfg.to_toml())
-    assert back == cfg and back.hash == cfg.hash
+    assert back == cfg
+    assert back.hash == cfg.hash
 
 
 def test_json_round_trip_and_summary_file(tmp_path):
@@ -76,7 +77,8 @@ def test_hash_changes_with_any_value():
 
 def test_replace_forms_and_coercion():
     cfg = ParkingConfig().replace({"scenario": {"mass_kg": 60}}, physics__timestep_s="2e-5")
-    assert cfg.scenario.mass_kg == 60.0 and isinstance(cfg.scenario.mass_kg, float)
+    assert cfg.scenario.mass_kg == 60.0
+    assert isinstance(cfg.scenario.mass_kg, float)
     assert cfg.physics.timestep_s == 2e-5
     assert cfg.replace({"robot.upper_arm_m": "none"}).robot.upper_arm_m is None
     assert cfg.replace({"robot.catch_tangential": "false"}).robot.catch_tangential is False

@@ -59,7 +59,8 @@ def test_with_no_constraint_binding_it_is_the_weighted_least_squares_solution():
     g = a.T @ (wts * b) + W.regularisation * even
     x = np.linalg.solve(h, g)
     np.testing.assert_allclose(np.ravel(list(zip(sol.normal_n, sol.tangential_n, strict=True))), x, atol=1e-6)
-    assert sol.status == 1 and not sol.moment_limited
+    assert sol.status == 1
+    assert not sol.moment_limited
     assert sol.moment_n_m == pytest.approx(5.0, abs=0.01)
 
 
@@ -107,7 +108,8 @@ def test_random_constrained_problems_match_an_independent_solver(seed):
 def test_a_moment_out_of_reach_is_said_and_no_hand_is_unloaded_for_it():
     hands = [HandState((0.6, 0.2), ((0.1, 0.3), (0.5, 0.2))), HandState((0.6, -0.2), ((0.1, 0.3), (0.5, 0.2)))]
     sol = allocate_contact(hands, total_normal_n=20.0, tangential_n=0.0, moment_n_m=-30.0, mu_s=0.8, min_normal_n=5.0)
-    assert sol.moment_limited and sol.status == 1
+    assert sol.moment_limited
+    assert sol.status == 1
     assert min(sol.normal_n) >= 5.0 - 1e-9  # each landed hand keeps its floor
     mu = W.friction_margin * 0.8
     assert all(abs(t) <= mu * n + 1e-9 for n, t in zip(sol.normal_n, sol.tangential_n, strict=True))
@@ -161,9 +163,11 @@ def test_the_qp_keeps_both_hands_on_a_yawed_catch_where_the_heuristic_lifts_one(
     base = {"scenario.start": "catch", **arrival}
     qp = run_parking(ParkingConfig().replace({**base, "controller.allocation": "qp"}))
     heuristic = run_parking(ParkingConfig().replace(base)).summary
-    assert heuristic.failure is not None and heuristic.touchdown.bounced
+    assert heuristic.failure is not None
+    assert heuristic.touchdown.bounced
     s = qp.summary
-    assert s.failure is None and not s.touchdown.bounced
+    assert s.failure is None
+    assert not s.touchdown.bounced
     assert all(c.passed for c in qp.quality_checks()), [c for c in qp.quality_checks() if not c.passed]
     tr = qp.simulation
     t = tr.column("time_s")

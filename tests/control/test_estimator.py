@@ -24,7 +24,8 @@ def test_kalman_tracks_a_braked_body_through_noise_and_bias():
             errors.append(v_est - v)
         v += a * dt
         x += v * dt
-    assert np.max(np.abs(errors)) < 0.01 and abs(np.mean(errors)) < 0.002
+    assert np.max(np.abs(errors)) < 0.01
+    assert abs(np.mean(errors)) < 0.002
     assert abs(est.axes[0].x[2] - 0.1) < 0.02
 
 
@@ -43,8 +44,10 @@ def test_preroll_enters_the_run_converged():
         position_noise_m=2e-3,
         rng=np.random.default_rng(0),
     )
-    assert abs(v[0] - 1.0716) < 5e-3 and abs(v[1] + 0.12) < 5e-3
-    assert abs(est.position_m[0] - 0.3) < 2e-3 and abs(est.position_m[1] - 0.05) < 2e-3
+    assert abs(v[0] - 1.0716) < 5e-3
+    assert abs(v[1] + 0.12) < 5e-3
+    assert abs(est.position_m[0] - 0.3) < 2e-3
+    assert abs(est.position_m[1] - 0.05) < 2e-3
     assert abs(est.axes[0].x[2] - 0.1) < 0.05
     cold = VelocityEstimator(accel_std_m_s2=0.05, position_std_m=2e-3)
     assert cold.update(0.0, (0.0, 0.0), (0.3, 0.05)) == (0.0, 0.0)

@@ -21,7 +21,8 @@ def test_compression_inverts_the_spring_and_stiffens_toward_the_travel():
     h = 1e-7
     assert (PALM.elastic_force_n(h) - 0.0) / h == pytest.approx(1500.0, rel=1e-4)  # k at first touch
     assert math.isinf(PALM.elastic_force_n(PALM.travel_m))
-    assert PALM.elastic_force_n(-1e-3) == 0.0 and PALM.compression_m(-5.0) == 0.0
+    assert PALM.elastic_force_n(-1e-3) == 0.0
+    assert PALM.compression_m(-5.0) == 0.0
 
 
 def test_rigid_hand_has_no_compression():

@@ -19,7 +19,8 @@ def test_jt_f_hand_computed_case():
 def test_attitude_sign_reduces_rotation():
     """CCW yaw: the right hand (y < 0) pushes harder; the wall's reaction there turns the torso CW."""
     split = AttitudeControl(1000.0, 0.0).split(200.0, 0.05, 0.0, 0.0, 0.2)
-    assert split["right"] > split["left"] and split["left"] + split["right"] == pytest.approx(200.0)
+    assert split["right"] > split["left"]
+    assert split["left"] + split["right"] == pytest.approx(200.0)
     # moment about the torso of the wall's reactions (-f x at y = +-0.2): negative = clockwise
     moment = 0.2 * (-split["left"]) * -1 + (-0.2) * (-split["right"]) * -1
     assert moment < 0

@@ -17,18 +17,22 @@ rate = st.floats(-25.0, 25.0)
 
 def test_within_limits_is_untouched():
     tau, cut = allocate((30.0, -20.0), (5.0, 4.0), LIM, (0.0, 0.0))
-    assert tau == (35.0, -16.0) and not cut
+    assert tau == (35.0, -16.0)
+    assert not cut
 
 
 def test_tangential_part_goes_first():
     # the normal part alone fits; the tangential part is scaled until the elbow is at its limit
     tau, cut = allocate((50.0, 50.0), (20.0, 20.0), LIM, (0.0, 0.0))
-    assert cut and tau[1] == pytest.approx(60.0) and tau[0] == pytest.approx(60.0)
+    assert cut
+    assert tau[1] == pytest.approx(60.0)
+    assert tau[0] == pytest.approx(60.0)
 
 
 def test_normal_part_alone_too_big_is_scaled_and_tangential_dropped():
     tau, cut = allocate((200.0, 30.0), (10.0, 10.0), LIM, (0.0, 0.0))
-    assert cut and tau == pytest.approx((100.0, 15.0))
+    assert cut
+    assert tau == pytest.approx((100.0, 15.0))
 
 
 def test_envelope_driving_vs_braking():
@@ -51,6 +55,7 @@ def test_allocation_respects_the_envelope(n0, n1, t0, t1, q0, q1):
 @given(w0=torque, w1=torque)
 def test_scale_within_keeps_direction(w0, w1):
     tau, cut = scale_within((w0, w1), LIM, (0.0, 0.0))
-    assert abs(tau[0]) <= 100.0 + 1e-9 and abs(tau[1]) <= 60.0 + 1e-9
+    assert abs(tau[0]) <= 100.0 + 1e-9
+    assert abs(tau[1]) <= 60.0 + 1e-9
     if cut:
         assert math.isclose(tau[0] * w1, tau[1] * w0, rel_tol=1e-9, abs_tol=1e-6)

@@ -36,15 +36,21 @@ def test_schedule_far_near_and_at_the_wall():
 
 def test_the_drives_budget_moves_the_start_out_and_the_reach_raises_the_speed():
     free = plan_approach(2.0, CFG)
-    assert free.limited_by == "none" and free.decel_m_s2 == pytest.approx((4.0 - 0.02**2) / 0.08)
+    assert free.limited_by == "none"
+    assert free.decel_m_s2 == pytest.approx((4.0 - 0.02**2) / 0.08)
     slow = plan_approach(2.0, CFG, decel_max_m_s2=20.0)
-    assert slow.limited_by == "drives" and slow.decel_m_s2 == 20.0
-    assert slow.match_distance_m == pytest.approx((4.0 - 0.02**2) / 40.0) and slow.fold_m > free.fold_m
+    assert slow.limited_by == "drives"
+    assert slow.decel_m_s2 == 20.0
+    assert slow.match_distance_m == pytest.approx((4.0 - 0.02**2) / 40.0)
+    assert slow.fold_m > free.fold_m
     short = plan_approach(2.0, CFG, decel_max_m_s2=20.0, reach_room_m=0.05)
-    assert short.limited_by == "reach" and short.fold_m == pytest.approx(0.05)
+    assert short.limited_by == "reach"
+    assert short.fold_m == pytest.approx(0.05)
     assert short.hand_speed_m_s > CFG.hand_speed_m_s
     none = plan_approach(3.5, CFG, decel_max_m_s2=0.0)
-    assert none.decel_m_s2 == 0.0 and none.hand_speed_m_s == 3.5 and none.fold_m == 0.0
+    assert none.decel_m_s2 == 0.0
+    assert none.hand_speed_m_s == 3.5
+    assert none.fold_m == 0.0
 
 
 def test_detection_latches_with_its_time():
@@ -52,7 +58,8 @@ def test_detection_latches_with_its_time():
     td.detect(0.10, {"left": 2.9, "right": 0.0})
     td.detect(0.11, {"left": 3.1, "right": 0.0})
     td.detect(0.12, {"left": 0.0, "right": 5.0})
-    assert td.contact_time_s == {"left": 0.11, "right": 0.12} and td.first_contact_s == 0.11
+    assert td.contact_time_s == {"left": 0.11, "right": 0.12}
+    assert td.first_contact_s == 0.11
 
 
 @pytest.mark.parametrize("v,budget", [(1.0716, math.inf), (2.0, 20.0)])

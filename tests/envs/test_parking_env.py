@@ -41,11 +41,13 @@ def test_the_built_in_controller_through_the_environment_is_astropark_run(env):
     steps, total, info, done = 0, 0.0, {}, False
     while not done:
         obs, reward, done, truncated, info = env.step(np.zeros(4, dtype=np.float32))
-        assert not truncated and np.isfinite(reward)
+        assert not truncated
+        assert np.isfinite(reward)
         total += reward
         steps += 1
     assert info["verdict"] == reference.summary.outcome.verdict()
-    assert info["parked"] is True and info["gamma"] == reference.summary.gamma
+    assert info["parked"] is True
+    assert info["gamma"] == reference.summary.gamma
     np.testing.assert_array_equal(env.unwrapped.result.simulation.data, reference.simulation.data)
     assert steps == reference.simulation.data.shape[0]
     # the reward ranks it above limp arms (zero joint torques), which do not park
@@ -55,7 +57,8 @@ def test_the_built_in_controller_through_the_environment_is_astropark_run(env):
     while not done:
         _, reward, done, _, limp_info = limp.step(np.zeros(4, dtype=np.float32))
         limp_total += reward
-    assert limp_info["parked"] is False and limp_info["verdict"].startswith("FAILED")
+    assert limp_info["parked"] is False
+    assert limp_info["verdict"].startswith("FAILED")
     assert total > limp_total + 0.5, (total, limp_total)
 
 
@@ -67,7 +70,8 @@ def test_same_seed_same_episode_and_bad_actions_are_refused():
     again = [noisy.step(np.full(4, 0.1, dtype=np.float32))[0] for _ in range(30)]
     c, _ = noisy.reset(seed=4)
     other = [noisy.step(np.full(4, 0.1, dtype=np.float32))[0] for _ in range(30)]
-    assert np.array_equal(a, b) and all(np.array_equal(x, y) for x, y in zip(first, again, strict=True))
+    assert np.array_equal(a, b)
+    assert all(np.array_equal(x, y) for x, y in zip(first, again, strict=True))
     assert not all(np.array_equal(x, y) for x, y in zip(first, other, strict=True))
     with pytest.raises(ParameterError, match="action must have 4 entries"):
         noisy.step(np.zeros(3))

@@ -39,7 +39,8 @@ def test_every_controller_meets_the_same_scenarios(tmp_path):
     by_draw = {}
     for r in mc:
         by_draw.setdefault((r.scenario.v_x_m_s, r.scenario.mass_kg, r.contact.mu_s), set()).add(r.controller.kind)
-    assert len(by_draw) == 3 and all(kinds == set(CONTROLLER_KINDS) for kinds in by_draw.values())
+    assert len(by_draw) == 3
+    assert all(kinds == set(CONTROLLER_KINDS) for kinds in by_draw.values())
 
 
 def test_a_subset_of_controllers_on_the_same_draws(tmp_path):
@@ -52,7 +53,8 @@ def test_a_subset_of_controllers_on_the_same_draws(tmp_path):
     assert {r.controller.kind for r in some} == {"humanoid", "paper"}
     assert {r.hash for r in some} <= {r.hash for r in every}
     faults = write_fault_specs(tmp_path / "c", draws=2, controllers=("humanoid",))["none"].runs()
-    assert {r.controller.kind for r in faults} == {"humanoid"} and len(faults) == 2
+    assert {r.controller.kind for r in faults} == {"humanoid"}
+    assert len(faults) == 2
     with pytest.raises(ParameterError, match="controllers must be among .* got pid"):
         write_specs(tmp_path / "d", samples=1, controllers=("humanoid", "pid"))
 
@@ -67,7 +69,8 @@ def test_compare_json_contract_and_resume(tmp_path, capsys):
     rows = json.loads(first.out)
     assert [r["controller"] for r in rows] == list(CONTROLLER_KINDS)
     for r in rows:
-        assert set(r) == KEYS | {"bar_fraction"} and r["runs"] == 8
+        assert set(r) == KEYS | {"bar_fraction"}
+        assert r["runs"] == 8
         assert set(r["failures"]) <= set(REASONS) - {"parked"}
         assert 0.0 <= r["parked_fraction"] <= 1.0
         assert sum(r["failures"].values()) == round(r["runs"] * (1.0 - r["parked_fraction"]))

@@ -94,9 +94,12 @@ def test_travel_limited_bound_holds(m, v0, s_max):
 def test_paper_scaling_failure_is_reported_not_hidden():
     case = builtin_studies()["B.2"].cases[2]  # 3.5 m/s, caught at contact, unlimited drives
     row, _ = run_case(case, "paper", ParkingConfig().replace(CATCH))
-    assert row["failed"] is True and row["failure_kind"] == "HAND_LEFT_WALL"
-    assert "travel" in row["reason"] and "s_max" in row["reason"]
-    assert row["bar_passed"] is False and not row["quality_bar"][0]["passed"]
+    assert row["failed"] is True
+    assert row["failure_kind"] == "HAND_LEFT_WALL"
+    assert "travel" in row["reason"]
+    assert "s_max" in row["reason"]
+    assert row["bar_passed"] is False
+    assert not row["quality_bar"][0]["passed"]
 
 
 @pytest.mark.slow
@@ -112,7 +115,9 @@ def test_b4_from_free_flight_parks_with_its_lateral_checks():
     """B.4 from free flight with the default drives: soft touchdown, no bounce, the sideways
     speed stopped, the torso square and the left hand pushing harder (Fig. 24)."""
     row, res = run_case(builtin_studies()["B.4"].cases[0], "travel-limited")
-    assert row["start"] == "approach" and not row["failed"] and row["bounced"] is False, row["reason"]
+    assert row["start"] == "approach", row["reason"]
+    assert not row["failed"], row["reason"]
+    assert row["bounced"] is False, row["reason"]
     checks = {c["check"]: c["passed"] for c in row["quality_bar"]}
     for name in (
         "touchdown peak / expected peak",
@@ -129,5 +134,6 @@ def test_fast_approach_reports_a_physical_limit():
     """B.2 at 3.5 m/s from free flight: the elbows would fold faster than their no-load speed,
     so the drives cannot draw the hands back; the run fails and says what limited it."""
     row, _ = run_case(builtin_studies()["B.2"].cases[2], "travel-limited")
-    assert row["failed"] and row["limit_reason"] in {"bounce", "touchdown", "torque"}
+    assert row["failed"]
+    assert row["limit_reason"] in {"bounce", "touchdown", "torque"}
     assert row["torque_limited"] is True

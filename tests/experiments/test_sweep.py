@@ -87,9 +87,11 @@ def test_a_draw_per_another_within_bounds_is_uniform_over_the_region_left(tmp_pa
     vx = pd.Series([r.scenario.v_x_m_s for r in runs])
     vy = pd.Series([r.scenario.v_y_m_s for r in runs])
     share = vy / vx
-    assert (share.abs() <= 0.35 + 1e-12).all() and (vy.abs() <= 0.3).all()
+    assert (share.abs() <= 0.35 + 1e-12).all()
+    assert (vy.abs() <= 0.3).all()
     slow = vx < 0.8  # 0.35 v_x < 0.3: the share alone bounds v_y
-    assert share[slow].min() < -0.3 and share[slow].max() > 0.3
+    assert share[slow].min() < -0.3
+    assert share[slow].max() > 0.3
     assert vy[~slow].abs().max() > 0.28
     assert [r.hash for r in runs] == [r.hash for r in load_spec(p).runs()]  # the same draws again
 
@@ -119,7 +121,8 @@ def test_dispersion_reaches_the_simulation(tmp_path):
         # the sampled free-flight speed reaches the robot: its torso meets the wall faster, by
         # the momentum of the arms it drew back before touchdown (7-10 %)
         assert 1.05 < row["robot_v0_m_s"] / r.scenario.v_x_m_s < 1.12
-        assert row["key"] == r.hash and row["scenario.mass_kg"] == r.scenario.mass_kg
+        assert row["key"] == r.hash
+        assert row["scenario.mass_kg"] == r.scenario.mass_kg
     # the sampled mass reaches the expected model (its force scales with m v0)
     forces = [row["expected_peak_force_n"] for row in rows]
     assert len(set(round(f, 6) for f in forces)) == 3
@@ -204,7 +207,9 @@ def test_interrupted_sweep_says_how_to_resume(tmp_path):
     _, err = proc.communicate(timeout=120)
     assert len(stored_keys(out)) < 40, "the sweep finished before the signal: the test did not interrupt it"
     assert proc.returncode == 130
-    assert "interrupted:" in err and "runs are stored in" in err and "again to resume" in err
+    assert "interrupted:" in err
+    assert "runs are stored in" in err
+    assert "again to resume" in err
     assert "Traceback" not in err
 
 
@@ -225,10 +230,12 @@ def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path):
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     files = list((out / "parts").glob("run-*.parquet"))
-    assert stored_keys(out) == expected and len(files) == len(expected)
+    assert stored_keys(out) == expected
+    assert len(files) == len(expected)
     assert not list((out / "parts").glob(".tmp-*"))
     df = read_results(out)
-    assert df["key"].is_unique and set(df["key"]) == expected
+    assert df["key"].is_unique
+    assert set(df["key"]) == expected
 
 
 NUMERIC = ["robot_peak_force_n", "robot_stabilization_time_s", "robot_parking_distance_m", "gamma"]
@@ -284,7 +291,8 @@ def test_summary_cli(tmp_path, capsys):
     assert exc.value.code == 0
     doc = _json.loads(capsys.readouterr().out)
     assert set(doc) == {"runs", "parked", "bar_passed", "failed_by_reason", "gamma_quantiles", "figures"}
-    assert doc["runs"] == 2 and len(doc["figures"]) == 2
+    assert doc["runs"] == 2
+    assert len(doc["figures"]) == 2
     assert all(Path(f).exists() for f in doc["figures"])
 
 
@@ -296,7 +304,9 @@ def test_sweep_cli_bad_spec_is_one_line(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["sweep", str(p), "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err
-    assert exc.value.code == 2 and err.count("\n") == 1 and "unknown configuration key 'scenario.foo'" in err
+    assert exc.value.code == 2
+    assert err.count("\n") == 1
+    assert "unknown configuration key 'scenario.foo'" in err
 
 
 def test_results_of_different_code_are_not_mixed(tmp_path, monkeypatch):
@@ -329,7 +339,9 @@ def test_a_missing_cluster_extra_is_one_line_with_the_install(tmp_path, monkeypa
         main(["sweep", str(_spec(tmp_path, samples=1)), "--out", str(out), "--cluster", cluster])
     err = capsys.readouterr().err.strip().splitlines()
     assert exc.value.code == 2
-    assert len(err) == 1 and name in err[0] and 'pip install -e ".[cluster]"' in err[0]
+    assert len(err) == 1
+    assert name in err[0]
+    assert 'pip install -e ".[cluster]"' in err[0]
     assert not (out / "parts").exists() or not any((out / "parts").iterdir())
 
 
@@ -360,5 +372,6 @@ def test_fewer_samples_are_the_first_draws_of_the_spec():
     is a prefix of the full one)."""
     spec = load_spec("envelope")
     short = spec.with_samples(12)
-    assert short.samples == 12 and short.fingerprint != spec.fingerprint
+    assert short.samples == 12
+    assert short.fingerprint != spec.fingerprint
     assert [r.hash for r in short.runs()] == [r.hash for r in spec.runs()][:12]

@@ -35,7 +35,8 @@ def test_the_built_in_robot_is_bounded_between_contact_and_full_fold():
 
     cfg = ap.ParkingConfig().replace({"scenario.start": "catch"})
     d_x0, d_y = build_robot_for(cfg).hand_lever_m  # the contact pose's levers about the centre of mass
-    assert d_y == pytest.approx(0.2) and 0.5 < d_x0 < 0.7
+    assert d_y == pytest.approx(0.2)
+    assert 0.5 < d_x0 < 0.7
     s = ap.run_parking(cfg).summary
     assert d_y / d_x0 < s.lateral_bound_ratio < d_y / (d_x0 - s.expected_travel_m)
     assert not s.beyond_lateral_bound

@@ -39,7 +39,8 @@ def test_table_iv(col):
 def test_self_score_is_exactly_one(prepared_reference):
     rec = prepared_reference.record
     s = score(rec, rec, human_features=prepared_reference.features)
-    assert s.gamma == 1.0 and not s.failed
+    assert s.gamma == 1.0
+    assert not s.failed
 
 
 def test_model_self_score_is_exactly_one():
@@ -53,12 +54,15 @@ def test_gamma_t_grows_when_slower():
 
 def test_travel_beyond_limit_fails():
     s = score_features(replace(_features(2), parking_distance_m=0.44), _features(0), gamma_v=ETA)
-    assert s.failed and math.isinf(s.gamma) and "s_max" in s.reason
+    assert s.failed
+    assert math.isinf(s.gamma)
+    assert "s_max" in s.reason
 
 
 def test_no_stop_fails():
     s = score_features(replace(_features(2), stabilization_time_s=math.nan), _features(0), gamma_v=ETA)
-    assert s.failed and s.reason == "did not stop within the record"
+    assert s.failed
+    assert s.reason == "did not stop within the record"
 
 
 def test_producer_failure_and_rebound():
@@ -67,7 +71,9 @@ def test_producer_failure_and_rebound():
     from astropark.metrics.failure import FailureKind, torso_hit_wall
 
     s = score(human, human, failure=torso_hit_wall(0.5))
-    assert s.failed and s.failure.kind is FailureKind.TORSO_HIT_WALL and s.reason.startswith("torso touched the wall")
+    assert s.failed
+    assert s.failure.kind is FailureKind.TORSO_HIT_WALL
+    assert s.reason.startswith("torso touched the wall")
     v = human.velocity_m_s.copy()
     v[-2000:] = -0.1
     rebound = replace(human, velocity_m_s=v)

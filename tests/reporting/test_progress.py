@@ -24,7 +24,8 @@ def test_plain_lines_give_counts_reuse_estimates_and_times():
     # after 12 of 20 (10 reused, 2 run in 4 s): 8 left at 2 s each
     assert "astropark:     studies: 12/20 runs, about 16 s left" in lines
     assert "astropark:     studies: done in 20.0 s" in lines
-    assert "astropark: [2] envelope: 4 draws" in lines and lines[-1] == "astropark:     envelope: done in 1.0 s"
+    assert "astropark: [2] envelope: 4 draws" in lines
+    assert lines[-1] == "astropark:     envelope: done in 1.0 s"
 
 
 def test_a_pipe_gets_plain_lines_and_silence_says_nothing():

@@ -43,7 +43,8 @@ def test_animation_mp4_and_gif(short_run, renderer):
     mp4, used = animate(short_run, fmt="mp4", renderer=renderer, out=short_run / f"a-{renderer}.mp4", fps=10)
     assert mp4.stat().st_size > 1000
     frames = iio.mimread(mp4)
-    assert len(frames) >= 5 and np.std(frames[len(frames) // 2]) > 1.0  # not a blank frame
+    assert len(frames) >= 5
+    assert np.std(frames[len(frames) // 2]) > 1.0  # not a blank frame
     if renderer == "matplotlib":
         assert used == "matplotlib"
     gif, _ = animate(short_run, fmt="gif", renderer="matplotlib", out=short_run / "a.gif", fps=5, size=(320, 240))
@@ -84,9 +85,14 @@ def test_report_renders_in_headless_chromium(tmp_path):
     path = build_report(tmp_path / "report", plan=plan, stages=PlainStages(log), pdf=CHROMIUM is not None)
     html = path.read_text()
     n_img = len(re.findall(r"<img ", html))
-    assert n_img >= 15 and "Table" in html and "synthetic" in html.lower() and "parking envelope" in html
-    assert 'src="data:image/' in html and 'src="http' not in html  # self-contained: every image embedded
-    assert "Summary: what parks" in html and html.index("Summary: what parks") < html.index("<h2>Study B.1")
+    assert n_img >= 15
+    assert "Table" in html
+    assert "synthetic" in html.lower()
+    assert "parking envelope" in html
+    assert 'src="data:image/' in html
+    assert 'src="http' not in html  # self-contained: every image embedded
+    assert "Summary: what parks" in html
+    assert html.index("Summary: what parks") < html.index("<h2>Study B.1")
     assert re.search(r"generated .* in \d+ (min \d+ )?s on this machine", html), "the page states its build time"
     # progress: every stage announced with its count, and its end with its time
     lines = log.getvalue().splitlines()
@@ -117,13 +123,17 @@ def test_report_renders_in_headless_chromium(tmp_path):
     assert dom.returncode == 0, dom.stderr[-2000:]
     m = re.search(r'data-images="(\d+)" data-images-ok="(\w+)"', dom.stdout)
     assert m, "the page's load script did not run"
-    assert int(m.group(1)) == n_img and m.group(2) == "yes", "some images did not render"
+    assert int(m.group(1)) == n_img, "some images did not render"
+    assert m.group(2) == "yes", "some images did not render"
     width = re.search(r'data-page-width="(\d+)"', dom.stdout)
-    assert width and 1200 <= int(width.group(1)) <= 1280, "the page was not laid out at 1280 px"
+    assert width, "the page was not laid out at 1280 px"
+    assert 1200 <= int(width.group(1)) <= 1280, "the page was not laid out at 1280 px"
     too_wide = re.search(r'data-too-wide="([^"]*)"', dom.stdout)
-    assert too_wide and too_wide.group(1) == "", f"wider than the page: {too_wide.group(1) if too_wide else '?'}"
+    assert too_wide, f"wider than the page: {too_wide.group(1) if too_wide else '?'}"
+    assert too_wide.group(1) == "", f"wider than the page: {too_wide.group(1) if too_wide else '?'}"
     skewed = re.search(r'data-skewed="([^"]*)"', dom.stdout)
-    assert skewed and skewed.group(1) == "", f"images off their aspect ratio: {skewed.group(1) if skewed else '?'}"
+    assert skewed, f"images off their aspect ratio: {skewed.group(1) if skewed else '?'}"
+    assert skewed.group(1) == "", f"images off their aspect ratio: {skewed.group(1) if skewed else '?'}"
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     shot = ARTIFACTS / "report-1280.png"
     subprocess.run(
@@ -142,7 +152,9 @@ def test_report_renders_in_headless_chromium(tmp_path):
     import imageio.v2 as iio
 
     img = iio.imread(shot)
-    assert img.shape[0] >= 1000 and img.shape[1] == 1280 and np.std(img) > 5.0
+    assert img.shape[0] >= 1000
+    assert img.shape[1] == 1280
+    assert np.std(img) > 5.0
 
 
 @pytest.mark.parametrize("renderer", ["auto", "matplotlib"])
@@ -164,7 +176,10 @@ def test_gif_frame_delay_and_overlay(short_run, renderer):
 
     row = pd.read_parquet(short_run / "trajectory.parquet").iloc[10]
     text = caption(row)
-    assert text.startswith("t = 0.010 s") and "left" in text and "right" in text and " N" in text
+    assert text.startswith("t = 0.010 s")
+    assert "left" in text
+    assert "right" in text
+    assert " N" in text
     if shutil.which("chromium") is None:
         return
     assert used in ("mujoco", "matplotlib")

@@ -13,7 +13,8 @@ P = ContactParams()
 
 
 def test_step_values_and_smoothness():
-    assert step(-1, 0, 0, 1, 5) == 0 and step(2, 0, 0, 1, 5) == 5
+    assert step(-1, 0, 0, 1, 5) == 0
+    assert step(2, 0, 0, 1, 5) == 5
     assert step(0.5, 0, 0, 1, 5) == pytest.approx(2.5)
     x = np.linspace(-0.2, 1.2, 14001)
     y = np.array([step(v, 0, 0, 1, 1) for v in x])

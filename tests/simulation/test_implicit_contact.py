@@ -26,7 +26,8 @@ def test_implicit_mode_needs_implicitfast_and_reference_is_explicit():
     )
     assert implicit.model.nu == explicit.model.nu + 4  # normal and tangential contact actuators per hand
     for name in ("contact_normal_left", "contact_tangential_right"):
-        assert implicit.ids[name] >= 0 and explicit.ids[name] == -1
+        assert implicit.ids[name] >= 0
+        assert explicit.ids[name] == -1
 
 
 def _pressed(mode: str, integrator: str, h: float, mu: float, t_end: float = 0.2):
@@ -75,7 +76,8 @@ def test_implicit_contact_with_friction_converges_to_the_explicit_law():
         imp = _pressed("implicit", "implicitfast", h, 0.8)
         errors.append(max(abs(imp[t][0] / ref[t][0] - 1) for t in (0.05, 0.1, 0.2)))
         assert all(imp[t][1] == pytest.approx(ref[t][1], abs=2e-4) for t in (0.05, 0.1, 0.2))
-    assert errors[1] < 0.05 and errors[1] < errors[0] / 3  # measured: 12 % at 1e-4 s, 3 % at 1e-5 s
+    assert errors[1] < 0.05
+    assert errors[1] < errors[0] / 3  # measured: 12 % at 1e-4 s, 3 % at 1e-5 s
 
 
 def test_implicit_contact_never_pulls():
@@ -95,7 +97,8 @@ def test_implicit_contact_never_pulls():
         hands.after_step()
         for arm in ("left", "right"):
             fn, ft = hands.normal_force_n[arm], hands.tangential_force_n[arm]
-            assert fn >= 0.0 and abs(ft) <= ContactParams().mu_s * fn + 1e-9
+            assert fn >= 0.0
+            assert abs(ft) <= ContactParams().mu_s * fn + 1e-9
             forces.append(fn)
     assert max(forces) == 0.0
 
@@ -201,7 +204,8 @@ def test_the_implicit_split_is_the_reference_law_at_every_state():
         hands.apply()
         f_law = normal_force(delta, v, p)
         if f_law <= 0.0:
-            assert d.ctrl[n] == 0.0 and d.ctrl[t] == 0.0
+            assert d.ctrl[n] == 0.0
+            assert d.ctrl[t] == 0.0
             continue
         normal = -(d.ctrl[n] + m.actuator_biasprm[n, 2] * v)  # the actuator pushes the hand out
         spring_slope = p.exponent * p.k_n_per_m_e * delta ** (p.exponent - 1)

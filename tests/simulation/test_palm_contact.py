@@ -41,7 +41,8 @@ def test_a_pad_whose_hand_backs_off_relaxes_and_leaves_the_wall():
     assert f > 0.0
     for _ in range(2000):  # the tip pulled back behind the wall plane
         f, e, r = solve(-0.005, 0.0, e, r)
-    assert f == 0.0 and e == 0.0
+    assert f == 0.0
+    assert e == 0.0
 
 
 def _land(h: float, u: float = 1.07, m: float = 2.9, push: float = 10.0) -> float:

@@ -291,5 +291,6 @@ def test_second_robot_parks_b1_within_the_bar(monkeypatch):
     cfg = ParkingConfig.from_file(EXAMPLES / "compact_astronaut.toml")
     res = run_parking(cfg.replace({"scenario.start": "catch", "actuators.set": "unlimited"}))
     failed = [c for c in res.quality_checks() if not c.passed]
-    assert failed == [] and res.summary.at_human_case
+    assert failed == []
+    assert res.summary.at_human_case
     assert res.summary.s_max_m == pytest.approx(0.4212, abs=1e-3)

@@ -95,7 +95,8 @@ def test_b1_parks_on_an_estimated_velocity():
     )
     s = res.summary
     assert not s.failed, s.failure
-    assert not s.touchdown.bounced and s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
+    assert not s.touchdown.bounced
+    assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
     assert s.robot.peak_force_n == pytest.approx(s.expected.peak_force_n, rel=0.1)
     err = (res.trajectory.sensed_vx_m_s - res.trajectory.torso_vx_m_s).abs()
     assert err.max() < 0.01
@@ -122,13 +123,16 @@ def test_a_latency_aware_touchdown_survives_2_ms_of_delay(key):
     assert not s.failed, s.failure
     assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
     naive = run_parking(ParkingConfig().replace({key: 0.002, "controller.latency_s": 0.0}))
-    assert naive.summary.failed and naive.summary.touchdown_peak_force_n > 5 * s.expected.peak_force_n
+    assert naive.summary.failed
+    assert naive.summary.touchdown_peak_force_n > 5 * s.expected.peak_force_n
 
 
 def test_delay_line():
     from astropark.simulation.delays import DelayLine, whole_ticks
 
-    assert whole_ticks(0.005, 1e-3) == 5 and whole_ticks(0.0049, 1e-3) == 4 and whole_ticks(0.0, 1e-3) == 0
+    assert whole_ticks(0.005, 1e-3) == 5
+    assert whole_ticks(0.0049, 1e-3) == 4
+    assert whole_ticks(0.0, 1e-3) == 0
     held = DelayLine[int](2)  # a sensor: the first reading until two ticks have passed
     assert [held(v) for v in range(5)] == [0, 0, 0, 1, 2]
     filled = DelayLine[int](2, fill=-1)  # commands: nothing arrives for two ticks
@@ -159,6 +163,7 @@ def test_a_hold_anchored_at_the_pad_survives_a_link_length_error():
     (a late bounce); anchored where the pad reads the hand pressed it parks B.1."""
     wrong = {"controller.length_error": -0.002}
     fixed = run_parking(ParkingConfig().replace(wrong))
-    assert fixed.summary.failed and fixed.summary.touchdown.bounced
+    assert fixed.summary.failed
+    assert fixed.summary.touchdown.bounced
     pad = run_parking(ParkingConfig().replace(wrong | {"controller.hold_anchor": "pad"}))
     assert not pad.summary.failed, pad.summary.failure

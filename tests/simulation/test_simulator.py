@@ -65,7 +65,8 @@ def test_same_noise_seed_same_run_other_seed_other_run():
     a = _sim(noise=SensingConfig(velocity_noise_m_s=0.01, seed=3)).run(0.05).data
     b = _sim(noise=SensingConfig(velocity_noise_m_s=0.01, seed=3)).run(0.05).data
     c = _sim(noise=SensingConfig(velocity_noise_m_s=0.01, seed=4)).run(0.05).data
-    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
 
 
 def test_trajectory_dataframe_and_parquet(tmp_path):
@@ -126,13 +127,16 @@ def test_b4_trajectory_unchanged():
     # the torso against the friction moment, lifts about 0.1 mm off the wall for 16 ms and lands
     # again; the run then ends at rest and square, but a hand that left the wall is a bounce
     s = res.summary
-    assert s.failure is not None and s.failure.kind is FailureKind.BOUNCE
+    assert s.failure is not None
+    assert s.failure.kind is FailureKind.BOUNCE
     assert s.failure.detail.startswith("the right hand bounced off the wall at t = 0.0770 s (off it for 16 ms")
     assert "then landed again" in s.failure.detail
     assert s.outcome.verdict().endswith(
         'try controller.allocation = "qp", which keeps a least normal force on each landed hand'
     )
-    assert abs(s.final_vy_m_s) < 0.01 and abs(s.final_yaw_deg) < 0.1 and s.final_gap_m < 5e-4
+    assert abs(s.final_vy_m_s) < 0.01
+    assert abs(s.final_yaw_deg) < 0.1
+    assert s.final_gap_m < 5e-4
 
 
 @pytest.mark.slow
@@ -146,10 +150,15 @@ def test_b1_meets_quality_bar(b1):
     assert rf.stabilization_time_s == pytest.approx(ef.stabilization_time_s, rel=0.03)
     assert 0.98 <= s.gamma <= 1.05
     assert s.touchdown_peak_force_n <= 1.5 * ef.peak_force_n
-    assert abs(s.final_yaw_deg) < 1.0 and s.hand_slip_m < 5e-3
+    assert abs(s.final_yaw_deg) < 1.0
+    assert s.hand_slip_m < 5e-3
     checks = b1.quality_checks()
-    assert s.at_human_case and len(checks) == 8 and all(c.passed for c in checks)
-    assert s.outcome.bar_passed and s.outcome.exit_code == 0 and s.outcome.verdict() == "PARKED, quality bar met"
+    assert s.at_human_case
+    assert len(checks) == 8
+    assert all(c.passed for c in checks)
+    assert s.outcome.bar_passed
+    assert s.outcome.exit_code == 0
+    assert s.outcome.verdict() == "PARKED, quality bar met"
 
 
 def test_every_recording_can_be_re_recorded():
@@ -166,5 +175,8 @@ def test_an_impossible_arrival_is_a_failed_parking_not_an_error():
     with its reason (no features to extract is not an error)."""
     res = run_parking(ParkingConfig().replace({"scenario.v_x_m_s": 100.0}))
     s = res.summary
-    assert s.failure is not None and s.failure.kind is FailureKind.BOUNCE and math.isinf(s.gamma)
-    assert "did not land again" in s.failure.detail and s.outcome.exit_code == 1
+    assert s.failure is not None
+    assert s.failure.kind is FailureKind.BOUNCE
+    assert math.isinf(s.gamma)
+    assert "did not land again" in s.failure.detail
+    assert s.outcome.exit_code == 1

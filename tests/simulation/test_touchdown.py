@@ -124,7 +124,8 @@ def test_momentum_balance_through_the_touchdown():
     err_coarse, impulse, p0 = _momentum_error(1e-4)
     err_fine, _, _ = _momentum_error(2e-5)
     assert impulse > 0.5  # a real impulse was exchanged, N s
-    assert err_coarse < 2e-4 * p0 and err_coarse < 0.02 * impulse
+    assert err_coarse < 2e-4 * p0
+    assert err_coarse < 0.02 * impulse
     assert err_fine < err_coarse / 3.0
 
 
@@ -142,7 +143,8 @@ def test_momentum_balance_through_a_compliant_palm():
     follows it (the pad is massless, so it stores no momentum of its own)."""
     err, impulse, p0 = _momentum_error(1e-4, PALM)
     assert impulse > 0.5
-    assert err < 2e-4 * p0 and err < 0.02 * impulse
+    assert err < 2e-4 * p0
+    assert err < 0.02 * impulse
 
 
 def test_the_kalman_estimate_follows_the_torso_through_a_compliant_palm():
@@ -177,13 +179,16 @@ def test_a_compliant_palm_lands_b1_with_a_slow_loop_where_the_rigid_hand_bounces
     if delay_s == 0.0:
         assert palm.failure is None
     else:
-        assert palm.failure is not None and palm.failure.kind is FailureKind.NOT_SETTLED
-        assert -0.03 < palm.final_vx_m_s < -0.01 and abs(palm.final_yaw_deg) < 0.1
+        assert palm.failure is not None
+        assert palm.failure.kind is FailureKind.NOT_SETTLED
+        assert -0.03 < palm.final_vx_m_s < -0.01
+        assert abs(palm.final_yaw_deg) < 0.1
     # a soft landing: no spike, well within the touchdown bar at either delay
     assert palm.touchdown_peak_force_n < 0.7 * palm.expected.peak_force_n
     if delay_s > 0.0:
         rigid = run_parking(ParkingConfig().replace({"sensing.delay_s": delay_s})).summary
-        assert rigid.failure is not None and rigid.touchdown.bounced
+        assert rigid.failure is not None
+        assert rigid.touchdown.bounced
         assert rigid.touchdown_peak_force_n > 100.0 * palm.touchdown_peak_force_n
 
 
@@ -231,7 +236,8 @@ def test_contact_detection_delay_is_bounded(b1_approach):
     traj = b1_approach.trajectory
     first = min(td.detected_contact_time_s.values())
     before = traj[traj.time_s < first - 1e-9]
-    assert (before.expected_force_n == 0.0).all() and (before.contact_left == 0.0).all()
+    assert (before.expected_force_n == 0.0).all()
+    assert (before.contact_left == 0.0).all()
 
 
 def test_b1_approach_meets_the_touchdown_bar(b1_approach):
@@ -239,7 +245,8 @@ def test_b1_approach_meets_the_touchdown_bar(b1_approach):
     touchdown window at the physics step), stay on the wall, and the robot parks with the
     expected model's peak force within 5 %."""
     s = b1_approach.summary
-    assert s.touchdown.start == "approach" and not s.failed, s.failure
+    assert s.touchdown.start == "approach", s.failure
+    assert not s.failed, s.failure
     assert not s.touchdown.bounced
     gap, v = b1_approach.config.scenario.approach_gap_m, b1_approach.config.scenario.v_x_m_s
     assert gap / v < s.touchdown.first_contact_time_s < 2.0 * gap / v
@@ -267,5 +274,7 @@ def test_hands_land_at_different_times_and_each_is_detected():
         assert td.detected_contact_time_s[arm] == pytest.approx(float(above.iloc[0]), abs=1e-9)
         assert td.detection_delay_s[arm] >= 0.0
     between = traj[(traj.time_s > td.detected_contact_time_s["left"] + 1e-9) & (traj.time_s < right - 1e-3)]
-    assert len(between) > 0 and (between.contact_left == 1.0).all() and (between.contact_right == 0.0).all()
+    assert len(between) > 0
+    assert (between.contact_left == 1.0).all()
+    assert (between.contact_right == 0.0).all()
     assert math.isfinite(td.peak_force_n)

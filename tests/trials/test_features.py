@@ -45,7 +45,8 @@ def test_no_stop_gives_nan_and_whole_record_distance():
     v = np.full_like(t, 0.5)
     f = 10 * np.sin(np.pi * t) + 1.0
     feats = extract_features(_record(t, f, 0.5 * t, v))
-    assert math.isnan(feats.stabilization_time_s) and not feats.stopped
+    assert math.isnan(feats.stabilization_time_s)
+    assert not feats.stopped
     assert feats.parking_distance_m == pytest.approx(0.5)
 
 

@@ -176,10 +176,14 @@ def test_caller_arrays_stay_writable():
     f, x = np.ones(100), t.copy()
     tr = Trial(time_s=t, force_n=f, position_m=x, mass_kg=80.0)
     rec = ParkingRecord(time_s=t, force_n=f, position_m=x, velocity_m_s=x, acceleration_m_s2=x, mass_kg=80.0)
-    assert t.flags.writeable and f.flags.writeable and x.flags.writeable
-    assert not tr.time_s.flags.writeable and not rec.force_n.flags.writeable  # the objects' own copies are frozen
+    assert t.flags.writeable
+    assert f.flags.writeable
+    assert x.flags.writeable
+    assert not tr.time_s.flags.writeable
+    assert not rec.force_n.flags.writeable  # the objects' own copies are frozen
     f[0] = 5.0
-    assert tr.force_n[0] == 1.0 and rec.force_n[0] == 1.0
+    assert tr.force_n[0] == 1.0
+    assert rec.force_n[0] == 1.0
 
 
 def _add_int_parameter(c3d, group: str, name: str, values, shape) -> None:
@@ -237,7 +241,8 @@ def test_c3d_force_platforms_type_2_and_4(tmp_path):
     both = read_trial_c3d(path, force_platforms=(1, 2), marker="STERNUM", axis="-y", mass_kg=80.0)
     n = both.time_s.size
     np.testing.assert_allclose(both.force_n[:n:5], trial.force_n[:n:5], atol=1e-3)
-    assert both.metadata["force_platforms"] == "1,2" and both.metadata["force_sign"] == "-"
+    assert both.metadata["force_platforms"] == "1,2"
+    assert both.metadata["force_sign"] == "-"
     left = read_trial_c3d(path, force_platforms=(1,), marker="STERNUM", axis="-y", mass_kg=80.0)
     right = read_trial_c3d(path, force_platforms=(2,), marker="STERNUM", axis="-y", mass_kg=80.0)
     i = int(np.argmax(both.force_n))
