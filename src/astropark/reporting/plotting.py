@@ -228,10 +228,11 @@ def fault_figure(df: pd.DataFrame) -> Figure:
             )
             free = float((base.loc[base["controller.kind"] == k, "limit_reason"] == "parked").mean())
             levels = share.index.to_numpy(dtype=float)
-            if 0.0 not in levels:
-                levels, values = np.concatenate([[0.0], levels]), np.concatenate([[free], share.to_numpy()])
-            else:
-                values = share.to_numpy()
+            values = share.to_numpy()
+            if 0.0 not in levels:  # the fault-free share at level 0, in order among the levels
+                levels, values = np.concatenate([[0.0], levels]), np.concatenate([[free], values])
+                order = np.argsort(levels)
+                levels, values = levels[order], values[order]
             ax.plot(levels, values, "o-", label=k, markersize=3)
         ax.set(title=fault, ylim=(-0.02, 1.02))
         ax.tick_params(labelsize=10)
