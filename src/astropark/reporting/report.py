@@ -108,6 +108,19 @@ def _force_position_figs(runs: list[CaseRun], label_key: str, title: str, s_max_
         a2.plot(e.time_s, e.position_m, "--", color=color)
         a2.plot(t, cr.traj["torso_x_m"] - cr.traj["torso_x_m"].iloc[k0], color=color, label=f"robot {lab}")
     a1.set(xlabel="time since first contact (s)", ylabel="normal contact force (N)", title=f"{title}: contact force")
+    # a touchdown spike of kilonewtons would flatten every other curve: the axis shows the
+    # expected forces, and a spike beyond it is named with its value
+    top = 1.6 * max(((cr.row.get("expected") or {}).get("peak_force_n") or 0.0 for cr in runs), default=0.0)
+    spikes = [
+        f"{cr.row[label_key]:g}: {float((cr.traj['fn_left_n'] + cr.traj['fn_right_n']).max()) / 1e3:.1f} kN"
+        for cr in runs
+        if not cr.traj.empty and float((cr.traj["fn_left_n"] + cr.traj["fn_right_n"]).max()) > top
+    ]
+    if top > 0 and spikes:
+        a1.set_ylim(0.0, top)
+        a1.text(
+            0.98, 0.6, "off scale: " + ", ".join(spikes), transform=a1.transAxes, ha="right", fontsize=8, color="0.3"
+        )
     a2.axhline(s_max_m, color="r", lw=0.8, label="s_max")
     a2.set(
         xlabel="time since first contact (s)",
