@@ -416,6 +416,7 @@ def build_report(
     env.filters["pct"] = lambda x: f"{100 * x:+.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["fixed"] = lambda x, n=3: f"{x:+.{n}f}" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["share"] = lambda x: f"{100 * x:.0f} %" if isinstance(x, float) and math.isfinite(x) else "-"
+    env.filters["share1"] = lambda x: f"{100 * x:.1f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     env.filters["pct2"] = lambda x: f"{100 * x:+.2f} %" if isinstance(x, float) and math.isfinite(x) else "-"
     fault_draws = plan.fault_draws if data.faults is not None else 0
     context = {
