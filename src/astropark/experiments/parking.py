@@ -242,6 +242,7 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         ),
         v_x_m_s=sc.v_x_m_s,
         robot_cleaned=cleaned_features,
+        allocation=cfg.controller.allocation,
     )
     return ParkingResult(cfg, human, params, expected, traj, robot_rec, robot_score, expected_score, summary)
 

@@ -124,7 +124,12 @@ def failure_hint(s: RunSummary) -> str:
         return ""
     td, act = s.touchdown, s.actuation
     if f.kind in (FailureKind.BOUNCE, FailureKind.HAND_LEFT_WALL):
-        landing = td is not None and f.time_s is not None and f.time_s <= td.first_contact_time_s + td.window_s
+        landing = (
+            td is not None
+            and td.start == "approach"  # a landing from free flight (a catch starts in contact)
+            and f.time_s is not None
+            and f.time_s <= td.first_contact_time_s + td.window_s
+        )
         if landing and td is not None:
             speed = float(td.plan.get("touchdown_speed_m_s", float("nan")))
             limited_by = td.plan.get("plan_limited_by", "-")
@@ -139,6 +144,11 @@ def failure_hint(s: RunSummary) -> str:
             return f"after the landing, with the drives at their torque limits in {share:.0f} % of the ticks"
         if s.v_y_m_s == 0.0 and abs(s.final_yaw_deg) < 1e-6:
             return ""
+        if s.allocation == "qp":
+            return (
+                "the contact phase left the hand too little push to hold it (the QP keeps each landed hand "
+                "the share controller.qp_min_share of the load)"
+            )
         return (
             "the contact phase unloaded the hand (the attitude control trades one hand's push for a yaw "
             'moment); try controller.allocation = "qp", which keeps a least normal force on each landed hand'

@@ -51,6 +51,8 @@ class RunSummary:
         lateral_bound_ratio: the largest |v_y| / v_x the robot's hands can stop in the plane
             with the expected model's force profile (:mod:`astropark.metrics.lateral`).
         v_x_m_s: the scenario's speed toward the wall, m/s.
+        allocation: how the controller shared the wall forces between the hands
+            (``controller.allocation``), for the failure's hint.
         robot_cleaned: the robot's features from its record cleaned as the human's is (the
             features its Gamma against the human is computed from; ``astropark evaluate`` of the
             run folder gives the same).
@@ -81,6 +83,7 @@ class RunSummary:
     lateral_bound_ratio: float = math.nan
     v_x_m_s: float = math.nan
     robot_cleaned: Features | None = None
+    allocation: str = "heuristic"
 
     @property
     def beyond_lateral_bound(self) -> bool:
