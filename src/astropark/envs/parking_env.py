@@ -41,7 +41,7 @@ from ..config import ParkingConfig
 from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from ..control.controller import SensorReadings
 from ..errors import ParameterError, PhysicsError
-from ..experiments.parking import ParkingResult, expected_peak_force_n, prepare_parking
+from ..experiments.parking import ParkingResult, prepare_parking
 
 #: The observation vector's entries, in order.
 OBSERVATION_NAMES: tuple[str, ...] = (
@@ -144,7 +144,7 @@ class ParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         self._scale_n_m = self._peak_n_m * (residual_share if action_mode == "residual" else 1.0)
         self._dt = sim.control_period_s
         self._v0 = self._run.params.v0_m_s
-        self._force_scale_n = expected_peak_force_n(self._run.params, self._run.human.thresholds)
+        self._force_scale_n = self._run.expected_peak_force_n
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(len(OBSERVATION_NAMES),), dtype=np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(_DRIVES),), dtype=np.float32)
         self._obs = np.zeros(len(OBSERVATION_NAMES))

@@ -125,6 +125,7 @@ class PreparedParking:
         params: the expected model the robot follows.
         duration_s: the record's length after the first contact, s.
         expected_t_d_s: the expected model's stabilization time, s.
+        expected_peak_force_n: the expected model's peak contact force, N.
     """
 
     config: ParkingConfig
@@ -133,6 +134,7 @@ class PreparedParking:
     params: ExpectedModelParams
     duration_s: float
     expected_t_d_s: float
+    expected_peak_force_n: float
 
     def score(self, traj: Trajectory) -> ParkingResult:
         """The run's result from its trajectory: failures, features, Gamma, the summary."""
@@ -145,11 +147,13 @@ def prepare_parking(config: ParkingConfig | None = None, *, partial_record: bool
     cfg = config or ParkingConfig()
     human = load_human(cfg.expected)
     sim, params = build_simulator(cfg, human)
-    th = human.thresholds
-    duration_s, t_d = record_duration_s(cfg.scenario.duration_s, params, th, partial_record=partial_record)
+    probe = expected_probe(params, human.thresholds)
+    duration_s, t_d = record_duration_s(
+        cfg.scenario.duration_s, params, human.thresholds, partial_record=partial_record, probe=probe
+    )
     if cfg.physics.mode == "reference":
-        check_explicit_step(cfg, sim.robot, expected_peak_force_n(params, th))
-    return PreparedParking(cfg, sim, human, params, duration_s, t_d)
+        check_explicit_step(cfg, sim.robot, probe.peak_force_n)
+    return PreparedParking(cfg, sim, human, params, duration_s, t_d, probe.peak_force_n)
 
 
 def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
@@ -258,8 +262,18 @@ MIN_SETTLE_S = 0.1
 _PROBE_S = 8.0
 
 
+def expected_probe(params: ExpectedModelParams, thresholds: StopThresholds) -> Features:
+    """The expected model's features over a record long enough to see it stop (8 s)."""
+    return extract_features(simulate(params, duration_s=_PROBE_S), thresholds)
+
+
 def record_duration_s(
-    duration_s: float | None, params: ExpectedModelParams, thresholds: StopThresholds, *, partial_record: bool = False
+    duration_s: float | None,
+    params: ExpectedModelParams,
+    thresholds: StopThresholds,
+    *,
+    partial_record: bool = False,
+    probe: Features | None = None,
 ) -> tuple[float, float]:
     """The record's length after the first contact, s: ``duration_s`` if set, else what the
     expected model needs (``max(1.2, 1.25 t_d + 0.2)``); and the expected model's t_d, s.
@@ -269,7 +283,7 @@ def record_duration_s(
             unless ``partial_record``), or the expected model does not stop at all; the message
             gives the duration to use.
     """
-    probe = extract_features(simulate(params, duration_s=_PROBE_S), thresholds)
+    probe = probe or expected_probe(params, thresholds)
     if not probe.stopped:
         raise ParameterError(
             f"the expected model does not stop within {_PROBE_S:g} s of contact (m {params.mass_kg:g} kg, "
@@ -285,11 +299,6 @@ def record_duration_s(
             f"after contact): use at least {t_d + MIN_SETTLE_S:.2f} s, or leave it unset for {auto:.2f} s"
         )
     return float(duration_s), t_d
-
-
-def expected_peak_force_n(params: ExpectedModelParams, thresholds: StopThresholds) -> float:
-    """The expected model's peak contact force, N."""
-    return extract_features(simulate(params, duration_s=_PROBE_S), thresholds).peak_force_n
 
 
 def check_explicit_step(cfg: ParkingConfig, robot: Robot, force_n: float) -> None:

@@ -210,6 +210,9 @@ class Simulator:
             warn0=int(sum(w.number for w in data.warning)),
             t_end=None if self.approaching else duration_s,
             duration_s=duration_s,
+            x_dof=robot.ids["torso_x_dof"],
+            front_site=robot.ids["torso_front"],
+            v_stop_m_s=self.controller.declaration.v_stop_m_s,
         )
         self._episode = ep
         self.controller.reset(in_contact=not self.approaching)
@@ -264,10 +267,9 @@ class Simulator:
         ep.logger.write(ep.k, t, data, out, hands, applied, readings)
         ep.rows = ep.k + 1
         if ep.bounce is None:
-            x_dof = self.robot.ids["torso_x_dof"]
             for a in ARMS:
                 # a hand off the wall while the robot still approaches it: a bounce
-                if hands.lost_contact[a] and data.qvel[x_dof] > self.controller.declaration.v_stop_m_s:
+                if hands.lost_contact[a] and data.qvel[ep.x_dof] > ep.v_stop_m_s:
                     ep.bounce = (a, t)
         hands.reset_peak()
         if ep.t_end is None and hands.touched_at_s:
@@ -275,7 +277,7 @@ class Simulator:
         ep.t = t
         if ep.k == ep.n_max or (ep.t_end is not None and t >= ep.t_end - 1e-9):
             ep.done = True
-        elif data.site_xpos[self.robot.ids["torso_front"], 0] >= self.robot.wall_x_m:
+        elif data.site_xpos[ep.front_site, 0] >= self.robot.wall_x_m:
             ep.failure = torso_hit_wall(t)
             ep.done = True
         else:
@@ -349,6 +351,10 @@ class _Episode:
     warn0: int
     t_end: float | None
     duration_s: float
+    #: ids and the controller's stop speed, looked up once per run (the step is the hot path)
+    x_dof: int
+    front_site: int
+    v_stop_m_s: float
     readings: SensorReadings | None = None
     k: int = 0
     rows: int = 0
