@@ -101,3 +101,20 @@ def test_tau_dot_braking_arrives_at_rest_at_the_stop_point(k):
     if k == 0.5:
         mf = MinForceLaw.tuned(PARAMS, NO_REST)
         assert _stop(mf, m, v0) == pytest.approx(_stop(TauDotLaw.tuned_k(PARAMS, NO_REST, 0.5), m, v0), rel=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["humanoid", "impedance", "min-force", "tau-dot"])
+def test_the_rest_waits_for_the_speed_it_is_judged_on(kind):
+    """A law that follows the centre of mass starts its rest only when the speed it is told to
+    judge the rest on (the torso's, still closing on the wall while the arms fold) is below
+    v_stop too: the push is kept, not ramped out under hands that would then lift."""
+    cfg = ControllerConfig(kind=kind)
+    late = 2.0  # s after contact: past every law's arming time
+    judged = build_force_law(cfg, PARAMS)
+    judged.total_force(late, 0.005, 0.3, rest_v_m_s=0.02)
+    assert judged.rest.since_s is None  # type: ignore[attr-defined]
+    judged.total_force(late + 1e-3, 0.005, 0.3, rest_v_m_s=0.005)
+    assert judged.rest.since_s == pytest.approx(late + 1e-3)  # type: ignore[attr-defined]
+    own = build_force_law(cfg, PARAMS)
+    own.total_force(late, 0.005, 0.3)
+    assert own.rest.since_s == pytest.approx(late)  # type: ignore[attr-defined]

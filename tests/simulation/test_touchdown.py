@@ -13,7 +13,6 @@ from scipy.integrate import solve_ivp
 
 from astropark.config import ContactParams, ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
 from astropark.experiments.parking import build_simulator, run_parking
-from astropark.metrics import FailureKind
 from astropark.simulation import build_robot
 from astropark.simulation.contact import normal_force
 from astropark.simulation.hand_contact import ImplicitHandContact
@@ -171,18 +170,15 @@ def test_the_kalman_estimate_follows_the_torso_through_a_compliant_palm():
 @pytest.mark.slow
 @pytest.mark.parametrize("delay_s", [0.0, 0.01])
 def test_a_compliant_palm_lands_b1_with_a_slow_loop_where_the_rigid_hand_bounces(delay_s):
-    """The palm lands softly at either delay. Without delay it parks; with a 10 ms loop delay
-    it ends drifting back off the wall at about 1.4 cm/s (the pads' stored energy): stopped,
-    no bounce, but not at rest (the outcome held here, not only the trajectory)."""
+    """The palm lands softly and parks at either delay (with 10 ms it used to end drifting
+    back off the wall at 1.4 cm/s: the rest started once the centre of mass had stopped, while
+    the torso still closed on the wall, and the unloaded pads released their compression; the
+    rest now waits for the torso too). The outcome is held here, not only the trajectory."""
     palm = run_parking(ParkingConfig().replace({**PALM, "sensing.delay_s": delay_s})).summary
     assert not palm.touchdown.bounced
-    if delay_s == 0.0:
-        assert palm.failure is None
-    else:
-        assert palm.failure is not None
-        assert palm.failure.kind is FailureKind.NOT_SETTLED
-        assert -0.03 < palm.final_vx_m_s < -0.01
-        assert abs(palm.final_yaw_deg) < 0.1
+    assert palm.failure is None, palm.failure
+    assert abs(palm.final_vx_m_s) < 0.01
+    assert abs(palm.final_yaw_deg) < 0.1
     # a soft landing: no spike, well within the touchdown bar at either delay
     assert palm.touchdown_peak_force_n < 0.7 * palm.expected.peak_force_n
     if delay_s > 0.0:
@@ -278,3 +274,20 @@ def test_hands_land_at_different_times_and_each_is_detected():
     assert (between.contact_left == 1.0).all()
     assert (between.contact_right == 0.0).all()
     assert math.isfinite(td.peak_force_n)
+
+
+@pytest.mark.parametrize("yaw_rate_rad_s", [0.2, -0.2])
+def test_a_turning_arrival_carries_its_arms_round_with_it(yaw_rate_rad_s):
+    """In free flight the approach servo moves each hand with the body's rigid motion at its
+    wrist (v + omega x r), as a human's arms turn with the torso. Servoing the hands to the
+    torso's translation alone held them still against the turn, and the torso spun up from
+    0.2 to 0.66 rad/s before touchdown to keep the angular momentum. With the palm at 0.5 m/s
+    the hands land at the body's speed (no draw-back), so nothing else acts before contact."""
+    cfg = ParkingConfig().replace(
+        {**PALM, "scenario.v_x_m_s": 0.5, "scenario.yaw_rate_rad_s": yaw_rate_rad_s, "scenario.duration_s": 0.02}
+    )
+    tr = run_parking(cfg, partial_record=True).simulation
+    t, omega = tr.column("time_s"), tr.column("torso_omega_rad_s")
+    in_flight = t < float(tr.meta["first_contact_time_s"])
+    assert in_flight.sum() > 150  # 0.1 m at 0.5 m/s: about 0.19 s of free flight
+    assert np.max(np.abs(omega[in_flight] - yaw_rate_rad_s)) < 0.02 * abs(yaw_rate_rad_s)

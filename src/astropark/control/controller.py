@@ -222,7 +222,12 @@ class ParkingController:
             t_prev, v_prev, x_prev = self._travel
             self._travel = (time_s, v_x, x_prev + 0.5 * (v_prev + v_x) * (time_s - t_prev))
         law = self.law
-        total, f_x, v_d, lam = law.total_force(time_s, v_x, self._travel[2])  # type: ignore[union-attr]
+        # the parking is over when the body and the torso have both stopped: following the
+        # centre of mass alone, the rest would start while the torso still closes on the wall
+        # and the arms still fold, and the hands, unloaded, would lift off the wall
+        v_torso = s.torso_velocity_m_s[0]
+        rest_v = v_x if abs(v_x) >= abs(v_torso) else v_torso
+        total, f_x, v_d, lam = law.total_force(time_s, v_x, self._travel[2], rest_v_m_s=rest_v)  # type: ignore[union-attr]
         left, right = states["left"], states["right"]
         # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
         d_x = max(0.5 * (left[0] + right[0]) - xy[0], 1e-3)
@@ -272,6 +277,20 @@ class ParkingController:
             limited = limited or cut
         return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited)
 
+    @staticmethod
+    def _normal_gap_m(arm: str, s: SensorReadings) -> float | None:
+        """A landed hand's gap along the wall normal, m: its range sensor's distance along the
+        hand times the cosine of the hand's angle to the normal (from the torso's yaw and the
+        arm's encoders). The folding forearm turns a landed hand 30-50 deg, and the distance
+        along it then reads the pad's compression up to 1.6 times too deep. (Before landing
+        the hand is within a few degrees of the normal, and the approach servo and the
+        contact gate use the distance along the hand.)"""
+        r = s.hand_range_m[arm]
+        if r is None:
+            return None
+        q = s.q_rad[arm]
+        return r * math.cos(s.torso_yaw_rad + q[0] + q[1] + q[2])
+
     def _hand_hold_n(
         self, arm: str, state: tuple[float, ...], s: SensorReadings, td: TouchdownControl | None
     ) -> tuple[float, float, float]:
@@ -283,8 +302,8 @@ class ParkingController:
         # the pad's compression: the tip sits that far past the wall (the range sensor's
         # negative gap) while the pad's surface stays where it touched (rigid hands: 0)
         e, e_rate = 0.0, 0.0
-        gap = s.hand_range_m[arm]
-        if self.palm.compliant and gap is not None:
+        gap = self._normal_gap_m(arm, s) if self.palm.compliant else None
+        if gap is not None:
             e = min(max(-gap, 0.0), self.palm.travel_m)
             t_prev, e_prev = self._palm_est.get(arm, (s.time_s, e))
             e_rate = (e - e_prev) / (s.time_s - t_prev) if s.time_s > t_prev else 0.0
@@ -392,10 +411,20 @@ class ParkingController:
         """The approach servo's tau = J^T F for a hand not yet on the wall, within the limits."""
         # the servo drives the wrist point (the end of the actuated chain); along the wall
         # normal the tip moves with it, the hand on its passive wrist
-        vx, vy, j11, j12, j21, j22 = self.kinematics.wrist_state(
-            arm, s.torso_velocity_m_s, s.torso_yaw_rad, s.torso_omega_rad_s, s.q_rad[arm], s.qd_rad_s[arm]
+        kin, v, yaw, omega, q = (
+            self.kinematics,
+            s.torso_velocity_m_s,
+            s.torso_yaw_rad,
+            s.torso_omega_rad_s,
+            s.q_rad[arm],
         )
-        fx, fy = self.touchdown.force(arm, s.hand_range_m[arm], s.torso_velocity_m_s, (vx, vy))  # type: ignore[union-attr]
+        vx, vy, j11, j12, j21, j22 = kin.wrist_state(arm, v, yaw, omega, q, s.qd_rad_s[arm])
+        # the body's velocity at this wrist point, the arm locked (v + omega x r): a turning
+        # torso carries its arms round with it, as a human's does; servoing the hands to the
+        # torso's translation alone would hold them still against the turn, and the torso
+        # would spin up to keep the angular momentum (0.2 -> 0.66 rad/s on the built-in robot)
+        body = kin.wrist_state(arm, v, yaw, omega, q, (0.0, 0.0, 0.0))[:2]
+        fx, fy = self.touchdown.force(arm, s.hand_range_m[arm], body, (vx, vy))  # type: ignore[union-attr]
         wish = (j11 * fx + j21 * fy, j12 * fx + j22 * fy)
         if self.limits is None:
             return wish, False

@@ -50,7 +50,13 @@ class ForceLaw(Protocol):
 
     def reset(self) -> None: ...
 
-    def total_force(self, time_s: float, v_m_s: float, travel_m: float) -> tuple[float, float, float, float]: ...
+    def total_force(
+        self, time_s: float, v_m_s: float, travel_m: float, *, rest_v_m_s: float | None = None
+    ) -> tuple[float, float, float, float]:
+        """(total normal force, the model's force f_x, its velocity v_d, lambda) at ``time_s``
+        from contact, for the followed velocity ``v_m_s`` and the travel since contact;
+        ``rest_v_m_s``: the speed the rest is judged on (default ``v_m_s``), m/s."""
+        ...
 
 
 def build_force_law(settings: ControllerConfig, expected: ExpectedModelParams) -> ForceLaw:

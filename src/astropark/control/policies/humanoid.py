@@ -37,11 +37,13 @@ class HumanoidLaw:
         self.rest.reset()
         self._elastic_phase_over = False
 
-    def total_force(self, time_s: float, v_m_s: float, travel_m: float) -> tuple[float, float, float, float]:
+    def total_force(
+        self, time_s: float, v_m_s: float, travel_m: float, *, rest_v_m_s: float | None = None
+    ) -> tuple[float, float, float, float]:
         f_x, v_d = self.expected.desired(time_s, v_m_s)
         if time_s >= self.expected.params.t_s_s:
             self._elastic_phase_over = True
-        self.rest.update(time_s, v_m_s, self._elastic_phase_over)
+        self.rest.update(time_s, v_m_s if rest_v_m_s is None else rest_v_m_s, self._elastic_phase_over)
         if self.mapping_from_peak and time_s < self.press_until_s:
             self.velocity.start(v_m_s, v_d)  # elastic phase: open-loop force mapping, lambda = 1
             lam = 1.0

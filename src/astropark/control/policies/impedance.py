@@ -41,8 +41,10 @@ class ImpedanceLaw:
     def reset(self) -> None:
         self.rest.reset()
 
-    def total_force(self, time_s: float, v_m_s: float, travel_m: float) -> tuple[float, float, float, float]:
+    def total_force(
+        self, time_s: float, v_m_s: float, travel_m: float, *, rest_v_m_s: float | None = None
+    ) -> tuple[float, float, float, float]:
         w = 2.0 * self.k_n_per_m / self.c_n_s_per_m  # = sqrt(k / m) for critical damping
-        self.rest.update(time_s, v_m_s, time_s >= 1.0 / w)
+        self.rest.update(time_s, v_m_s if rest_v_m_s is None else rest_v_m_s, time_s >= 1.0 / w)
         f = max(0.0, self.k_n_per_m * travel_m + self.c_n_s_per_m * v_m_s)
         return self.rest.apply(time_s, v_m_s, f), f, v_m_s, 1.0

@@ -51,8 +51,10 @@ class MinForceLaw:
     def reset(self) -> None:
         self.rest.reset()
 
-    def total_force(self, time_s: float, v_m_s: float, travel_m: float) -> tuple[float, float, float, float]:
-        self.rest.update(time_s, v_m_s, time_s >= self.ramp_s)
+    def total_force(
+        self, time_s: float, v_m_s: float, travel_m: float, *, rest_v_m_s: float | None = None
+    ) -> tuple[float, float, float, float]:
+        self.rest.update(time_s, v_m_s if rest_v_m_s is None else rest_v_m_s, time_s >= self.ramp_s)
         left = max(self.travel_target_m - travel_m, 1e-4)
         f = self.braking_force_n(max(v_m_s, 0.0), left)
         f = min(f, self.cap * self.bound_n) * min(1.0, time_s / self.ramp_s)

@@ -36,7 +36,9 @@ class PaperLaw:
         self._lam = 1.0
         self._e = []
 
-    def total_force(self, time_s: float, v_m_s: float, travel_m: float) -> tuple[float, float, float, float]:
+    def total_force(
+        self, time_s: float, v_m_s: float, travel_m: float, *, rest_v_m_s: float | None = None
+    ) -> tuple[float, float, float, float]:
         f, v_d = self.expected.desired(time_s)
         e = v_m_s - v_d
         if len(self._e) >= 1:
