@@ -35,3 +35,29 @@ def test_a_turned_hand_reads_its_gap_along_the_wall_normal(angle_deg):
     mirrored = _readings(0.0, (a - 0.4, 1.2, -0.8), gap / math.cos(a))  # the right hand at -a
     assert ParkingController._normal_gap_m("right", mirrored) == pytest.approx(gap, rel=1e-12)
     assert ParkingController._normal_gap_m("left", _readings(0.0, (0.0, 0.0, 0.0), None)) is None
+
+
+def test_a_padded_hand_is_held_at_the_compression_its_force_asks_for():
+    """The pad hold is the hand hold's spring and damper on the pad's compression against the
+    compression the hand's share of the wall force gives (:meth:`Palm.compression_m`): at that
+    compression and at rest it adds nothing; deeper it eases off, shallower it pushes, and a
+    pad springing back is braked."""
+    from astropark.control.force_map import NormalForceMap
+    from astropark.control.kinematics import ArmKinematics
+    from astropark.control.palm import Palm
+    from astropark.expected.model import ExpectedModelParams
+
+    palm = Palm(1500.0, 1e4, 0.03)
+    ctl = ParkingController(
+        NormalForceMap(ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)),
+        ArmKinematics(0.3, 0.3, 0.1, 0.2),
+        palm=palm,
+    )
+    e50 = palm.compression_m(50.0)
+    k, d = ctl.hold.k_n_per_m, ctl.hold.d_n_s_per_m
+    ctl._palm_now = {"left": (e50, 0.0)}
+    assert ctl._pad_hold_n("left", 50.0) == pytest.approx(0.0, abs=1e-9)
+    ctl._palm_now = {"left": (e50 + 1e-3, 0.0)}
+    assert ctl._pad_hold_n("left", 50.0) == pytest.approx(-k * 1e-3)
+    ctl._palm_now = {"left": (e50, -0.1)}  # springing back at 0.1 m/s
+    assert ctl._pad_hold_n("left", 50.0) == pytest.approx(0.1 * d)

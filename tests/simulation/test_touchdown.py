@@ -276,6 +276,17 @@ def test_hands_land_at_different_times_and_each_is_detected():
     assert math.isfinite(td.peak_force_n)
 
 
+@pytest.mark.slow
+def test_a_fast_palm_parking_keeps_both_hands_on_the_wall_to_rest():
+    """1.9 m/s, travel-limited: the arms fold fast, and at the end their momentum used to pull
+    the hands back through the pads' release (a 1.2 mm lift at 0.73 s, a bounce by the
+    definition). The pad hold squeezes each pad to its share of the force instead."""
+    cfg = ParkingConfig().replace({**PALM, "scenario.v_x_m_s": 1.9, "expected.scaling": "travel-limited"})
+    s = run_parking(cfg).summary
+    assert s.failure is None, s.failure
+    assert abs(s.final_vx_m_s) < 0.01 and abs(s.final_yaw_deg) < 0.1
+
+
 @pytest.mark.parametrize("yaw_rate_rad_s", [0.2, -0.2])
 def test_a_turning_arrival_carries_its_arms_round_with_it(yaw_rate_rad_s):
     """In free flight the approach servo moves each hand with the body's rigid motion at its

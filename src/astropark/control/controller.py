@@ -163,6 +163,8 @@ class ParkingController:
     qp_min_share: float = _DEFAULTS.qp_min_share
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _palm_est: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
+    #: per landed padded hand this tick: its pad's compression (m) and its rate (m/s)
+    _palm_now: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _pressed_n: float = field(default=0.0, init=False)
     _pressed_gap_m: float = field(default=0.0, init=False)
     _travel: tuple[float, float, float] | None = field(default=None, init=False)
@@ -192,6 +194,7 @@ class ParkingController:
         self.law.reset()  # type: ignore[union-attr]
         self._anchors = {}
         self._palm_est = {}
+        self._palm_now = {}
         self._travel = None
 
     def compute(self, s: SensorReadings) -> ControlOutput:
@@ -265,6 +268,8 @@ class ParkingController:
                 continue
             j11, j12, j21, j22 = states[arm][4:]
             (fx, fy), (handover, hx, hy) = wall[arm], extra[arm]
+            if arm in self._palm_now:
+                fx += self._pad_hold_n(arm, fx)
             fx += handover
             gx, gy = fx + hx, fy + hy
             if self.limits is None:
@@ -308,6 +313,7 @@ class ParkingController:
             t_prev, e_prev = self._palm_est.get(arm, (s.time_s, e))
             e_rate = (e - e_prev) / (s.time_s - t_prev) if s.time_s > t_prev else 0.0
             self._palm_est[arm] = (s.time_s, e)
+            self._palm_now[arm] = (e, e_rate)
         if arm not in self._anchors:
             self._anchors[arm] = (tip_x - e, tip_y)
         elif self.hold_anchor == "pad" and s.hand_force_n[arm] > self._pressed_n:
@@ -322,6 +328,16 @@ class ParkingController:
         hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * (vx - e_rate)
         hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_n_s_per_m * vy
         return hand_x, hx, hy
+
+    def _pad_hold_n(self, arm: str, force_n: float) -> float:
+        """A padded hand's hold along the normal, N: the hand hold's spring and damper on the
+        pad's compression against the compression its share ``force_n`` of the wall force
+        asks for. The arm then squeezes the pad to its force rather than letting it spring
+        back by itself, and a release slows as it nears zero: the folding arm's momentum
+        neither unloads the pad early nor throws the hand off the wall."""
+        e, e_rate = self._palm_now[arm]
+        e_wanted = self.palm.compression_m(max(force_n, 0.0))
+        return -self.hold.k_n_per_m * (e - e_wanted) - self.hold.d_n_s_per_m * e_rate
 
     def _heuristic_wall_forces(
         self,
