@@ -61,3 +61,21 @@ def test_damped_catch_holds_the_hand_within_its_travel():
     assert c.peak_force_n < 200.0
     peaks = [catch(PALM, 2.9, u, push_n=10.0).peak_force_n for u in np.linspace(0.1, 2.0, 6)]
     assert np.all(np.diff(peaks) > 0)  # a faster landing is a harder one
+
+
+def test_the_landing_speed_fills_the_pads_share_of_its_travel():
+    """At the landing speed the pad stops the hand at the asked share of its travel (checked
+    against the slower, independent :func:`catch`); the undamped pad's energy bound
+    (1/2 m u^2 = the spring's work to that depth) is a lower bound, since the damper helps."""
+    from astropark.control.palm import deepest_compression_m, landing_speed_m_s
+
+    palm = Palm(1500.0, 1e4, 0.03)
+    u = landing_speed_m_s(palm, 2.9, 0.7)
+    assert catch(palm, 2.9, u).max_compression_m == pytest.approx(0.021, rel=2e-3)
+    assert deepest_compression_m(palm, 2.9, u) == pytest.approx(0.021, rel=2e-3)
+    k, L = palm.stiffness_n_per_m, palm.travel_m
+    work = (2 * k * L / math.pi) * (2 * L / math.pi) * -math.log(math.cos(0.5 * math.pi * 0.7))
+    assert u > math.sqrt(2.0 * work / 2.9)
+    undamped = Palm(1500.0, 0.0, 0.03)
+    assert landing_speed_m_s(undamped, 2.9, 0.7) == pytest.approx(math.sqrt(2.0 * work / 2.9), rel=2e-3)
+    assert landing_speed_m_s(palm, 5.8, 0.7) < u  # a heavier hand lands slower

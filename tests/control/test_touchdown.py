@@ -46,11 +46,24 @@ def test_the_drives_budget_moves_the_start_out_and_the_reach_raises_the_speed():
     short = plan_approach(2.0, CFG, decel_max_m_s2=20.0, reach_room_m=0.05)
     assert short.limited_by == "reach"
     assert short.fold_m == pytest.approx(0.05)
-    assert short.hand_speed_m_s > CFG.hand_speed_m_s
+    assert short.hand_speed_m_s > 0.02  # the rigid hand's speed when unset
     none = plan_approach(3.5, CFG, decel_max_m_s2=0.0)
     assert none.decel_m_s2 == 0.0
     assert none.hand_speed_m_s == 3.5
     assert none.fold_m == 0.0
+
+
+def test_a_padded_hand_lands_with_the_body_up_to_its_pads_landing_speed():
+    """With a compliant palm and the speed unset, the hands land at the pad's landing speed:
+    below it with the body (no draw-back, no fold), above it drawn back to it."""
+    slow = plan_approach(1.0, CFG, landing_speed_m_s=1.15)
+    assert (slow.hand_speed_m_s, slow.decel_m_s2, slow.fold_m, slow.limited_by) == (1.0, 0.0, 0.0, "none")
+    fast = plan_approach(1.9, CFG, landing_speed_m_s=1.15)
+    assert fast.hand_speed_m_s == 1.15 and fast.decel_m_s2 > 0.0 and fast.fold_m > 0.0
+    rigid = plan_approach(1.9, CFG)
+    assert rigid.hand_speed_m_s == 0.02
+    told = plan_approach(1.9, TouchdownConfig(hand_speed_m_s=0.5), landing_speed_m_s=1.15)
+    assert told.hand_speed_m_s == 0.5  # an explicit speed wins
 
 
 def test_detection_latches_with_its_time():

@@ -280,10 +280,12 @@ class ControllerConfig(_Section):
             times the plant's and every link (1 + length_error) times as long.
         velocity_feedback: the velocity the force mapping and velocity mapping follow: ``com``
             (the whole robot's centre of mass, which carries the expected point-mass model's
-            momentum), ``torso``, or ``auto``: ``com`` from free flight (the hands drawn back
-            before touchdown pass their momentum to the torso, which moves 9 % faster than the
-            body's centre of mass), ``torso`` for a catch (the start state has the hands at
-            rest on the wall and the torso at v0).
+            momentum), ``torso``, or ``auto``: ``com`` from free flight where the hands are drawn
+            back to under half the body's speed before touchdown (they pass their momentum to
+            the torso: rigid hands at 0.02 m/s leave it 9 % faster than the body's centre of
+            mass), ``torso`` where they land with the body or nearly (a compliant palm) and
+            for a catch (the start state has the hands at rest on the wall and the torso at
+            v0).
     """
 
     SECTION: ClassVar[str] = "controller"

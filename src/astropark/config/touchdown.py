@@ -13,14 +13,23 @@ from typing import ClassVar
 
 from .sections import _Section
 
+#: The touchdown speed of a rigid hand when ``touchdown.hand_speed_m_s`` is unset, m/s.
+RIGID_HAND_SPEED_M_S = 0.02
+
 
 @dataclass(frozen=True)
 class TouchdownConfig(_Section):
     """Settings of the approach and of contact detection (SI units).
 
     Attributes:
-        hand_speed_m_s: hand-tip speed toward the wall at touchdown, m/s. The spike grows about
-            5 kN per m/s per hand for the built-in arm (its apparent mass at the tip is 2.9 kg).
+        hand_speed_m_s: hand-tip speed toward the wall at touchdown, m/s (never above the
+            body's). Unset: 0.02 for a rigid hand, whose spike grows about 5 kN per m/s per
+            hand on the built-in arm (its apparent mass at the tip is 2.9 kg); for a compliant
+            palm the fastest landing the pad stops within ``pad_travel_share`` of its travel
+            (``astropark.control.palm.landing_speed_m_s``), so that up to that speed the hands
+            meet the wall with the body, as a human's do.
+        pad_travel_share: share of a compliant palm's travel the landing of the hand's own
+            apparent mass may use when ``hand_speed_m_s`` is unset, in (0, 1).
         match_distance_m: gap at which a hand starts to slow down relative to the wall, m.
         coast_s: time the hand coasts at ``hand_speed_m_s`` before it meets the wall, s (lets
             the velocity servo settle).
@@ -45,7 +54,8 @@ class TouchdownConfig(_Section):
     """
 
     SECTION: ClassVar[str] = "touchdown"
-    hand_speed_m_s: float = 0.02
+    hand_speed_m_s: float | None = None
+    pad_travel_share: float = 0.7
     match_distance_m: float = 0.04
     coast_s: float = 0.01
     servo_rate_per_s: float = 800.0
@@ -58,8 +68,11 @@ class TouchdownConfig(_Section):
     drive_share: float = 0.5
 
     def __post_init__(self) -> None:
+        if self.hand_speed_m_s is not None:
+            self._positive("hand_speed_m_s")
+        if not 0.0 < self.pad_travel_share < 1.0:
+            self._fail("pad_travel_share", "in (0, 1)")
         self._positive(
-            "hand_speed_m_s",
             "match_distance_m",
             "servo_rate_per_s",
             "contact_force_n",

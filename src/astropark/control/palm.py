@@ -81,6 +81,40 @@ class Catch:
     bounced: bool
 
 
+def deepest_compression_m(palm: Palm, mass_kg: float, speed_m_s: float, *, step_s: float = 1e-5) -> float:
+    """How deep the pad gives when it stops a point mass ``mass_kg`` landing at ``speed_m_s``
+    with nothing pushing (semi-implicit Euler, rigid wall), m: the compression at which the
+    mass has come to rest. It never reaches the travel (the spring grows without bound)."""
+    if not palm.compliant:
+        raise ParameterError("deepest_compression_m needs a compliant palm (palm travel_m > 0)")
+    e, v, lam, cap = 0.0, float(speed_m_s), palm.damping_n_s_per_m2, palm.travel_m * (1.0 - 1e-9)
+    while v > 0.0:
+        f = palm.elastic_force_n(e) + lam * e * v if e > 0.0 else 0.0
+        v -= step_s * f / mass_kg
+        e = min(e + step_s * max(v, 0.0), cap)
+    return e
+
+
+def landing_speed_m_s(palm: Palm, mass_kg: float, travel_share: float) -> float:
+    """The fastest landing of a hand of apparent mass ``mass_kg`` that the pad stops within
+    ``travel_share`` of its travel, m/s (bisection on :func:`deepest_compression_m`; the
+    pad's own damping counts, nothing else does)."""
+    if not palm.compliant:
+        raise ParameterError("landing_speed_m_s needs a compliant palm (palm travel_m > 0)")
+    if not 0.0 < travel_share < 1.0:
+        raise ParameterError(f"travel_share must be in (0, 1), got {travel_share!r}")
+    target = travel_share * palm.travel_m
+    lo, hi = 0.0, 1.0
+    while deepest_compression_m(palm, mass_kg, hi) < target:
+        lo, hi = hi, 2.0 * hi
+        if hi > 1e3:
+            return math.inf
+    while hi - lo > 1e-3:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if deepest_compression_m(palm, mass_kg, mid) < target else (lo, mid)
+    return lo
+
+
 def catch(palm: Palm, mass_kg: float, speed_m_s: float, push_n: float = 0.0, *, duration_s: float = 0.2) -> Catch:
     """The pad stopping a point mass ``mass_kg`` that lands at ``speed_m_s`` while pushed toward
     the wall with ``push_n`` (semi-implicit Euler at 1e-5 s, rigid wall): the model the

@@ -50,6 +50,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..config import TouchdownConfig
+from ..config.touchdown import RIGID_HAND_SPEED_M_S
 from ..constants import ARMS, CONTROL_PERIOD_S
 from ..errors import require_positive
 from .protocol import is_pressed
@@ -92,12 +93,24 @@ class ApproachPlan:
 
 
 def plan_approach(
-    v_x_m_s: float, settings: TouchdownConfig, *, decel_max_m_s2: float = math.inf, reach_room_m: float = math.inf
+    v_x_m_s: float,
+    settings: TouchdownConfig,
+    *,
+    decel_max_m_s2: float = math.inf,
+    reach_room_m: float = math.inf,
+    landing_speed_m_s: float | None = None,
 ) -> ApproachPlan:
-    """The approach plan at speed ``v_x_m_s`` (module docstring)."""
+    """The approach plan at speed ``v_x_m_s`` (module docstring); ``landing_speed_m_s``: the
+    fastest landing the hands' compliant palms absorb (None: rigid hands), used where
+    ``settings.hand_speed_m_s`` is unset."""
     require_positive("v_x_m_s", v_x_m_s)
     v, t = v_x_m_s, settings.coast_s
-    u = min(settings.hand_speed_m_s, v)
+    wanted = settings.hand_speed_m_s
+    if wanted is None:
+        wanted = RIGID_HAND_SPEED_M_S if landing_speed_m_s is None else landing_speed_m_s
+    u = min(wanted, v)
+    if u >= v:  # the hands meet the wall with the body: no draw-back
+        return ApproachPlan(v, v, 0.0, 0.0, t, 0.0, "none")
     a = (v * v - u * u) / (2.0 * settings.match_distance_m)
     limited = "none"
     if a > decel_max_m_s2:

@@ -345,8 +345,7 @@ def build_simulator(
         ArmKinematics(g.upper_arm_m * stretch, g.forearm_m * stretch, g.hand_m * stretch, g.shoulder_y_m),
         touchdown=_touchdown_for(cfg, robot),
         limits=_limits_for(cfg, robot),
-        com_velocity=cfg.controller.velocity_feedback == "com"
-        or (cfg.controller.velocity_feedback == "auto" and sc.start == "approach"),
+        com_velocity=follows_centre_of_mass(cfg, robot),
         palm=robot.palm,
         mu_s=cfg.contact.mu_s,
     )
@@ -360,6 +359,21 @@ def build_simulator(
         on_step=on_step,
     )
     return sim, params
+
+
+def follows_centre_of_mass(cfg: ParkingConfig, robot: Robot) -> bool:
+    """Whether the force and velocity mapping follow the centre of mass (else the torso):
+    ``controller.velocity_feedback``, and for ``auto`` the centre of mass only from free
+    flight with hands drawn back to under half the body's speed. Such a draw-back passes the
+    arms' momentum to the torso before contact (rigid hands at 0.02 m/s: the torso meets the
+    wall 9 % faster than the body), and the torso's speed would ask for a force the body's
+    momentum does not need. Hands that land with the body, or nearly, leave the torso at the
+    body's speed, and following it ends the parking when the torso, as the human's, stops."""
+    fb = cfg.controller.velocity_feedback
+    if fb != "auto":
+        return fb == "com"
+    plan = robot.approach_plan
+    return cfg.scenario.start == "approach" and plan is not None and plan.hand_speed_m_s < 0.5 * plan.v_x_m_s
 
 
 def _touchdown_for(cfg: ParkingConfig, robot: Robot) -> TouchdownControl | None:

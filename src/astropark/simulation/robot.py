@@ -63,7 +63,7 @@ from ..config import (
     TouchdownConfig,
 )
 from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
-from ..control.palm import Palm
+from ..control.palm import Palm, landing_speed_m_s
 from ..control.touchdown import ApproachPlan, plan_approach
 from ..errors import ParameterError, show
 from .arm_geometry import ArmGeometry, arm_ik, normal_reach, travel_limit_m
@@ -432,8 +432,16 @@ def build_robot(
     torque = {f"{j}_{a}": limits[j][0] for a in ARMS for j in ACTUATED_JOINTS}
     speed = {f"{j}_{a}": limits[j][1] for a in ARMS for j in ACTUATED_JOINTS}
     decel = approach_decel_max_m_s2(model, qpos0, qvel0, ids, inertia, torque, speed, touchdown.drive_share)
+    impact_kg = tip_impact_mass_kg(model, qpos0, ids)
+    # a padded hand may land as fast as its pad stops its own apparent mass within its share
+    # of the travel (the heavier hand decides)
+    landing = landing_speed_m_s(palm, max(impact_kg.values()), touchdown.pad_travel_share) if palm.compliant else None
     plan = plan_approach(
-        scenario.v_x_m_s, touchdown, decel_max_m_s2=decel, reach_room_m=reach_room_m(geom, robot, touchdown)
+        scenario.v_x_m_s,
+        touchdown,
+        decel_max_m_s2=decel,
+        reach_room_m=reach_room_m(geom, robot, touchdown),
+        landing_speed_m_s=landing,
     )
     reach = plan.fold_m
     qpos_a, qvel_a = approach_state(robot, scenario, geom, model, ids, wall_x, reach)
@@ -456,7 +464,7 @@ def build_robot(
         ids,
         start_key=start,
         tip_inertia_kg=inertia,
-        tip_impact_mass_kg=tip_impact_mass_kg(model, qpos0, ids),
+        tip_impact_mass_kg=impact_kg,
         reach_out_m=reach,
         approach_plan=plan,
         push_capacity_n=push_capacity_n(model, qpos0, ids, torque),
