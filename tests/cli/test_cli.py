@@ -216,9 +216,9 @@ def test_a_record_too_short_to_judge_is_refused_with_the_duration_to_use(tmp_pat
 def test_study_json_keys_and_exit_status(capsys):
     code, out, err = run(["study", "B.1", "--json"], capsys)
     rows = json.loads(out)
-    # every run parks; the default robot misses B.1's human-likeness bar (t_d, s, Gamma, slip)
-    assert code == 3, err
-    assert all(r["parked"] and not r["bar_passed"] for r in rows)
+    # every run parks and the default robot (compliant palms) meets B.1's human-likeness bar
+    assert code == 0, err
+    assert all(r["parked"] and r["bar_passed"] for r in rows)
     assert len(rows) == 2
     assert {r["scaling"] for r in rows} == {"paper", "travel-limited"}
     for r in rows:

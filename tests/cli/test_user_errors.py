@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+from hands import RIGID_TOML
 
 from astropark.cli import main
 
@@ -23,7 +24,7 @@ def run_dir(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("run") / "b1"
     with pytest.raises(SystemExit) as exc:
         main(["run", "--out", str(d), "--json"])
-    assert exc.value.code == 3  # B.1 parks; the default robot misses its human-likeness bar
+    assert exc.value.code == 0  # B.1 parks and the default robot meets its human-likeness bar
     return d
 
 
@@ -171,7 +172,8 @@ def test_table_iv_fits_80_columns(tmp_path):
 
     env = dict(os.environ, COLUMNS="80")
     done = subprocess.run(
-        [sys.executable, "-m", "astropark", "run", "--out", str(tmp_path / "r")],
+        # rigid hands: B.1 misses its bar, so the verdict line is the long one
+        [sys.executable, "-m", "astropark", "run", "--config", str(RIGID_TOML), "--out", str(tmp_path / "r")],
         capture_output=True,
         text=True,
         env=env,

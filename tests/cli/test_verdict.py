@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from hands import RIGID, RIGID_TOML
 
 from astropark.cli import main
 
@@ -18,12 +19,14 @@ def _cli(argv, capsys):
 
 @pytest.mark.slow
 def test_every_front_end_gives_the_same_verdict_on_the_same_run(tmp_path, capsys):
-    """B.1 from free flight (parks, misses its human-likeness bar) through every front end."""
+    """B.1 from free flight with rigid hands (parks, misses its human-likeness bar) through
+    every front end."""
     from astropark.experiments.compare import summarize_controllers
     from astropark.experiments.sweep import read_results, run_sweep
     from astropark.experiments.sweep_spec import load_spec
 
-    code, out, err = _cli(["run", "--out", str(tmp_path / "run"), "--json"], capsys)
+    rigid = ["--config", str(RIGID_TOML)]
+    code, out, err = _cli(["run", *rigid, "--out", str(tmp_path / "run"), "--json"], capsys)
     doc = json.loads(out)
     assert doc["parked"], err
     assert not doc["bar_passed"], err
@@ -33,13 +36,13 @@ def test_every_front_end_gives_the_same_verdict_on_the_same_run(tmp_path, capsys
     missed = doc["bar_missed"]
     assert {"t_d", "s", "Gamma", "slip"} <= set(missed)
     # the same verdict line, last, in the table output
-    code_t, out_t, _ = _cli(["run", "--out", str(tmp_path / "run2")], capsys)
+    code_t, out_t, _ = _cli(["run", *rigid, "--out", str(tmp_path / "run2")], capsys)
     assert code_t == 3
     assert out_t.strip().splitlines()[-1] == doc["verdict"]
 
     study = tmp_path / "b1.toml"
     study.write_text('[study]\nname = "B1"\n\n[[case]]\nname = "b1"\nscenario.v_x_m_s = 1.0716\n')
-    code_s, out_s, _ = _cli(["study", str(study), "--json"], capsys)
+    code_s, out_s, _ = _cli(["study", str(study), *rigid, "--json"], capsys)
     rows = {r["scaling"]: r for r in json.loads(out_s)}
     row = rows["paper"]
     assert row["config_hash"] == doc["config_hash"]
@@ -48,7 +51,10 @@ def test_every_front_end_gives_the_same_verdict_on_the_same_run(tmp_path, capsys
     assert code_s == (1 if any(r["failed"] for r in rows.values()) else 3)
 
     spec = tmp_path / "one.toml"
-    spec.write_text('[sweep]\nname = "one"\n\n[fixed]\nscenario.v_x_m_s = 1.0716\nsensing.seed = 0\n')
+    spec.write_text(
+        '[sweep]\nname = "one"\n\n[fixed]\nscenario.v_x_m_s = 1.0716\nsensing.seed = 0\n'
+        + "".join(f"{k} = {v}\n" for k, v in RIGID.items())
+    )
     run_sweep(load_spec(spec), tmp_path / "sweep")
     df = read_results(tmp_path / "sweep")
     assert list(df["key"]) == [doc["config_hash"]]

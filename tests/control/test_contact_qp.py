@@ -155,12 +155,15 @@ def test_bad_input_is_refused():
 
 @pytest.mark.parametrize("arrival", [{"scenario.yaw_rad": 0.05}, {"scenario.yaw_rate_rad_s": -0.2}])
 def test_the_qp_keeps_both_hands_on_a_yawed_catch_where_the_heuristic_lifts_one(arrival):
-    """Caught at contact with 0.05 rad of yaw (or 0.2 rad/s of yaw rate): the heuristic split
-    gives the attitude all the load it asks for and a hand lifts; the QP keeps 20 % of the load
-    on each hand, turns the torso back with what is left, and parks within the quality bar."""
+    """Rigid hands caught at contact with 0.05 rad of yaw (or 0.2 rad/s of yaw rate): the
+    heuristic split gives the attitude all the load it asks for and a hand lifts; the QP keeps
+    20 % of the load on each hand, turns the torso back with what is left, and parks within
+    the quality bar. (The built-in robot's palms keep both hands on under either allocation.)"""
+    from hands import RIGID
+
     from astropark import ParkingConfig, run_parking
 
-    base = {"scenario.start": "catch", **arrival}
+    base = {"scenario.start": "catch", **RIGID, **arrival}
     qp = run_parking(ParkingConfig().replace({**base, "controller.allocation": "qp"}))
     heuristic = run_parking(ParkingConfig().replace(base)).summary
     assert heuristic.failure is not None

@@ -118,12 +118,14 @@ def test_dispersion_reaches_the_simulation(tmp_path):
     runs = load_spec(_spec(tmp_path, samples=3, duration=0.1)).runs()
     rows = [execute_run(r) for r in runs]
     for r, row in zip(runs, rows, strict=False):
-        # the sampled free-flight speed reaches the robot: its torso meets the wall faster, by
-        # the momentum of the arms it drew back before touchdown (7-10 %)
-        assert 1.05 < row["robot_v0_m_s"] / r.scenario.v_x_m_s < 1.12
+        # the sampled free-flight speed reaches the robot: its torso meets the wall at it (the
+        # padded hands land with the body up to 1.14 m/s), or faster by the momentum of the
+        # arms drawn back before touchdown above that (up to 7-10 %)
+        assert 0.99 < row["robot_v0_m_s"] / r.scenario.v_x_m_s < 1.12
         assert row["key"] == r.hash
         assert row["scenario.mass_kg"] == r.scenario.mass_kg
     # the sampled mass reaches the expected model (its force scales with m v0)
+    assert len({round(row["robot_v0_m_s"], 6) for row in rows}) == 3
     forces = [row["expected_peak_force_n"] for row in rows]
     assert len(set(round(f, 6) for f in forces)) == 3
 

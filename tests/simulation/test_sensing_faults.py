@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hands import RIGID
 
 from astropark.config import ParkingConfig
 from astropark.expected.model import model_state_at
@@ -98,8 +99,14 @@ def test_b1_parks_on_an_estimated_velocity():
     assert not s.touchdown.bounced
     assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
     assert s.robot.peak_force_n == pytest.approx(s.expected.peak_force_n, rel=0.1)
-    err = (res.trajectory.sensed_vx_m_s - res.trajectory.torso_vx_m_s).abs()
-    assert err.max() < 0.01
+    tr = res.trajectory
+    err = (tr.sensed_vx_m_s - tr.torso_vx_m_s).abs()
+    # the padded hands land at the body's speed and their pads give fast: for some 20 ms after
+    # they are trusted the fused compression rate (a backward difference of the range) lags
+    t_c = s.touchdown.first_contact_time_s
+    landing = (tr.time_s > t_c) & (tr.time_s < t_c + 0.05)
+    assert err[landing].max() < 0.02
+    assert err[~landing].max() < 0.01
 
 
 def test_servo_rate_fits_the_loop_latency():
@@ -115,14 +122,15 @@ def test_servo_rate_fits_the_loop_latency():
 @pytest.mark.slow
 @pytest.mark.parametrize("key", ["sensing.delay_s", "actuators.delay_s"])
 def test_a_latency_aware_touchdown_survives_2_ms_of_delay(key):
-    """With 2 ms of delay the 800 1/s approach servo lags 2 rad at its bandwidth: designed for
-    the latency it knows (rate capped, gap predicted) B.1 touches down softly and parks;
-    designed for none (``controller.latency_s = 0``) its hands slam and bounce."""
-    aware = run_parking(ParkingConfig().replace({key: 0.002}))
+    """Rigid hands drawn back to 0.02 m/s: with 2 ms of delay the 800 1/s approach servo lags
+    2 rad at its bandwidth: designed for the latency it knows (rate capped, gap predicted) B.1
+    touches down softly and parks; designed for none (``controller.latency_s = 0``) its hands
+    slam and bounce."""
+    aware = run_parking(ParkingConfig().replace({**RIGID, key: 0.002}))
     s = aware.summary
     assert not s.failed, s.failure
     assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
-    naive = run_parking(ParkingConfig().replace({key: 0.002, "controller.latency_s": 0.0}))
+    naive = run_parking(ParkingConfig().replace({**RIGID, key: 0.002, "controller.latency_s": 0.0}))
     assert naive.summary.failed
     assert naive.summary.touchdown_peak_force_n > 5 * s.expected.peak_force_n
 
@@ -145,23 +153,26 @@ def test_a_noisy_pad_does_not_detect_contact_in_free_flight():
     """With 2 N of pad noise (the 3 N threshold is 1.5 sigma) the pad alone reads "contact" in
     free flight; gated by the range sensor (tip within 1 mm) each hand is detected within a few
     ms of its first contact and B.1 parks. Ungated (gate 1 m) a hand is detected more than
-    50 ms before any contact."""
-    gated = run_parking(ParkingConfig().replace({"sensing.force_noise_n": 2.0}))
+    50 ms before any contact. (Rigid hands: their servo's draw-back is what a false detection
+    would cut short.)"""
+    gated = run_parking(ParkingConfig().replace({**RIGID, "sensing.force_noise_n": 2.0}))
     td = gated.summary.touchdown
     for arm, t in td.detected_contact_time_s.items():
         assert t >= td.first_contact_time_s - 0.015, arm
     assert not gated.summary.failed, gated.summary.failure
-    ungated = run_parking(ParkingConfig().replace({"sensing.force_noise_n": 2.0, "touchdown.contact_gap_m": 1.0}))
+    ungated = run_parking(
+        ParkingConfig().replace({**RIGID, "sensing.force_noise_n": 2.0, "touchdown.contact_gap_m": 1.0})
+    )
     tu = ungated.summary.touchdown
     assert min(tu.detected_contact_time_s.values()) < tu.first_contact_time_s - 0.05
 
 
 @pytest.mark.slow
 def test_a_hold_anchored_at_the_pad_survives_a_link_length_error():
-    """A controller that believes its links 0.2 % short: its hand hold, anchored at the first
-    contact, drifts by that error times the arm's fold and at rest pulls a hand off the wall
-    (a late bounce); anchored where the pad reads the hand pressed it parks B.1."""
-    wrong = {"controller.length_error": -0.002}
+    """Rigid hands, a controller that believes its links 0.2 % short: its hand hold, anchored at
+    the first contact, drifts by that error times the arm's fold and at rest pulls a hand off
+    the wall (a late bounce); anchored where the pad reads the hand pressed it parks B.1."""
+    wrong = {**RIGID, "controller.length_error": -0.002}
     fixed = run_parking(ParkingConfig().replace(wrong))
     assert fixed.summary.failed
     assert fixed.summary.touchdown.bounced

@@ -21,8 +21,8 @@ from astropark.simulation import LOG_COLUMNS, Simulator, build_robot
 PARAMS = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
 
 
-def _sim(physics=None, control_period_s=1e-3, contact=None, noise=None):
-    robot = build_robot(RobotConfig(), ScenarioConfig(start="catch"), physics or PhysicsConfig())
+def _sim(physics=None, control_period_s=1e-3, contact=None, noise=None, robot_config=None):
+    robot = build_robot(robot_config or RobotConfig(), ScenarioConfig(start="catch"), physics or PhysicsConfig())
     g = robot.geometry
     ctrl = ParkingController(
         NormalForceMap(PARAMS), ArmKinematics(g.upper_arm_m, g.forearm_m, g.hand_m, g.shoulder_y_m)
@@ -43,11 +43,13 @@ def test_rk4_is_refused_with_reason():
 
 
 def test_divergence_raises_physics_error():
-    """An absurdly stiff contact at a coarse step blows up: a named error, not garbage."""
+    """An absurdly stiff contact at a coarse step blows up: a named error, not garbage. (Rigid
+    hands: a palm's pad, solved implicitly in series, keeps even this contact in check.)"""
     sim = _sim(
         PhysicsConfig(timestep_s=5e-4),
         control_period_s=1e-3,
         contact=ContactParams(k_n_per_m_e=1e12, c_max_n_s_per_m=1e9),
+        robot_config=RobotConfig(palm_travel_m=0.0),
     )
     with pytest.raises(PhysicsError):
         sim.run(0.2)
@@ -123,20 +125,21 @@ def test_b4_trajectory_unchanged():
         atol=1e-12,
         err_msg=recorded_with("b4_trajectory.parquet"),
     )
-    # the outcome, not only the trajectory: the trailing (right) hand, nearly unloaded to turn
-    # the torso against the friction moment, lifts about 0.1 mm off the wall for 16 ms and lands
-    # again; the run then ends at rest and square, but a hand that left the wall is a bounce
+    # the outcome, not only the trajectory. With the built-in palms no hand leaves the wall
+    # any more (rigid hands: the trailing right hand lifted 0.1 mm for 16 ms at 0.077 s, a
+    # bounce), but the heuristic split puts the whole load on the leading left hand (up to
+    # 205 N against at most 6 N on the right after 0.1 s) to cancel the friction moment, and
+    # the torso pivots on it: the sideways drift stops, the torso ends turned 22 deg
     s = res.summary
     assert s.failure is not None
-    assert s.failure.kind is FailureKind.BOUNCE
-    assert s.failure.detail.startswith("the right hand bounced off the wall at t = 0.0770 s (off it for 16 ms")
-    assert "then landed again" in s.failure.detail
-    assert s.outcome.verdict().endswith(
-        'try controller.allocation = "qp", which keeps a least normal force on each landed hand'
-    )
+    assert s.failure.kind is FailureKind.NOT_SETTLED
+    assert not s.touchdown.bounced
+    assert s.failure.detail.startswith("not at rest and square at the end: yaw -22.1 deg")
     assert abs(s.final_vy_m_s) < 0.01
-    assert abs(s.final_yaw_deg) < 0.1
     assert s.final_gap_m < 5e-4
+    tr = res.trajectory
+    contact = (tr.time_s > 0.1) & (tr.time_s < 1.0)
+    assert tr.fn_right_n[contact].max() < 10.0 < 150.0 < tr.fn_left_n[contact].max()
 
 
 @pytest.mark.slow

@@ -9,6 +9,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from hands import RIGID
 from scipy.integrate import solve_ivp
 
 from astropark.config import ContactParams, ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
@@ -182,7 +183,7 @@ def test_a_compliant_palm_lands_b1_with_a_slow_loop_where_the_rigid_hand_bounces
     # a soft landing: no spike, well within the touchdown bar at either delay
     assert palm.touchdown_peak_force_n < 0.7 * palm.expected.peak_force_n
     if delay_s > 0.0:
-        rigid = run_parking(ParkingConfig().replace({"sensing.delay_s": delay_s})).summary
+        rigid = run_parking(ParkingConfig().replace({**RIGID, "sensing.delay_s": delay_s})).summary
         assert rigid.failure is not None
         assert rigid.touchdown.bounced
         assert rigid.touchdown_peak_force_n > 100.0 * palm.touchdown_peak_force_n
@@ -190,9 +191,12 @@ def test_a_compliant_palm_lands_b1_with_a_slow_loop_where_the_rigid_hand_bounces
 
 @pytest.mark.parametrize("actuators,v_x", [("robot-arm", 3.5), ("human", 2.0)])
 def test_torque_limits_hold_at_every_physics_step(actuators, v_x):
-    """A fast approach that saturates the drives: every motor's force stays within its peak
-    torque at every physics step, and the logged torques within their limits."""
-    cfg = ParkingConfig().replace({"scenario.v_x_m_s": v_x, "scenario.duration_s": 0.1, "actuators.set": actuators})
+    """A fast approach that saturates the drives (rigid hands drawn back toward 0.02 m/s):
+    every motor's force stays within its peak torque at every physics step, and the logged
+    torques within their limits."""
+    cfg = ParkingConfig().replace(
+        {**RIGID, "scenario.v_x_m_s": v_x, "scenario.duration_s": 0.1, "actuators.set": actuators}
+    )
     worst = [0.0]
     holder: dict[str, object] = {}
 
@@ -237,30 +241,32 @@ def test_contact_detection_delay_is_bounded(b1_approach):
 
 
 def test_b1_approach_meets_the_touchdown_bar(b1_approach):
-    """B.1 from free flight: both hands land softly (spike <= 1.5 x the expected peak, in the
-    touchdown window at the physics step), stay on the wall, and the robot parks with the
-    expected model's peak force within 5 %."""
+    """B.1 from free flight: both hands land softly on their pads with the body, at its speed
+    (no draw-back: contact at gap / v), the spike <= 1.5 x the expected peak (in the touchdown
+    window at the physics step), stay on the wall, and the robot parks with the expected
+    model's peak force within 5 %."""
     s = b1_approach.summary
     assert s.touchdown.start == "approach", s.failure
     assert not s.failed, s.failure
     assert not s.touchdown.bounced
     gap, v = b1_approach.config.scenario.approach_gap_m, b1_approach.config.scenario.v_x_m_s
-    assert gap / v < s.touchdown.first_contact_time_s < 2.0 * gap / v
+    assert s.touchdown.plan["touchdown_speed_m_s"] == v
+    assert s.touchdown.first_contact_time_s == pytest.approx(gap / v, abs=2e-3)
     assert s.touchdown_peak_force_n <= 1.5 * s.expected.peak_force_n
     assert s.robot.peak_force_n == pytest.approx(s.expected.peak_force_n, rel=0.05)
     assert s.touchdown.window_s == pytest.approx(max(5e-3, 0.2 * b1_approach.expected_model.t_s_s))
 
 
 def test_hands_land_at_different_times_and_each_is_detected():
-    """A yawed approach: one hand lands first, each contact is its own and detected within the
-    bound, and the parking force starts at the first."""
+    """A yawed approach: one hand lands first (7 ms ahead with the palms, which land with the
+    body), each contact is its own and detected within the bound, and the parking force starts
+    at the first."""
     res = run_parking(
         ParkingConfig().replace({"scenario.yaw_rad": 0.02, "scenario.duration_s": 0.1}), partial_record=True
     )
     td = res.summary.touchdown
-    left, right = td.contact_time_s["left"], td.contact_time_s["right"]
-    assert abs(left - right) > 3e-3  # the left hand is ahead with a counter-clockwise yaw
-    assert left < right
+    first, second = sorted(td.contact_time_s, key=td.contact_time_s.__getitem__)
+    assert td.contact_time_s[second] - td.contact_time_s[first] > 3e-3
     # each contact is detected at the first control tick whose pad reading (the force of the
     # tick's last physics step, as logged) exceeds the threshold, never before the touch
     traj = res.trajectory
@@ -269,10 +275,11 @@ def test_hands_land_at_different_times_and_each_is_detected():
         above = traj.time_s[traj[f"fn_{arm}_n"] > threshold]
         assert td.detected_contact_time_s[arm] == pytest.approx(float(above.iloc[0]), abs=1e-9)
         assert td.detection_delay_s[arm] >= 0.0
-    between = traj[(traj.time_s > td.detected_contact_time_s["left"] + 1e-9) & (traj.time_s < right - 1e-3)]
+    later = td.contact_time_s[second]
+    between = traj[(traj.time_s > td.detected_contact_time_s[first] + 1e-9) & (traj.time_s < later - 1e-3)]
     assert len(between) > 0
-    assert (between.contact_left == 1.0).all()
-    assert (between.contact_right == 0.0).all()
+    assert (between[f"contact_{first}"] == 1.0).all()
+    assert (between[f"contact_{second}"] == 0.0).all()
     assert math.isfinite(td.peak_force_n)
 
 

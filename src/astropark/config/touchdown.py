@@ -47,7 +47,10 @@ class TouchdownConfig(_Section):
             the expected model's force peak, N (keeps a hand on the wall while the model's force
             is still rising from zero).
         handover_s: time over which a landed hand's velocity servo (now holding the hand at
-            rest on the wall) fades out after its contact is detected, s.
+            rest on the wall) fades out after its contact is detected, s. 0 (default): the
+            compliant palm stops the hand; the servo's push on a padded hand that has just
+            landed slips it along the wall (B.1: 18.8 mm with 0.02 s). Rigid hands landing at
+            0.02 m/s used 0.02 s.
         drive_share: share of the force the drives can give at the wrist in the contact pose
             that the draw-back may use; where ``match_distance_m`` would need more, the hand
             starts to slow down farther from the wall.
@@ -64,7 +67,7 @@ class TouchdownConfig(_Section):
     contact_gap_m: float = 0.001
     min_elbow_flexion_rad: float = 0.25
     press_force_n: float = 10.0
-    handover_s: float = 0.02
+    handover_s: float = 0.0
     drive_share: float = 0.5
 
     def __post_init__(self) -> None:

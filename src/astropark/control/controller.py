@@ -58,7 +58,7 @@ from .attitude import AttitudeControl
 from .contact_qp import ContactWeights, HandState, allocate_contact
 from .force_map import NormalForceMap
 from .hand_hold import HandHold
-from .kinematics import ArmKinematics
+from .kinematics import ArmKinematics, normal_gap_m
 from .palm import Palm
 from .policies import ForceLaw, HumanoidLaw, RestRamp, build_force_law
 from .protocol import ControllerDeclaration
@@ -284,17 +284,10 @@ class ParkingController:
 
     @staticmethod
     def _normal_gap_m(arm: str, s: SensorReadings) -> float | None:
-        """A landed hand's gap along the wall normal, m: its range sensor's distance along the
-        hand times the cosine of the hand's angle to the normal (from the torso's yaw and the
-        arm's encoders). The folding forearm turns a landed hand 30-50 deg, and the distance
-        along it then reads the pad's compression up to 1.6 times too deep. (Before landing
-        the hand is within a few degrees of the normal, and the approach servo and the
-        contact gate use the distance along the hand.)"""
-        r = s.hand_range_m[arm]
-        if r is None:
-            return None
-        q = s.q_rad[arm]
-        return r * math.cos(s.torso_yaw_rad + q[0] + q[1] + q[2])
+        """A landed hand's gap along the wall normal, m (:func:`.kinematics.normal_gap_m`).
+        Before landing the hand is within a few degrees of the normal, and the approach servo
+        and the contact gate use the distance along the hand."""
+        return normal_gap_m(s.hand_range_m[arm], s.torso_yaw_rad, s.q_rad[arm])
 
     def _hand_hold_n(
         self, arm: str, state: tuple[float, ...], s: SensorReadings, td: TouchdownControl | None

@@ -10,6 +10,16 @@ import numpy as np
 from ..errors import require_positive
 
 
+def normal_gap_m(range_m: float | None, yaw_rad: float, q: tuple[float, float, float]) -> float | None:
+    """A hand's gap along the wall normal from its range sensor's distance along the hand, m:
+    times the cosine of the hand's angle to the normal (the torso's yaw plus the arm's joint
+    angles). The folding forearm turns a landed hand 30-50 deg, and the distance along it then
+    reads the gap, and a pad's compression, up to 1.6 times too deep. None: nothing in range."""
+    if range_m is None:
+        return None
+    return range_m * math.cos(yaw_rad + q[0] + q[1] + q[2])
+
+
 @dataclass(frozen=True)
 class ArmKinematics:
     """Planar arm geometry as the controller knows it (link lengths, shoulder offset, m).

@@ -71,6 +71,8 @@ class ApproachPlan:
         fold_m: R, how far the arm folds before touchdown.
         limited_by: ``none``, ``drives`` (a was cut to the drives' budget) or ``reach`` (u was
             raised so the fold fits what the arm can reach out).
+        pad_landing_speed_m_s: the fastest landing the hands' compliant palms absorb (0: rigid
+            hands).
     """
 
     v_x_m_s: float
@@ -80,6 +82,7 @@ class ApproachPlan:
     coast_s: float
     fold_m: float
     limited_by: str = "none"
+    pad_landing_speed_m_s: float = 0.0
 
     def to_json_dict(self) -> dict[str, float | str]:
         return {
@@ -89,6 +92,7 @@ class ApproachPlan:
             "match_distance_m": self.match_distance_m,
             "fold_m": self.fold_m,
             "plan_limited_by": self.limited_by,
+            "pad_landing_speed_m_s": self.pad_landing_speed_m_s,
         }
 
 
@@ -109,14 +113,15 @@ def plan_approach(
     if wanted is None:
         wanted = RIGID_HAND_SPEED_M_S if landing_speed_m_s is None else landing_speed_m_s
     u = min(wanted, v)
+    pad = 0.0 if landing_speed_m_s is None else landing_speed_m_s
     if u >= v:  # the hands meet the wall with the body: no draw-back
-        return ApproachPlan(v, v, 0.0, 0.0, t, 0.0, "none")
+        return ApproachPlan(v, v, 0.0, 0.0, t, 0.0, "none", pad)
     a = (v * v - u * u) / (2.0 * settings.match_distance_m)
     limited = "none"
     if a > decel_max_m_s2:
         a, limited = max(decel_max_m_s2, 0.0), "drives"
     if a <= 0.0:  # the drives cannot draw the hands back at all
-        return ApproachPlan(v, v, 0.0, 0.0, t, 0.0, "drives")
+        return ApproachPlan(v, v, 0.0, 0.0, t, 0.0, "drives", pad)
 
     def fold(u_: float) -> float:
         return (v - u_) ** 2 / (2.0 * a) + (v - u_) * t
@@ -124,7 +129,7 @@ def plan_approach(
     if fold(u) > reach_room_m:
         x = a * (-t + math.sqrt(t * t + 2.0 * max(reach_room_m, 0.0) / a))  # v - u at R = room
         u, limited = max(u, v - x), "reach"
-    return ApproachPlan(v, u, a, (v * v - u * u) / (2.0 * a), t, fold(u), limited)
+    return ApproachPlan(v, u, a, (v * v - u * u) / (2.0 * a), t, fold(u), limited, pad)
 
 
 @dataclass

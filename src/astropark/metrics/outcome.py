@@ -13,6 +13,7 @@ Exit codes (``run``, ``study``): :data:`EXIT_PARKED` parked and the bar met,
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from .failure import REST_SPEED_M_S, Failure, FailureKind
@@ -136,8 +137,7 @@ def failure_hint(s: RunSummary) -> str:
             return (
                 f"the landing threw it off: touchdown peak {td.peak_force_n:.0f} N "
                 f"({td.peak_force_n / s.expected.peak_force_n:.1f}x the expected peak) with the hands planned at "
-                f"{speed:.2f} m/s (plan limited by {limited_by}); try a compliant palm "
-                "(robot.palm_stiffness_n_per_m, robot.palm_travel_m: examples/compliant_palm.toml)"
+                f"{speed:.2f} m/s (plan limited by {limited_by}); " + _landing_advice(td.plan)
             )
         if act is not None and act.torque_limited:
             share = 100 * act.limited_fraction
@@ -177,3 +177,16 @@ def failure_hint(s: RunSummary) -> str:
 def diverged_outcome(failure: Failure) -> Outcome:
     """The outcome of a run that diverged (no summary exists)."""
     return Outcome(failure, (), limit_reason(failure))
+
+
+def _landing_advice(plan: Mapping[str, object]) -> str:
+    """What to change after a landing bounce: rigid hands want a palm; padded ones a pad that
+    stops them over more travel."""
+    pad = float(plan.get("pad_landing_speed_m_s", 0.0))  # type: ignore[arg-type]
+    if not pad > 0.0:
+        return "try the compliant palm (robot.palm_stiffness_n_per_m, robot.palm_travel_m; the built-in robot has one)"
+    return (
+        f"the pads stop a hand within their share of the travel up to {pad:.2f} m/s; "
+        "try a longer or softer pad (robot.palm_travel_m, robot.palm_stiffness_n_per_m) or a lower "
+        "touchdown.pad_travel_share"
+    )

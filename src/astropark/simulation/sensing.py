@@ -21,7 +21,7 @@ from ..config import SensingConfig
 from ..constants import ARM_JOINTS, ARMS, CONTROL_PERIOD_S
 from ..control.controller import SensorReadings
 from ..control.estimator import HAND_VELOCITY_STD_FLOOR_M_S, VelocityEstimator
-from ..control.kinematics import ArmKinematics
+from ..control.kinematics import ArmKinematics, normal_gap_m
 from ..control.protocol import is_pressed
 
 _J = ARM_JOINTS
@@ -190,11 +190,11 @@ class SensorReader:
         if not pressed:
             return None
         # the tip's own speed toward the wall: zero on a rigid hand; into its pad (the rate at
-        # which its range sensor's gap goes negative) on a compliant one
+        # which its gap along the wall normal goes negative) on a compliant one
         tip_vx = {a: 0.0 for a in ARMS}
         if self._compliant:
             for a in ARMS:
-                gap = r.hand_range_m[a]
+                gap = normal_gap_m(r.hand_range_m[a], r.torso_yaw_rad, r.q_rad[a])
                 prev = self._last_gap.get(a)
                 if gap is not None and prev is not None and r.time_s > prev[0]:
                     tip_vx[a] = -(gap - prev[1]) / (r.time_s - prev[0])

@@ -88,4 +88,12 @@
     <jointvel name="elbow_right_vel" joint="elbow_right"/>
     <jointvel name="wrist_right_vel" joint="wrist_right"/>
   </sensor>
+  <!-- The compliant palm on each hand tip (astropark.control.palm): a 30 mm pad of 1.5 N/mm at
+       first touch that stiffens without bound toward its travel, with Hunt-Crossley damping
+       (force 1e4 e de/dt): a foam or gel palm. The robot keys robot.palm_* override these. -->
+  <custom>
+    <numeric name="palm_stiffness_n_per_m" data="1500"/>
+    <numeric name="palm_damping_n_s_per_m2" data="10000"/>
+    <numeric name="palm_travel_m" data="0.03"/>
+  </custom>
 </mujoco>

@@ -1,0 +1,11 @@
+"""The hands a test runs with: the built-in robot has compliant palms; ``RIGID`` gives it rigid
+hands, with the settings of ``examples/rigid_hands.toml``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+RIGID = {"robot.palm_travel_m": 0.0, "touchdown.handover_s": 0.02}
+
+#: The same as a configuration file.
+RIGID_TOML = Path(__file__).resolve().parents[1] / "examples" / "rigid_hands.toml"
