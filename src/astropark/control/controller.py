@@ -329,6 +329,9 @@ class ParkingController:
         back by itself, and a release slows as it nears zero: the folding arm's momentum
         neither unloads the pad early nor throws the hand off the wall."""
         e, e_rate = self._palm_now[arm]
+        # readings are the loop's latency old: hold the compression the pad has now
+        latency = self.touchdown.latency_s if self.touchdown is not None else 0.0
+        e = min(max(e + e_rate * latency, 0.0), self.palm.travel_m)
         e_wanted = self.palm.compression_m(max(force_n, 0.0))
         return -self.hold.k_n_per_m * (e - e_wanted) - self.hold.d_n_s_per_m * e_rate
 
