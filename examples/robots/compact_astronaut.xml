@@ -68,4 +68,10 @@
     <motor name="shoulder_right_motor" joint="shoulder_right" gear="1"/>
     <motor name="elbow_right_motor" joint="elbow_right" gear="1"/>
   </actuator>
+  <!-- compliant palms, the same pads as the built-in robot's (astropark.control.palm) -->
+  <custom>
+    <numeric name="palm_stiffness_n_per_m" data="1500"/>
+    <numeric name="palm_damping_n_s_per_m2" data="10000"/>
+    <numeric name="palm_travel_m" data="0.03"/>
+  </custom>
 </mujoco>

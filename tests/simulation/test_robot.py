@@ -282,14 +282,20 @@ def test_second_robot_geometry_and_travel_limit_come_from_its_file():
 
 
 @pytest.mark.slow
-def test_second_robot_parks_b1_within_the_bar(monkeypatch):
+@pytest.mark.parametrize("start", ["approach", "catch"])
+def test_second_robot_parks_b1_within_the_bar(monkeypatch, start):
+    """The compact robot, with the built-in robot's palms declared in its own file, parks B.1
+    within the bar from free flight with the default drives, and caught at contact with
+    unlimited drives (the paper's set-up). With rigid hands it bounced from free flight."""
     from astropark.experiments.parking import run_parking
+    from astropark.simulation.robot import build_robot_for
 
     monkeypatch.chdir(EXAMPLES.parents[1])  # the example's mjcf path is relative to the project
-    # caught at contact with unlimited drives: the robot's arms against the paper's set-up
-    # (from free flight its right hand lifts off the wall 35 ms after touchdown; see the README)
     cfg = ParkingConfig.from_file(EXAMPLES / "compact_astronaut.toml")
-    res = run_parking(cfg.replace({"scenario.start": "catch", "actuators.set": "unlimited"}))
+    if start == "catch":
+        cfg = cfg.replace({"scenario.start": "catch", "actuators.set": "unlimited"})
+    assert build_robot_for(cfg).palm.compliant  # read from the robot's file
+    res = run_parking(cfg)
     failed = [c for c in res.quality_checks() if not c.passed]
     assert failed == []
     assert res.summary.at_human_case
