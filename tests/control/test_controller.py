@@ -61,3 +61,21 @@ def test_a_padded_hand_is_held_at_the_compression_its_force_asks_for():
     assert ctl._pad_hold_n("left", 50.0) == pytest.approx(-k * 1e-3)
     ctl._palm_now = {"left": (e50, -0.1)}  # springing back at 0.1 m/s
     assert ctl._pad_hold_n("left", 50.0) == pytest.approx(0.1 * d)
+
+
+def test_the_attitude_damping_is_scaled_down_for_a_slow_loop():
+    """The yaw PD's damping gain holds up to ``attitude_latency_s`` of loop latency (delays
+    plus half the control period) and is scaled by that over the latency beyond."""
+    from astropark.config import ControllerConfig
+    from astropark.control.controller import build_controller
+    from astropark.control.kinematics import ArmKinematics
+    from astropark.expected.model import ExpectedModelParams
+
+    params = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
+    kin = ArmKinematics(0.34, 0.33, 0.08, 0.2)
+    cfg = ControllerConfig()
+    fast = build_controller(cfg, params, kin, latency_s=0.002)
+    assert fast.attitude.k_d_n_s_per_rad == cfg.attitude_kd_n_s_per_rad
+    slow = build_controller(cfg, params, kin, latency_s=0.01)
+    assert slow.attitude.k_d_n_s_per_rad == pytest.approx(cfg.attitude_kd_n_s_per_rad * 0.005 / 0.0105)
+    assert slow.attitude.k_n_n_per_rad == cfg.attitude_kn_n_per_rad

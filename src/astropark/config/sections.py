@@ -239,6 +239,11 @@ class ControllerConfig(_Section):
         damping_law: in the damping phase, apply the model's damping law c(t) v to the measured
             velocity (else the model's force trajectory).
         attitude_kn_n_per_rad, attitude_kd_n_s_per_rad: yaw PD of the differential normal force.
+        attitude_latency_s: the loop latency (delays plus half the control period) up to which
+            the yaw PD's damping gain is used as set, s; beyond, it is scaled by this over the
+            latency (engineering choice, measured on the fault study's shared draws: at 10 ms
+            of sensing delay 200 N s/rad parks 1 of 20, 100 parks 15; without delay both park
+            18-19, and the envelope's turning arrivals need the 200).
         attitude_min_share: smallest share of the normal load each hand keeps.
         k_f_max: cap of the tangential-to-normal force ratio k_f.
         tangential_v_min_m_s: floor of v_x in k_f = v_y / v_x, m/s.
@@ -298,6 +303,7 @@ class ControllerConfig(_Section):
     damping_law: bool = True
     attitude_kn_n_per_rad: float = 2000.0
     attitude_kd_n_s_per_rad: float = 200.0
+    attitude_latency_s: float = 0.005
     attitude_min_share: float = 0.02
     k_f_max: float = 0.5
     tangential_v_min_m_s: float = 0.05
@@ -338,7 +344,7 @@ class ControllerConfig(_Section):
         if not 0.0 <= self.qp_min_share < 0.5:
             self._fail("qp_min_share", "in [0, 0.5)")
         self._choice("kind", CONTROLLER_KINDS)
-        self._positive("control_period_s", "tangential_v_min_m_s", "v_stop_m_s", "rest_ramp_s")
+        self._positive("control_period_s", "tangential_v_min_m_s", "v_stop_m_s", "rest_ramp_s", "attitude_latency_s")
         self._non_negative(
             "velocity_kp_s_per_m",
             "velocity_kd_s_per_m",

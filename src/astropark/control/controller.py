@@ -454,16 +454,21 @@ def build_controller(
     com_velocity: bool = False,
     palm: Palm | None = None,
     mu_s: float = FRICTION_MU_S,
+    latency_s: float = 0.0,
 ) -> ParkingController:
     """The parking controller for ``settings``, following ``expected`` on arms of ``kinematics``;
     ``touchdown`` brings the hands to the wall from free flight, ``limits`` are the drives';
-    ``com_velocity``: follow the model with the centre-of-mass velocity (else the torso's)."""
+    ``com_velocity``: follow the model with the centre-of-mass velocity (else the torso's);
+    ``latency_s``: the loop's delays it is designed for, s (the attitude's damping is scaled
+    down beyond ``settings.attitude_latency_s`` of latency, half the control period included)."""
     s = settings
+    lag = latency_s + 0.5 * s.control_period_s
+    k_d = s.attitude_kd_n_s_per_rad * min(1.0, s.attitude_latency_s / lag)
     return ParkingController(
         NormalForceMap(expected, damping_law=s.damping_law),
         kinematics,
         tangential=TangentialControl(k_f_max=s.k_f_max, v_min_m_s=s.tangential_v_min_m_s),
-        attitude=AttitudeControl(s.attitude_kn_n_per_rad, s.attitude_kd_n_s_per_rad, s.attitude_min_share),
+        attitude=AttitudeControl(s.attitude_kn_n_per_rad, k_d, s.attitude_min_share),
         velocity=VelocityMapping(
             k_p_s_per_m=s.velocity_kp_s_per_m,
             k_d_s_per_m=s.velocity_kd_s_per_m,

@@ -348,6 +348,7 @@ def build_simulator(
         com_velocity=follows_centre_of_mass(cfg, robot),
         palm=robot.palm,
         mu_s=cfg.contact.mu_s,
+        latency_s=loop_latency_s(cfg) if c.latency_s is None else c.latency_s,
     )
     sim = Simulator(
         robot,
