@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-RIGID = {"robot.palm_travel_m": 0.0, "touchdown.handover_s": 0.02}
+RIGID = {"robot.palm_travel_m": 0.0, "touchdown.handover_s": 0.02, "controller.hold_anchor": "first-contact"}
 
 #: The same as a configuration file.
 RIGID_TOML = Path(__file__).resolve().parents[1] / "examples" / "rigid_hands.toml"

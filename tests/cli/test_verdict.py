@@ -8,6 +8,7 @@ import pytest
 from hands import RIGID, RIGID_TOML
 
 from astropark.cli import main
+from astropark.config.tree import toml_value
 
 
 def _cli(argv, capsys):
@@ -53,7 +54,7 @@ def test_every_front_end_gives_the_same_verdict_on_the_same_run(tmp_path, capsys
     spec = tmp_path / "one.toml"
     spec.write_text(
         '[sweep]\nname = "one"\n\n[fixed]\nscenario.v_x_m_s = 1.0716\nsensing.seed = 0\n'
-        + "".join(f"{k} = {v}\n" for k, v in RIGID.items())
+        + "".join(f"{k} = {toml_value(v)}\n" for k, v in RIGID.items())
     )
     run_sweep(load_spec(spec), tmp_path / "sweep")
     df = read_results(tmp_path / "sweep")

@@ -172,7 +172,7 @@ def test_a_hold_anchored_at_the_pad_survives_a_link_length_error():
     """Rigid hands, a controller that believes its links 0.2 % short: its hand hold, anchored at
     the first contact, drifts by that error times the arm's fold and at rest pulls a hand off
     the wall (a late bounce); anchored where the pad reads the hand pressed it parks B.1."""
-    wrong = {**RIGID, "controller.length_error": -0.002}
+    wrong = {**RIGID, "controller.length_error": -0.002, "controller.hold_anchor": "first-contact"}
     fixed = run_parking(ParkingConfig().replace(wrong))
     assert fixed.summary.failed
     assert fixed.summary.touchdown.bounced

@@ -254,7 +254,9 @@ class ControllerConfig(_Section):
             of first contact, for the whole run; a link-length error e drifts it by about e
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
             tip's sensed position while its force pad reads it pressed, so the spring acts only
-            on a hand that lifts; it also drops the spring's pull of K times the penetration).
+            on a hand that lifts; it also drops the spring's pull of K times the penetration;
+            the default: on the fault study's 20 shared draws a 1 % link-length error parks 18
+            with it and none with ``first-contact``).
         allocation: how the hands' wall forces are chosen each tick: ``heuristic`` (the
             attitude split of the normal force, the tangential force in proportion, then the
             drives' limits, the normal part first) or ``qp`` (one quadratic program over both
@@ -312,7 +314,7 @@ class ControllerConfig(_Section):
     hold_d_n_s_per_m: float = 60.0
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
-    hold_anchor: str = "first-contact"
+    hold_anchor: str = "pad"
     allocation: str = "heuristic"
     friction_margin: float = 0.8
     qp_min_share: float = 0.2
