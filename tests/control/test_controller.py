@@ -79,3 +79,29 @@ def test_the_attitude_damping_is_scaled_down_for_a_slow_loop():
     slow = build_controller(cfg, params, kin, latency_s=0.01)
     assert slow.attitude.k_d_n_s_per_rad == pytest.approx(cfg.attitude_kd_n_s_per_rad * 0.005 / 0.0105)
     assert slow.attitude.k_n_n_per_rad == cfg.attitude_kn_n_per_rad
+
+
+def test_a_pad_is_not_released_faster_than_it_springs_back():
+    """A padded hand drawn back faster than half the speed its pad can spring back at (its
+    spring against its damper) would leave the pad's surface behind, off the wall: the hold
+    then pushes, in proportion to the excess, even where its spring would pull."""
+    from astropark.control.controller import PAD_RELEASE_BRAKE_S, PAD_RELEASE_SHARE
+    from astropark.control.force_map import NormalForceMap
+    from astropark.control.kinematics import ArmKinematics
+    from astropark.control.palm import Palm
+    from astropark.expected.model import ExpectedModelParams
+
+    palm = Palm(1500.0, 1e4, 0.03)
+    ctl = ParkingController(
+        NormalForceMap(ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)),
+        ArmKinematics(0.3, 0.3, 0.1, 0.2),
+        palm=palm,
+    )
+    e = 0.015
+    spring_back = palm.elastic_force_n(e) / (palm.damping_n_s_per_m2 * e)  # about 0.19 m/s
+    floor = -PAD_RELEASE_SHARE * spring_back
+    ctl._palm_now = {"left": (e, floor + 1e-3)}  # slower than the floor: the plain hold
+    k, d = ctl.hold.k_n_per_m, ctl.hold.d_n_s_per_m
+    assert ctl._pad_hold_n("left", 0.0) == pytest.approx(-k * e - d * (floor + 1e-3))
+    ctl._palm_now = {"left": (e, floor - 0.1)}  # 0.1 m/s too fast: braked
+    assert ctl._pad_hold_n("left", 0.0) == pytest.approx(k * PAD_RELEASE_BRAKE_S * 0.1)

@@ -69,6 +69,13 @@ from .velocity_mapping import VelocityMapping
 
 _DEFAULTS = ControllerConfig()
 
+#: The share of a pad's own spring-back speed a padded hand may be drawn back at (engineering
+#: choice: on the envelope's 200 draws it turns 35 of 51 lifted hands into hands that stay on).
+PAD_RELEASE_SHARE = 0.5
+#: The time over which the hand hold's spring brakes a faster release, s (its push is the
+#: spring's stiffness times this times the excess speed).
+PAD_RELEASE_BRAKE_S = 0.02
+
 
 @dataclass(frozen=True)
 class SensorReadings:
@@ -333,7 +340,16 @@ class ParkingController:
         latency = self.touchdown.latency_s if self.touchdown is not None else 0.0
         e = min(max(e + e_rate * latency, 0.0), self.palm.travel_m)
         e_wanted = self.palm.compression_m(max(force_n, 0.0))
-        return -self.hold.k_n_per_m * (e - e_wanted) - self.hold.d_n_s_per_m * e_rate
+        f = -self.hold.k_n_per_m * (e - e_wanted) - self.hold.d_n_s_per_m * e_rate
+        lam_e = self.palm.damping_n_s_per_m2 * e
+        if lam_e > 0.0:
+            # a pad springs back at most as fast as its spring beats its damper (P >= 0 needs
+            # e' >= -P_el(e) / (lam e)); a hand drawn back faster leaves the pad's surface
+            # behind, off the wall: a release faster than PAD_RELEASE_SHARE of that is braked
+            floor = -PAD_RELEASE_SHARE * self.palm.elastic_force_n(e) / lam_e
+            if e_rate < floor:
+                f = max(f, self.hold.k_n_per_m * PAD_RELEASE_BRAKE_S * (floor - e_rate))
+        return f
 
     def _heuristic_wall_forces(
         self,
