@@ -129,12 +129,12 @@ def test_b4_trajectory_unchanged():
     # any more (rigid hands: the trailing right hand lifted 0.1 mm for 16 ms at 0.077 s, a
     # bounce), but the heuristic split puts the whole load on the leading left hand (up to
     # 205 N against at most 6 N on the right after 0.1 s) to cancel the friction moment, and
-    # the torso pivots on it: the sideways drift stops, the torso ends turned 23 deg
+    # the torso pivots on it: the sideways drift stops, the torso ends turned 22 deg
     s = res.summary
     assert s.failure is not None
     assert s.failure.kind is FailureKind.NOT_SETTLED
     assert not s.touchdown.bounced
-    assert s.failure.detail.startswith("not at rest and square at the end: yaw -22.9 deg")
+    assert s.failure.detail.startswith("not at rest and square at the end: yaw -22.1 deg")
     assert abs(s.final_vy_m_s) < 0.01
     assert s.final_gap_m < 5e-4
     tr = res.trajectory

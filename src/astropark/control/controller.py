@@ -70,8 +70,10 @@ from .velocity_mapping import VelocityMapping
 _DEFAULTS = ControllerConfig()
 
 #: The share of a pad's own spring-back speed a padded hand may be drawn back at (engineering
-#: choice: on the envelope's 200 draws it turns 35 of 51 lifted hands into hands that stay on).
-PAD_RELEASE_SHARE = 0.5
+#: choice, on the envelope's 200 draws: without the limit 51 hands lift and 73 % park; at 0.8,
+#: 23 lift and 80 % park; at 0.5, 16 lift, but the slower releases add impulse and 2 m/s
+#: arrivals end drifting back off the wall at 0.011 m/s).
+PAD_RELEASE_SHARE = 0.8
 #: The time over which the hand hold's spring brakes a faster release, s (its push is the
 #: spring's stiffness times this times the excess speed).
 PAD_RELEASE_BRAKE_S = 0.02
