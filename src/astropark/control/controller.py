@@ -316,6 +316,8 @@ class ParkingController:
             e_rate = (e - e_prev) / (s.time_s - t_prev) if s.time_s > t_prev else 0.0
             self._palm_est[arm] = (s.time_s, e)
             self._palm_now[arm] = (e, e_rate)
+        else:  # nothing in range (or no pad): no compression to hold this tick
+            self._palm_now.pop(arm, None)
         if arm not in self._anchors:
             self._anchors[arm] = (tip_x - e, tip_y)
         elif self.hold_anchor == "pad" and s.hand_force_n[arm] > self._pressed_n:
