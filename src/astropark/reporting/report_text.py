@@ -42,27 +42,30 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
         "This gives s_max = {s_max_m:.3f} m computed from the geometry. Shorter arms would start 21 deg from straight.",
     ),
     (
-        "Touchdown from free flight (the default): the robot reaches out, then draws its hands back against its "
-        "own motion so that they meet the wall at {touchdown_speed:.2f} m/s",
-        "A hand that meets the stiff, damped wall at speed u stops within a fraction of a millisecond, with a spike "
-        "of about its apparent mass ({tip_mass:.1f} kg) times u over that time: about 5 kN per m/s per hand. The "
-        "hands slow at a constant rate over the last {match_mm:.0f} mm, coast, and the robot starts in a reach-out "
-        "pose {fold_mm:.0f} mm ahead of its contact pose so that they land in it. Contact is detected from each "
+        "Compliant palms and a touchdown with the body (the default): the hands meet the wall at "
+        "{touchdown_speed:.2f} m/s, the body's own speed up to the pads' landing speed",
+        "Each hand tip carries a 30 mm pad, 1.5 N/mm at first touch and stiffening toward its travel, with "
+        "Hunt-Crossley damping; the pad's surface meets the wall through the IMPACT law. The pads stop a hand's "
+        "own apparent mass ({tip_mass:.1f} kg) over tens of milliseconds, which the control loop sees, where a "
+        "rigid hand stops within a fraction of a millisecond (about 5 kN per m/s per hand). Above the pads' "
+        "landing speed the hands are drawn back to it over the last centimetres. Contact is detected from each "
         "hand's force pad; the expected model starts there. Touchdown peak on B.1: {touchdown_n:.1f} N, "
         "{touchdown_ratio:.2f} x the expected peak (caught at contact instead: {touchdown_catch_n:.1f} N).",
     ),
     (
-        "The plan is bounded by the drives and the reach",
-        "The draw-back drives the arms' fold, so the deceleration is at most half of what the drives' torque-speed "
-        "envelope leaves at the catch's folding rate, and the fold at most what the arm can reach out. Where the "
-        "fold does not fit, the touchdown speed is raised (a harder touchdown, and the run says so); where the "
-        "elbows would fold beyond their no-load speed there is no draw-back at all.",
+        "Where the hands are drawn back, the plan is bounded by the drives and the reach",
+        "Rigid hands, or arrivals above the pads' landing speed: the draw-back drives the arms' fold, so the "
+        "deceleration is at most half of what the drives' torque-speed envelope leaves at the catch's folding "
+        "rate, and the fold at most what the arm can reach out. Where the fold does not fit, the touchdown speed "
+        "is raised (a harder touchdown, and the run says so); where the elbows would fold beyond their no-load "
+        "speed there is no draw-back at all.",
     ),
     (
-        "Centre-of-mass velocity for the force and velocity mapping from free flight",
-        "Drawing the hands back passes the arms' momentum to the torso, which meets the wall 9 % faster than the "
-        "body's free-flight speed. The centre of mass carries the expected point-mass model's momentum, so the "
-        "controller follows the model with it (a catch start follows the torso, which moves at v0 there).",
+        "The torso's velocity, or the centre of mass's, for the force and velocity mapping",
+        "Hands that land with the body leave the torso at the body's speed, so the mapping follows the torso, "
+        "which is what the human's features are measured on. Hands drawn back to under half the body's speed "
+        "(rigid hands) pass the arms' momentum to the torso, which then meets the wall 9 % faster than the body; "
+        "the mapping then follows the centre of mass, which carries the expected point-mass model's momentum.",
     ),
     (
         "Drives with limits: peak torque and a torque-speed envelope; the robot-arm set from the Unitree H1-2's "
