@@ -105,6 +105,7 @@ SUMMARY_KEYS = {
     "s_max_m",
     "expected_travel_m",
     "lateral_bound_ratio",
+    "lateral_lead_m",
     "beyond_lateral_bound",
     "at_human_case",
     "human",

@@ -18,7 +18,7 @@ def test_jt_f_hand_computed_case():
 
 def test_attitude_sign_reduces_rotation():
     """CCW yaw: the right hand (y < 0) pushes harder; the wall's reaction there turns the torso CW."""
-    split = AttitudeControl(1000.0, 0.0).split(200.0, 0.05, 0.0, 0.0, 0.2)
+    split = AttitudeControl(1000.0, 0.0).split(200.0, 0.05, 0.0, 0.0, (0.2, -0.2))
     assert split["right"] > split["left"]
     assert split["left"] + split["right"] == pytest.approx(200.0)
     # moment about the torso of the wall's reactions (-f x at y = +-0.2): negative = clockwise
@@ -38,7 +38,7 @@ def test_tangential_force_direction_ratio_and_caps():
 def test_attitude_feedforward_cancels_friction_moment():
     """Moment of the wall's reactions about the torso centre is zero with the feedforward."""
     d_x, d_y, f_x, f_y = 0.75, 0.2, 200.0, 40.0
-    split = AttitudeControl(0.0, 0.0).split(f_x, 0.0, 0.0, -d_x * f_y, d_y)
+    split = AttitudeControl(0.0, 0.0).split(f_x, 0.0, 0.0, -d_x * f_y, (d_y, -d_y))
     moment = d_y * split["left"] - d_y * split["right"] - d_x * f_y
     assert moment == pytest.approx(0.0, abs=1e-9)
     assert split["left"] > split["right"]  # moving +y: the left hand pushes harder (Fig. 24)

@@ -115,21 +115,35 @@ def test_travel_limited_fast_catch_meets_the_bar():
 
 @pytest.mark.slow
 def test_b4_from_free_flight_parks_with_its_lateral_checks():
-    """B.4 from free flight with the default drives and rigid hands: soft touchdown, no bounce,
-    the sideways speed stopped, the torso square and the left hand pushing harder (Fig. 24).
-    (With the built-in palms the right hand lifts 0.23 mm at 0.153 s: a bounce.)"""
-    row, res = run_case(builtin_studies()["B.4"].cases[0], "travel-limited", ParkingConfig().replace(RIGID))
+    """B.4 from free flight with the default robot (palms, hands led toward the drift): soft
+    touchdown, no bounce, the sideways speed stopped, the torso square, both hands on the wall.
+    (With the hands straight ahead the torso ended turned by -39.8 deg: the friction's moment
+    was beyond what the drift side's hand could cancel.)"""
+    row, res = run_case(builtin_studies()["B.4"].cases[0], "travel-limited")
     assert row["start"] == "approach", row["reason"]
     assert not row["failed"], row["reason"]
     assert row["bounced"] is False, row["reason"]
+    assert res.summary.lateral_lead_m > 0.1
     checks = {c["check"]: c["passed"] for c in row["quality_bar"]}
     for name in (
         "touchdown peak / expected peak",
         "|final v_y| (m/s)",
         "|final yaw| (deg)",
         "hand gap at the end (m)",
-        "left hand pushes harder (mean N, Fig. 24)",
     ):
+        assert checks[name], name
+    # led hands share the load: the paper's Fig. 24 check is for hands straight ahead
+    assert "left hand pushes harder (mean N, Fig. 24)" not in checks
+
+
+def test_b4_with_rigid_hands_straight_ahead_has_the_left_hand_pushing_harder():
+    """Rigid hands straight ahead of the shoulders: the drift side's hand pushes harder and
+    cancels the friction's moment (the paper's Fig. 24)."""
+    cfg = ParkingConfig().replace({**RIGID, "touchdown.lateral_lead_share": 0.0})
+    row, _ = run_case(builtin_studies()["B.4"].cases[0], "travel-limited", cfg)
+    assert not row["failed"], row["reason"]
+    checks = {c["check"]: c["passed"] for c in row["quality_bar"]}
+    for name in ("|final v_y| (m/s)", "|final yaw| (deg)", "left hand pushes harder (mean N, Fig. 24)"):
         assert checks[name], name
 
 

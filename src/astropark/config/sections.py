@@ -271,6 +271,12 @@ class ControllerConfig(_Section):
         v_stop_m_s: torso speed below which the parking is over, m/s.
         rest_ramp_s: time over which the push is ramped out at rest, s.
         rest_damping_n_s_per_m: damping force held at rest, N s/m.
+        rest_joint_damping_n_m_s_per_rad: the joint brake the arms' drives apply once at rest
+            (faded in over the rest ramp), N m s/rad: it stops the torso and the arms turning
+            against each other when the push is gone (an internal motion the wall cannot see;
+            B.4 with the hands led toward the drift turned on at 0.064 rad/s without it). Scaled
+            down as the yaw PD's damping is beyond ``attitude_latency_s`` of loop latency (with
+            10 ms of delay the full brake lifted a hand at rest).
         kind: the parking policy (:mod:`astropark.control.policies`): ``humanoid`` (this
             package's controller), ``paper`` (the paper's controller as printed),
             ``impedance`` (a critically damped spring-damper tuned to the expected travel) or
@@ -321,6 +327,7 @@ class ControllerConfig(_Section):
     v_stop_m_s: float = V_STOP_M_S
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
+    rest_joint_damping_n_m_s_per_rad: float = 20.0
     velocity_feedback: str = "auto"
     kind: str = "humanoid"
     mass_error: float = 0.0
@@ -360,6 +367,7 @@ class ControllerConfig(_Section):
             "hold_k_tangential_n_per_m",
             "hold_d_tangential_n_s_per_m",
             "rest_damping_n_s_per_m",
+            "rest_joint_damping_n_m_s_per_rad",
         )
         self._finite("lambda_max")
         if not self.lambda_max > max(1.0, self.lambda_min):

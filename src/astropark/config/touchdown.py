@@ -54,6 +54,12 @@ class TouchdownConfig(_Section):
         drive_share: share of the force the drives can give at the wrist in the contact pose
             that the draw-back may use; where ``match_distance_m`` would need more, the hand
             starts to slow down farther from the wall.
+        lateral_lead_share: share of the full lateral lead the reach-out pose takes, in [0, 1].
+            The full lead puts the hands' midpoint where the centre of mass would meet the wall,
+            (v_y / v_x) d_x0 to the side of the drift (d_x0: the hands' lever ahead of it): the
+            wall's force then stops the drift through the centre of mass, with no yaw moment
+            to cancel (:mod:`astropark.metrics.lateral`). 0: the hands straight ahead. The lead
+            is capped by the arm's reach at ``min_elbow_flexion_rad``.
     """
 
     SECTION: ClassVar[str] = "touchdown"
@@ -69,6 +75,7 @@ class TouchdownConfig(_Section):
     press_force_n: float = 10.0
     handover_s: float = 0.0
     drive_share: float = 0.5
+    lateral_lead_share: float = 1.0
 
     def __post_init__(self) -> None:
         if self.hand_speed_m_s is not None:
@@ -87,3 +94,5 @@ class TouchdownConfig(_Section):
         self._positive("drive_share")
         if self.drive_share > 1.0:
             self._fail("drive_share", "<= 1")
+        if not 0.0 <= self.lateral_lead_share <= 1.0:
+            self._fail("lateral_lead_share", "in [0, 1]")

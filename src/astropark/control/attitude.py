@@ -25,18 +25,41 @@ class AttitudeControl:
             raise ParameterError(f"min_share must be in [0, 0.5), got {show(self.min_share)}")
 
     def split(
-        self, f_x_n: float, yaw_rad: float, omega_rad_s: float, moment_ff_n_m: float, half_spacing_m: float
+        self,
+        f_x_n: float,
+        yaw_rad: float,
+        omega_rad_s: float,
+        moment_ff_n_m: float,
+        levers_y_m: tuple[float, float],
     ) -> dict[str, float]:
         """Per-arm normal forces, each >= 0, summing to ``f_x_n`` where possible.
 
         ``moment_ff_n_m`` is a yaw moment (counter-clockwise positive) the split must cancel,
-        e.g. the tangential forces' moment; hands ``half_spacing_m`` either side of the torso.
+        e.g. the tangential forces' moment; ``levers_y_m`` the left and the right hand's
+        position along the wall relative to the torso, m (left > right; hands straight ahead of
+        the shoulders: +-d_y). The yaw PD asks the difference k_n theta + k_d omega across the
+        hands' half-spacing, as eqs. 17-19 do for hands either side of the torso.
         """
-        # the wall's reaction f at lateral offset +-y turns the torso by +-y f: left CCW
-        df = self.k_n_n_per_rad * yaw_rad + self.k_d_n_s_per_rad * omega_rad_s + moment_ff_n_m / (2 * half_spacing_m)
-        half = 0.5 * f_x_n
+        y_l, y_r = levers_y_m
+        span = max(y_l - y_r, 1e-6)
+        # the wall's reaction f at y turns the torso by y f (left: CCW): the normal forces'
+        # moment y_l f_l + y_r f_r must be the PD's (-span (k_n theta + k_d omega)) less the
+        # moment to cancel
+        moment = -span * (self.k_n_n_per_rad * yaw_rad + self.k_d_n_s_per_rad * omega_rad_s) - moment_ff_n_m
+        left = (moment - y_r * f_x_n) / span
         # each hand keeps at least min_share of the load: an unloaded hand lifts off the wall
         # and its re-touchdown is an impact (B.4: a 21 N spike on top of the peak force)
-        lim = half - self.min_share * f_x_n
-        df = max(-lim, min(lim, df))
-        return {"left": half - df, "right": half + df}
+        lo, hi = self.min_share * f_x_n, (1.0 - self.min_share) * f_x_n
+        left = max(lo, min(hi, left)) if hi >= lo else 0.5 * f_x_n
+        return {"left": left, "right": f_x_n - left}
+
+    def tangential_bounds(self, levers_y_m: tuple[float, float], d_x_m: float, budget: float) -> tuple[float, float]:
+        """The range of f_y / f_x whose yaw moment (the reaction -f_y at ``d_x_m`` ahead) the
+        split can cancel within its shares, narrowed about its middle to ``budget`` of its
+        width (the rest is left to the yaw PD)."""
+        y_l, y_r = levers_y_m
+        span = y_l - y_r
+        lo = (y_r + self.min_share * span) / d_x_m
+        hi = (y_l - self.min_share * span) / d_x_m
+        mid, half = 0.5 * (lo + hi), 0.5 * budget * (hi - lo)
+        return mid - half, mid + half

@@ -170,6 +170,8 @@ class ParkingController:
     contact_weights: ContactWeights = field(default_factory=ContactWeights)
     #: the share of the total normal force each landed hand keeps under the ``qp`` allocation
     qp_min_share: float = _DEFAULTS.qp_min_share
+    #: the joint brake once at rest, N m s/rad (:class:`~astropark.config.ControllerConfig`)
+    rest_joint_damping_n_m_s_per_rad: float = _DEFAULTS.rest_joint_damping_n_m_s_per_rad
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     _palm_est: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
     #: per landed padded hand this tick: its pad's compression (m) and its rate (m/s)
@@ -265,9 +267,11 @@ class ParkingController:
                 states, extra, total, v_x, v_y, yaw, omega, d_y, press_n, xy, s.qd_rad_s
             )
         else:
-            wall, attitude_limited = self._heuristic_wall_forces(
-                contact, total, v_x, v_y, yaw, omega, d_x, d_y, press_n
-            )
+            ys = {a: states[a][1] - xy[1] for a in ARMS}  # the hands along the wall, from the torso
+            wall, attitude_limited = self._heuristic_wall_forces(contact, total, v_x, v_y, yaw, omega, d_x, ys, press_n)
+        rest = getattr(law, "rest", None)
+        resting = rest.share(time_s) if isinstance(rest, RestRamp) else 0.0
+        brake = self.rest_joint_damping_n_m_s_per_rad * resting
         torques: dict[str, tuple[float, float]] = {}
         limited = False
         for arm in ARMS:
@@ -281,12 +285,17 @@ class ParkingController:
                 fx += self._pad_hold_n(arm, fx)
             fx += handover
             gx, gy = fx + hx, fy + hy
-            if self.limits is None:
-                torques[arm] = (j11 * gx + j21 * gy, j12 * gx + j22 * gy)  # tau = J^T F
-                continue
             qd = s.qd_rad_s[arm]
+            if brake > 0.0:
+                # at rest the hold gives way to a brake on the arms' joints: with the push gone,
+                # nothing else stops the torso turning one way while the arms swing the other
+                gy = (1.0 - resting) * gy
+            b1, b2 = -brake * qd[0], -brake * qd[1]
+            if self.limits is None:
+                torques[arm] = (j11 * gx + j21 * gy + b1, j12 * gx + j22 * gy + b2)  # tau = J^T F
+                continue
             torques[arm], cut = allocate(
-                (j11 * gx, j12 * gx), (j21 * gy, j22 * gy), self.limits[arm], (qd[0], qd[1])
+                (j11 * gx + b1, j12 * gx + b2), (j21 * gy, j22 * gy), self.limits[arm], (qd[0], qd[1])
             )  # tau = J^T F within the limits, the normal force first
             limited = limited or cut
         return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited)
@@ -364,17 +373,17 @@ class ParkingController:
         yaw: float,
         omega: float,
         d_x: float,
-        d_y: float,
+        ys: dict[str, float],
         press_n: float,
     ) -> tuple[dict[str, tuple[float, float]], bool]:
         """The heuristic split: the attitude control's normal-force difference (cancelling the
         tangential force's moment within the yaw budget), each hand's tangential push in
         proportion to its own load, and the press on every landed hand."""
-        f_y_total = self.tangential.force_y(
-            total, v_x, v_y, budget=self.yaw_budget * (1.0 - 2.0 * self.attitude.min_share) * d_y / d_x
-        )
+        levers = (ys["left"], ys["right"])
+        bounds = self.attitude.tangential_bounds(levers, d_x, self.yaw_budget)
+        f_y_total = self.tangential.force_y(total, v_x, v_y, budget=bounds)
         # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
-        per_arm = self.attitude.split(total, yaw, omega, -d_x * f_y_total, d_y)
+        per_arm = self.attitude.split(total, yaw, omega, -d_x * f_y_total, levers)
         # both raised alike so that the attitude control's difference is kept
         landed = [per_arm[a] for a in ARMS if contact[a]]
         press = max(0.0, press_n - min(landed)) if press_n > 0.0 and landed else 0.0
@@ -480,10 +489,13 @@ def build_controller(
     ``touchdown`` brings the hands to the wall from free flight, ``limits`` are the drives';
     ``com_velocity``: follow the model with the centre-of-mass velocity (else the torso's);
     ``latency_s``: the loop's delays it is designed for, s (the attitude's damping is scaled
-    down beyond ``settings.attitude_latency_s`` of latency, half the control period included)."""
+    down beyond ``settings.attitude_latency_s`` of latency, half the control period included, and
+    so is the joint brake at rest)."""
     s = settings
     lag = latency_s + 0.5 * s.control_period_s
-    k_d = s.attitude_kd_n_s_per_rad * min(1.0, s.attitude_latency_s / lag)
+    # damping gains act on rates the loop's lag has aged: beyond attitude_latency_s they scale down
+    slow = min(1.0, s.attitude_latency_s / lag)
+    k_d = s.attitude_kd_n_s_per_rad * slow
     return ParkingController(
         NormalForceMap(expected, damping_law=s.damping_law),
         kinematics,
@@ -511,4 +523,5 @@ def build_controller(
         mu_s=mu_s,
         contact_weights=ContactWeights(friction_margin=s.friction_margin),
         qp_min_share=s.qp_min_share,
+        rest_joint_damping_n_m_s_per_rad=s.rest_joint_damping_n_m_s_per_rad * slow,
     )

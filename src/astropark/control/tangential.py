@@ -31,12 +31,19 @@ class TangentialControl:
         require_non_negative("k_f_max", self.k_f_max)
         require_positive("v_min_m_s", self.v_min_m_s)
 
-    def k_f(self, v_x_m_s: float, v_y_m_s: float, budget: float = math.inf) -> float:
-        """Signed ratio f_y / f_x (positive pushes the wall along +y)."""
-        cap = min(self.k_f_max, budget)
+    def k_f(self, v_x_m_s: float, v_y_m_s: float, budget: float | tuple[float, float] = math.inf) -> float:
+        """Signed ratio f_y / f_x (positive pushes the wall along +y); ``budget``: its cap
+        either way, or its (lowest, highest) values (hands led toward the drift cancel more
+        moment one way than the other)."""
+        lo, hi = (-budget, budget) if isinstance(budget, float | int) else budget
+        lo, hi = max(lo, -self.k_f_max), min(hi, self.k_f_max)
         ratio = v_y_m_s / max(v_x_m_s, self.v_min_m_s)
-        return max(-cap, min(cap, ratio))
+        if lo > hi:  # no room either way: no tangential push
+            return 0.0
+        return max(lo, min(hi, ratio))
 
-    def force_y(self, f_x_n: float, v_x_m_s: float, v_y_m_s: float, budget: float = math.inf) -> float:
+    def force_y(
+        self, f_x_n: float, v_x_m_s: float, v_y_m_s: float, budget: float | tuple[float, float] = math.inf
+    ) -> float:
         """Tangential force the hands exert on the wall, N."""
         return f_x_n * self.k_f(v_x_m_s, v_y_m_s, budget)

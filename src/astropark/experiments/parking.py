@@ -242,8 +242,11 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         actuation=_actuation_summary(traj),
         gamma_two_sided=robot_score.gamma_two_sided if failure is None else math.inf,
         lateral_bound_ratio=lateral_bound_ratio(
-            *robot.hand_lever_m, expected.time_s, expected.force_n, expected.position_m - expected.position_m[0]
+            *robot.hand_lever_m,
+            robot.lateral_room_m,
+            cfg.touchdown.lateral_lead_share if cfg.scenario.start == "approach" else 0.0,
         ),
+        lateral_lead_m=robot.lateral_lead_m if cfg.scenario.start == "approach" else 0.0,
         v_x_m_s=sc.v_x_m_s,
         robot_cleaned=cleaned_features,
         allocation=cfg.controller.allocation,

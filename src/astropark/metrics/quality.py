@@ -7,8 +7,10 @@ used by ``run``, ``study``, ``sweep`` and the report.
   against the human in [0.98, 1.05], hand slip under 5 mm and |final yaw| under 1 deg.
 - Elsewhere, 3 %, 5 %, 5 %.
 - With a tangential speed (study B.4): at rest along the wall (|v_y| < 0.01 m/s), |yaw| under
-  2 deg, both hands on the wall (gap <= 0.5 mm), and the hand on the side the robot drifts
-  toward pushing harder (Fig. 24).
+  2 deg, both hands on the wall (gap <= 0.5 mm), and, for hands straight ahead of the
+  shoulders, the hand on the side the robot drifts toward pushing harder (Fig. 24). Hands led
+  toward the drift (``touchdown.lateral_lead_share``) share the load instead: the wall's force
+  passes through the centre of mass.
 """
 
 from __future__ import annotations
@@ -150,9 +152,15 @@ def quality_checks(s: RunSummary) -> tuple[Check, ...]:
             else (s.mean_normal_force_right_n, s.mean_normal_force_left_n)
         )
         side = "left" if s.v_y_m_s > 0 else "right"
-        checks.append(
-            Check(f"{side} hand pushes harder (mean N, Fig. 24)", lead - other, "> 0", lead > other, "lead hand", "N")
-        )
+        if s.lateral_lead_m == 0.0:
+            # hands straight ahead: the friction's moment is cancelled by the drift side's
+            # hand pushing harder; hands led toward the drift share the load (the wall's force
+            # passes through the centre of mass)
+            checks.append(
+                Check(
+                    f"{side} hand pushes harder (mean N, Fig. 24)", lead - other, "> 0", lead > other, "lead hand", "N"
+                )
+            )
     return tuple(checks)
 
 

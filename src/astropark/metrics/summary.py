@@ -48,8 +48,9 @@ class RunSummary:
         actuation: what the drives did.
         gamma_two_sided: the robot's two-sided Gamma against the human (parts that cannot
             cancel; see :mod:`astropark.metrics.score`).
-        lateral_bound_ratio: the largest |v_y| / v_x the robot's hands can stop in the plane
-            with the expected model's force profile (:mod:`astropark.metrics.lateral`).
+        lateral_bound_ratio: the largest |v_y| / v_x the robot's hands can stop in the plane,
+            led toward the drift as its approach leads them (:mod:`astropark.metrics.lateral`).
+        lateral_lead_m: how far the hands were led toward the drift at touchdown, m.
         v_x_m_s: the scenario's speed toward the wall, m/s.
         allocation: how the controller shared the wall forces between the hands
             (``controller.allocation``), for the failure's hint.
@@ -81,6 +82,7 @@ class RunSummary:
     actuation: ActuationSummary | None = None
     gamma_two_sided: float = math.nan
     lateral_bound_ratio: float = math.nan
+    lateral_lead_m: float = 0.0
     v_x_m_s: float = math.nan
     robot_cleaned: Features | None = None
     allocation: str = "heuristic"
@@ -132,6 +134,7 @@ class RunSummary:
             "expected_travel_m": self.expected_travel_m,
             "lateral_bound_ratio": finite_or_none(self.lateral_bound_ratio),
             "beyond_lateral_bound": self.beyond_lateral_bound,
+            "lateral_lead_m": self.lateral_lead_m,
             "at_human_case": self.at_human_case,
             "human": self.human.to_json_dict() | {"gamma": 1.0},
             "expected": self.expected.to_json_dict() | {"gamma": finite_or_none(self.expected_gamma)},

@@ -53,14 +53,28 @@ def travel_limit_m(g: ArmGeometry, robot: RobotConfig) -> float:
     )
 
 
+def lateral_room_m(g: ArmGeometry, hand_offset_m: float, flexion_min_rad: float, normal_m: float) -> float:
+    """How far along the wall the wrist can move from ``hand_offset_m`` outside the shoulder
+    while ``normal_m`` ahead of it, with the elbow flexed by ``flexion_min_rad`` at least, m
+    (either way: the reach is what limits it; 0 if it cannot)."""
+    r_max = reach(g.upper_arm_m, g.forearm_m, flexion_min_rad)
+    return max(math.sqrt(max(r_max * r_max - normal_m * normal_m, 0.0)) - hand_offset_m, 0.0)
+
+
 def arm_ik(
-    g: ArmGeometry, hand_offset_m: float, side: str, shoulder_xy: np.ndarray, wall_x: float, yaw: float
+    g: ArmGeometry,
+    hand_offset_m: float,
+    side: str,
+    shoulder_xy: np.ndarray,
+    wall_x: float,
+    yaw: float,
+    lead_m: float = 0.0,
 ) -> tuple[float, float, float]:
     """Joint angles (shoulder, elbow, wrist) putting the hand square on the wall, ``hand_offset_m``
-    outside the shoulder."""
+    outside the shoulder and ``lead_m`` further along the wall's +y."""
     l1, l2, l3 = g.upper_arm_m, g.forearm_m, g.hand_m
     out = hand_offset_m if side == "left" else -hand_offset_m
-    wrist = np.array([wall_x - l3, shoulder_xy[1] + out])
+    wrist = np.array([wall_x - l3, shoulder_xy[1] + out + lead_m])
     d = wrist - shoulder_xy
     r = float(np.hypot(*d))
     c = (r * r - l1 * l1 - l2 * l2) / (2 * l1 * l2)

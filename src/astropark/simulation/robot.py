@@ -72,6 +72,8 @@ from .start_state import (
     approach_state,
     contact_state,
     hand_lever_m,
+    lateral_lead_m,
+    lead_room_m,
     push_capacity_n,
     reach_room_m,
     tip_impact_mass_kg,
@@ -162,6 +164,10 @@ class Robot:
     #: The hand tips' levers about the centre of mass in the contact pose, m: ahead of it
     #: along the wall normal (d_x0) and half their spacing along the wall (d_y).
     hand_lever_m: tuple[float, float] = (math.nan, math.nan)
+    #: How far the reach-out pose leads the hands toward the drift along the wall (+y), m.
+    lateral_lead_m: float = 0.0
+    #: How far the arms can lead the hands along the wall in the reach-out pose, m.
+    lateral_room_m: float = 0.0
 
     @property
     def total_mass_kg(self) -> float:
@@ -444,7 +450,10 @@ def build_robot(
         landing_speed_m_s=landing,
     )
     reach = plan.fold_m
-    qpos_a, qvel_a = approach_state(robot, scenario, geom, model, ids, wall_x, reach)
+    lever = hand_lever_m(model, qpos0, ids)
+    room = lead_room_m(geom, robot, touchdown, reach)
+    lead = lateral_lead_m(scenario, touchdown, lever[0], room)
+    qpos_a, qvel_a = approach_state(robot, scenario, geom, model, ids, wall_x, reach, lead)
     # the start states become part of the model, as keyframes
     spec.add_key(name=CONTACT_KEY, qpos=qpos0.tolist(), qvel=qvel0.tolist())
     spec.add_key(name=APPROACH_KEY, qpos=qpos_a.tolist(), qvel=qvel_a.tolist())
@@ -471,7 +480,9 @@ def build_robot(
         torque_limits_n_m=torque,
         speed_limits_rad_s=speed,
         palm=palm,
-        hand_lever_m=hand_lever_m(model, qpos0, ids),
+        hand_lever_m=lever,
+        lateral_lead_m=lead,
+        lateral_room_m=room,
     )
 
 

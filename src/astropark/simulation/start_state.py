@@ -13,7 +13,7 @@ import numpy as np
 
 from ..config import RobotConfig, ScenarioConfig, TouchdownConfig
 from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
-from .arm_geometry import ArmGeometry, arm_ik, normal_reach
+from .arm_geometry import ArmGeometry, arm_ik, lateral_room_m, normal_reach
 
 JOINTS = ARM_JOINTS
 
@@ -25,6 +25,25 @@ def reach_room_m(geom: ArmGeometry, robot: RobotConfig, touchdown: TouchdownConf
     return normal_reach(geom, robot.hand_offset_m, flex_min) - normal_reach(
         geom, robot.hand_offset_m, robot.initial_elbow_flexion_rad
     )
+
+
+def lead_room_m(geom: ArmGeometry, robot: RobotConfig, touchdown: TouchdownConfig, reach_m: float = 0.0) -> float:
+    """How far the arms can lead the hands along the wall in the reach-out pose ``reach_m``
+    ahead of the contact pose, the elbow flexed by ``touchdown.min_elbow_flexion_rad`` at
+    least, m."""
+    flex_min = min(touchdown.min_elbow_flexion_rad, robot.initial_elbow_flexion_rad)
+    ahead = normal_reach(geom, robot.hand_offset_m, robot.initial_elbow_flexion_rad) + reach_m
+    return lateral_room_m(geom, robot.hand_offset_m, flex_min, ahead)
+
+
+def lateral_lead_m(scenario: ScenarioConfig, touchdown: TouchdownConfig, d_x0_m: float, room_m: float) -> float:
+    """The reach-out pose's lateral lead, m (``touchdown.lateral_lead_share``): the hands'
+    midpoint moved toward the drift by (v_y / v_x) d_x0, where the centre of mass d_x0 behind
+    them would meet the wall, within ``room_m`` (:func:`lead_room_m`)."""
+    if scenario.v_x_m_s <= 0.0 or touchdown.lateral_lead_share <= 0.0:
+        return 0.0
+    full = scenario.v_y_m_s / scenario.v_x_m_s * d_x0_m
+    return touchdown.lateral_lead_share * max(-room_m, min(room_m, full))
 
 
 def approach_decel_max_m_s2(
@@ -133,16 +152,17 @@ def approach_state(
     ids: dict[str, int],
     wall_x: float,
     reach_m: float,
+    lead_m: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Free flight: the reach-out pose (the contact pose of an unyawed torso with the wrists
-    ``reach_m`` further ahead, each passive wrist at rest at its spring's relaxed angle, which is
-    square to the wall in the contact pose), turned with the torso by the yaw; the whole robot at
+    ``reach_m`` further ahead and ``lead_m`` along +y, each passive wrist at rest at its spring's
+    relaxed angle), turned with the torso by the yaw; the whole robot at
     (v_x, v_y) (its centre of mass) turning at ``scenario.yaw_rate_rad_s``, the nearest hand tip
     ``scenario.approach_gap_m`` from the wall."""
     qpos = np.zeros(model.nq)
     qvel = np.zeros(model.nv)
     for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
-        q = arm_ik(geom, robot.hand_offset_m, side, np.array([0.0, y]), wall_x + reach_m, 0.0)
+        q = arm_ik(geom, robot.hand_offset_m, side, np.array([0.0, y]), wall_x + reach_m, 0.0, lead_m)
         wrist = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"wrist_{side}")
         q = (q[0], q[1], float(model.qpos_spring[model.jnt_qposadr[wrist]]))
         for j, val in zip(JOINTS, q, strict=False):

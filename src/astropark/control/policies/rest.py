@@ -1,6 +1,8 @@
 """Rest (engineering choice, shared by the policies): once the robot has stopped, the push is
 ramped out over ``ramp_s`` to a damping force b max(v, 0), so that a body at rest is never
-pushed off the wall."""
+pushed off the wall. Over the same ramp the controller brakes the arms' joints
+(``controller.rest_joint_damping_n_m_s_per_rad``): with no push left, nothing else stops the
+torso turning one way while the arms swing the other."""
 
 from __future__ import annotations
 
@@ -23,6 +25,12 @@ class RestRamp:
         """Start the rest the first time the robot is below v_stop while ``armed``."""
         if self.since_s is None and armed and abs(v_m_s) < self.v_stop_m_s:
             self.since_s = time_s
+
+    def share(self, time_s: float) -> float:
+        """How far the rest has gone at ``time_s``: 0 before it, 1 once its ramp is over."""
+        if self.since_s is None:
+            return 0.0
+        return min(1.0, max(0.0, (time_s - self.since_s) / self.ramp_s))
 
     def apply(self, time_s: float, v_m_s: float, force_n: float) -> float:
         """The push at ``time_s``: ``force_n`` blended out into the rest damping."""
