@@ -169,20 +169,12 @@ def test_a_noisy_pad_does_not_detect_contact_in_free_flight():
 
 @pytest.mark.slow
 def test_a_hold_anchored_at_the_pad_survives_a_link_length_error():
-    """Rigid hands, a controller that believes its links 0.2 % short, no joint brake at rest: its
-    hand hold, anchored at the first contact, drifts by that error times the arm's fold and at
-    rest pulls a hand off the wall (a late bounce); anchored where the pad reads the hand
-    pressed it parks B.1. The joint brake at rest (the default) also stops the late pull."""
-    wrong = {
-        **RIGID,
-        "controller.length_error": -0.002,
-        "controller.hold_anchor": "first-contact",
-        "controller.rest_joint_damping_n_m_s_per_rad": 0.0,
-    }
+    """Rigid hands, a controller that believes its links 0.2 % short: its hand hold, anchored at
+    the first contact, drifts by that error times the arm's fold and at rest pulls a hand off
+    the wall (a late bounce); anchored where the pad reads the hand pressed it parks B.1."""
+    wrong = {**RIGID, "controller.length_error": -0.002, "controller.hold_anchor": "first-contact"}
     fixed = run_parking(ParkingConfig().replace(wrong))
     assert fixed.summary.failed
     assert fixed.summary.touchdown.bounced
-    braked = run_parking(ParkingConfig().replace(wrong | {"controller.rest_joint_damping_n_m_s_per_rad": 20.0}))
-    assert not braked.summary.failed, braked.summary.failure
     pad = run_parking(ParkingConfig().replace(wrong | {"controller.hold_anchor": "pad"}))
     assert not pad.summary.failed, pad.summary.failure

@@ -127,21 +127,20 @@ def test_b4_trajectory_unchanged():
     )
     # the outcome, not only the trajectory. The catch starts with the hands straight ahead of
     # the shoulders (no lead toward the drift), and at 0.28 the arrival is close to the hands'
-    # lateral bound there (0.32). The split gives the leading left hand up to 197 N against at
-    # most 13 N on the right, the tangential push is capped at the moment that split can cancel,
-    # and so the torso ends square but still drifting: the friction/yaw limit, named. (Before
-    # the split used the hands' actual levers it pushed on and the torso ended turned 22 deg.)
+    # lateral bound there (0.32). The split gives the leading left hand most of the load, the
+    # tangential push is capped at the moment that split can cancel with each hand keeping
+    # 5 N, and so the drift is not stopped and the torso ends turned: the friction/yaw limit,
+    # named. (Before the split used the hands' actual levers the torso ended turned 22 deg.)
     s = res.summary
     assert s.failure is not None
     assert s.failure.kind is FailureKind.NOT_SETTLED
     assert s.outcome.reason == "friction/yaw"
     assert not s.touchdown.bounced
-    assert s.failure.detail.startswith("not at rest and square at the end: v_y +0.043 m/s")
-    assert abs(s.final_yaw_deg) < 2.0
+    assert s.failure.detail.startswith("not at rest and square at the end: v_y +0.068 m/s, yaw -6.3 deg")
     assert s.final_gap_m < 5e-4
     tr = res.trajectory
     contact = (tr.time_s > 0.1) & (tr.time_s < 1.0)
-    assert tr.fn_right_n[contact].max() < 15.0 < 150.0 < tr.fn_left_n[contact].max()
+    assert tr.fn_right_n[contact].max() < 20.0 < 150.0 < tr.fn_left_n[contact].max()
 
 
 @pytest.mark.slow

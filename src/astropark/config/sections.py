@@ -245,6 +245,9 @@ class ControllerConfig(_Section):
             of sensing delay 200 N s/rad parks 1 of 20, 100 parks 15; without delay both park
             18-19, and the envelope's turning arrivals need the 200).
         attitude_min_share: smallest share of the normal load each hand keeps.
+        attitude_min_force_n: smallest normal force each landed hand keeps under the heuristic
+            split, N (half the load when that is less, so that the hands share a fading push
+            evenly at the end of a parking rather than one of them lifting off).
         k_f_max: cap of the tangential-to-normal force ratio k_f.
         tangential_v_min_m_s: floor of v_x in k_f = v_y / v_x, m/s.
         yaw_budget: fraction of the differential-force yaw capacity the tangential force may use.
@@ -313,6 +316,7 @@ class ControllerConfig(_Section):
     attitude_kd_n_s_per_rad: float = 200.0
     attitude_latency_s: float = 0.005
     attitude_min_share: float = 0.02
+    attitude_min_force_n: float = 5.0
     k_f_max: float = 0.5
     tangential_v_min_m_s: float = 0.05
     yaw_budget: float = 0.9
@@ -368,6 +372,7 @@ class ControllerConfig(_Section):
             "hold_d_tangential_n_s_per_m",
             "rest_damping_n_s_per_m",
             "rest_joint_damping_n_m_s_per_rad",
+            "attitude_min_force_n",
         )
         self._finite("lambda_max")
         if not self.lambda_max > max(1.0, self.lambda_min):

@@ -17,8 +17,10 @@ class AttitudeControl:
     k_n_n_per_rad: float = _DEFAULTS.attitude_kn_n_per_rad
     k_d_n_s_per_rad: float = _DEFAULTS.attitude_kd_n_s_per_rad
     min_share: float = _DEFAULTS.attitude_min_share
+    min_force_n: float = _DEFAULTS.attitude_min_force_n
 
     def __post_init__(self) -> None:
+        require_non_negative("min_force_n", self.min_force_n)
         require_non_negative("k_n_n_per_rad", self.k_n_n_per_rad)
         require_non_negative("k_d_n_s_per_rad", self.k_d_n_s_per_rad)
         if not 0.0 <= self.min_share < 0.5:
@@ -49,17 +51,27 @@ class AttitudeControl:
         left = (moment - y_r * f_x_n) / span
         # each hand keeps at least min_share of the load: an unloaded hand lifts off the wall
         # and its re-touchdown is an impact (B.4: a 21 N spike on top of the peak force)
-        lo, hi = self.min_share * f_x_n, (1.0 - self.min_share) * f_x_n
+        # and at least min_force_n (half the load when that is less): as the push fades at the
+        # end of a parking a share alone goes to nothing, and a pad held at no compression lifts
+        floor = self.floor_n(f_x_n)
+        lo, hi = floor, f_x_n - floor
         left = max(lo, min(hi, left)) if hi >= lo else 0.5 * f_x_n
         return {"left": left, "right": f_x_n - left}
 
-    def tangential_bounds(self, levers_y_m: tuple[float, float], d_x_m: float, budget: float) -> tuple[float, float]:
+    def floor_n(self, f_x_n: float) -> float:
+        """The least normal force each hand keeps out of ``f_x_n``, N."""
+        return max(self.min_share * f_x_n, min(self.min_force_n, 0.5 * f_x_n))
+
+    def tangential_bounds(
+        self, levers_y_m: tuple[float, float], d_x_m: float, budget: float, f_x_n: float
+    ) -> tuple[float, float]:
         """The range of f_y / f_x whose yaw moment (the reaction -f_y at ``d_x_m`` ahead) the
-        split can cancel within its shares, narrowed about its middle to ``budget`` of its
-        width (the rest is left to the yaw PD)."""
+        split of ``f_x_n`` can cancel with each hand above its floor, narrowed about its middle
+        to ``budget`` of its width (the rest is left to the yaw PD)."""
         y_l, y_r = levers_y_m
         span = y_l - y_r
-        lo = (y_r + self.min_share * span) / d_x_m
-        hi = (y_l - self.min_share * span) / d_x_m
+        share = self.floor_n(f_x_n) / f_x_n if f_x_n > 0.0 else 0.5
+        lo = (y_r + share * span) / d_x_m
+        hi = (y_l - share * span) / d_x_m
         mid, half = 0.5 * (lo + hi), 0.5 * budget * (hi - lo)
         return mid - half, mid + half

@@ -290,7 +290,7 @@ class ParkingController:
                 # at rest the hold gives way to a brake on the arms' joints: with the push gone,
                 # nothing else stops the torso turning one way while the arms swing the other
                 gy = (1.0 - resting) * gy
-            b1, b2 = -brake * qd[0], -brake * qd[1]
+            b1, b2 = self._swing_brake_n_m(arm, brake, s.q_rad[arm], qd) if brake > 0.0 else (0.0, 0.0)
             if self.limits is None:
                 torques[arm] = (j11 * gx + j21 * gy + b1, j12 * gx + j22 * gy + b2)  # tau = J^T F
                 continue
@@ -299,6 +299,21 @@ class ParkingController:
             )  # tau = J^T F within the limits, the normal force first
             limited = limited or cut
         return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited)
+
+    def _swing_brake_n_m(
+        self, arm: str, brake: float, q: tuple[float, ...], qd: tuple[float, ...]
+    ) -> tuple[float, float]:
+        """The rest's joint brake, N m: a damper of ``brake`` N m s/rad on the arm's swing, the
+        turn of its shoulder-wrist line relative to the torso, and not on its length. Braking the
+        swing stops the torso turning one way while the arms turn the other; leaving the length
+        free lets the hand hold keep a hand on the wall (a brake on both joints held the arm's
+        length against it, and the pads' spring-back drifted the body off the wall)."""
+        l1, l2 = self.kinematics.upper_arm_m, self.kinematics.forearm_m
+        c = math.cos(q[1])
+        # the line's angle is q1 + atan2(l2 sin q2, l1 + l2 cos q2)
+        dphi = (l2 * l2 + l1 * l2 * c) / (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c)
+        rate = qd[0] + dphi * qd[1]
+        return -brake * rate, -brake * rate * dphi
 
     @staticmethod
     def _normal_gap_m(arm: str, s: SensorReadings) -> float | None:
@@ -380,7 +395,7 @@ class ParkingController:
         tangential force's moment within the yaw budget), each hand's tangential push in
         proportion to its own load, and the press on every landed hand."""
         levers = (ys["left"], ys["right"])
-        bounds = self.attitude.tangential_bounds(levers, d_x, self.yaw_budget)
+        bounds = self.attitude.tangential_bounds(levers, d_x, self.yaw_budget, total)
         f_y_total = self.tangential.force_y(total, v_x, v_y, budget=bounds)
         # the reaction -f_y at d_x ahead turns the torso by -d_x f_y; cancel it with the split
         per_arm = self.attitude.split(total, yaw, omega, -d_x * f_y_total, levers)
@@ -500,7 +515,7 @@ def build_controller(
         NormalForceMap(expected, damping_law=s.damping_law),
         kinematics,
         tangential=TangentialControl(k_f_max=s.k_f_max, v_min_m_s=s.tangential_v_min_m_s),
-        attitude=AttitudeControl(s.attitude_kn_n_per_rad, k_d, s.attitude_min_share),
+        attitude=AttitudeControl(s.attitude_kn_n_per_rad, k_d, s.attitude_min_share, s.attitude_min_force_n),
         velocity=VelocityMapping(
             k_p_s_per_m=s.velocity_kp_s_per_m,
             k_d_s_per_m=s.velocity_kd_s_per_m,
