@@ -300,3 +300,26 @@ def test_second_robot_parks_b1_within_the_bar(monkeypatch, start):
     assert failed == []
     assert res.summary.at_human_case
     assert res.summary.s_max_m == pytest.approx(0.4212, abs=1e-3)
+
+
+@pytest.mark.slow
+def test_a_robot_edited_from_the_built_in_file_parks_b1_within_the_bar(tmp_path):
+    """A user's robot made by editing the built-in MJCF through MjSpec (forearms 0.38 m instead
+    of 0.33 m, hands of 1 kg instead of 0.5 kg) parks B.1 from free flight within the bar with
+    nothing tuned: the touchdown's apparent masses, landing speed and reach come from the file."""
+    from astropark.config import RobotConfig
+    from astropark.experiments.parking import run_parking
+    from astropark.simulation.robot import mjcf_path
+
+    spec = mujoco.MjSpec.from_file(str(mjcf_path(RobotConfig())))
+    for side in ("left", "right"):
+        spec.body(f"hand_{side}").pos = [0.38, 0, 0]
+        spec.geom(f"forearm_{side}_geom").fromto = [0, 0, 0, 0.38, 0, 0]
+        spec.body(f"forearm_{side}").ipos = [0.19, 0, 0]
+        spec.body(f"hand_{side}").mass = 1.0
+    src = tmp_path / "long_forearms.xml"
+    src.write_text(spec.to_xml())
+    res = run_parking(ParkingConfig().replace({"robot.mjcf": str(src)}))
+    assert res.summary.s_max_m > 0.45  # longer forearms fold over more travel
+    failed = [c for c in res.quality_checks() if not c.passed]
+    assert failed == []

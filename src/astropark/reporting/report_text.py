@@ -112,14 +112,30 @@ ENGINEERING_CHOICES: tuple[tuple[str, str], ...] = (
         "It supplies the folding arm's inertial forces. Without it the hands are pulled off the wall.",
     ),
     (
-        "Tangential k_f = v_y/v_x, capped by mu and by the yaw-moment budget d_y/d_x; attitude feedforward",
-        "v_y and v_x then stop together (eq. 16). The budget is the physical origin of the paper's '30 % of v_x'; "
-        "'astropark sweep examples/sweep_mc200.toml' maps where the limit lies.",
+        "Hands led toward the drift: the reach-out pose puts the hands' midpoint (v_y/v_x) d_x0 to the side, "
+        "where the centre of mass would meet the wall",
+        "The wall's force then stops a sideways arrival through the centre of mass and the hands share the load. "
+        "Straight ahead, the drift side's hand must cancel the friction's moment alone, up to |v_y|/v_x = d_y/d_x0 "
+        "(about 0.32 on the built-in robot; exact, from the angular momentum about that hand); B.4 then ended "
+        "turned 40 deg.",
     ),
     (
-        "Tangential force per hand in proportion to its normal load; each hand keeps at least 2 % of the load",
+        "Tangential k_f = v_y/v_x, capped by mu and by the moment the split can cancel with the hands' actual "
+        "levers; attitude feedforward",
+        "v_y and v_x then stop together (eq. 16); the cap is the physical origin of the paper's '30 % of v_x' "
+        "for hands straight ahead.",
+    ),
+    (
+        "Tangential force per hand in proportion to its normal load; each hand keeps at least 2 % of the load and "
+        "5 N (half a smaller load)",
         "With an even split the lightly loaded hand exceeded its friction and slid. An unloaded hand lifts off and "
-        "re-touches with an impact.",
+        "re-touches with an impact; as the push fades at the end a share alone goes to nothing.",
+    ),
+    (
+        "At rest the drives brake the arms' swing (20 N m s/rad), not their length",
+        "With the push gone nothing else stops the torso turning one way while the arms turn the other; a brake "
+        "on the arms' length would hold them against the hand hold and the pads' spring-back would drift the body "
+        "off the wall.",
     ),
     (
         "A catch start stops the hands along the wall too; from free flight they keep the body's sideways speed "
