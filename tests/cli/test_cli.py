@@ -147,6 +147,7 @@ ROBOT_KEYS = FEATURE_KEYS | {
     "final_yaw_deg",
     "final_vx_m_s",
     "final_vy_m_s",
+    "final_yaw_rate_rad_s",
     "hand_slip_m",
     "final_gap_m",
     "mean_normal_force_left_n",

@@ -183,7 +183,7 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
     # record; it is not filtered (it may be too short for the filter).
     cleaned = robot_rec if failure is not None else prepare_trial(traj.to_trial(), check_consistency=False).record
     cleaned_features = rf if failure is not None else extract_features(cleaned, th)
-    final = {k: float(traj.column(f"torso_{k}")[-1]) for k in ("vx_m_s", "vy_m_s", "yaw_rad")}
+    final = {k: float(traj.column(f"torso_{k}")[-1]) for k in ("vx_m_s", "vy_m_s", "yaw_rad", "omega_rad_s")}
     robot_score = score(
         cleaned,
         human.record,
@@ -230,6 +230,7 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         final_yaw_deg=math.degrees(final["yaw_rad"]),
         final_vx_m_s=final["vx_m_s"],
         final_vy_m_s=final["vy_m_s"],
+        final_yaw_rate_rad_s=final["omega_rad_s"],
         hand_slip_m=_hand_slip_m(traj),
         final_gap_m=final_gap,
         mean_normal_force_left_n=float(traj.column("fn_left_n")[k:].mean()),

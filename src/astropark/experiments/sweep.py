@@ -52,6 +52,7 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
                 "final_yaw_deg": s.final_yaw_deg,
                 "final_vx_m_s": s.final_vx_m_s,
                 "final_vy_m_s": s.final_vy_m_s,
+                "final_yaw_rate_rad_s": s.final_yaw_rate_rad_s,
                 "hand_slip_m": s.hand_slip_m,
                 "touchdown_peak_force_n": s.touchdown_peak_force_n,
                 "expected_peak_force_n": s.expected.peak_force_n,

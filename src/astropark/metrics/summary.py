@@ -36,6 +36,8 @@ class RunSummary:
             max(5 ms, 0.2 t_s) after the first contact), at the physics step, N.
         final_yaw_deg: torso yaw at the end, degrees.
         final_vx_m_s, final_vy_m_s: torso velocity at the end, m/s.
+        final_yaw_rate_rad_s: the torso's turn rate at the end, rad/s (not part of the rest
+            check: with the push gone a flat wall cannot stop a turn, so it is reported).
         hand_slip_m: largest travel of a hand tip along the wall, m.
         final_gap_m: largest hand-tip distance from the wall at the end, m.
         mean_normal_force_left_n, mean_normal_force_right_n: each hand's mean normal force, N.
@@ -83,6 +85,7 @@ class RunSummary:
     gamma_two_sided: float = math.nan
     lateral_bound_ratio: float = math.nan
     lateral_lead_m: float = 0.0
+    final_yaw_rate_rad_s: float = 0.0
     v_x_m_s: float = math.nan
     robot_cleaned: Features | None = None
     allocation: str = "heuristic"
@@ -120,6 +123,7 @@ class RunSummary:
             "final_yaw_deg": self.final_yaw_deg,
             "final_vx_m_s": self.final_vx_m_s,
             "final_vy_m_s": self.final_vy_m_s,
+            "final_yaw_rate_rad_s": self.final_yaw_rate_rad_s,
             "hand_slip_m": self.hand_slip_m,
             "final_gap_m": self.final_gap_m,
             "mean_normal_force_left_n": self.mean_normal_force_left_n,
