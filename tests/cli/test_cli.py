@@ -106,6 +106,8 @@ SUMMARY_KEYS = {
     "expected_travel_m",
     "lateral_bound_ratio",
     "lateral_lead_m",
+    "braking_energy_j",
+    "arrival_energy_j",
     "beyond_lateral_bound",
     "at_human_case",
     "human",

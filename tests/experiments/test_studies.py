@@ -152,9 +152,13 @@ def test_b4_with_rigid_hands_straight_ahead_has_the_left_hand_pushing_harder():
 
 @pytest.mark.slow
 def test_fast_approach_reports_a_physical_limit():
-    """B.2 at 3.5 m/s from free flight: the elbows would fold faster than their no-load speed,
-    so the drives cannot draw the hands back; the run fails and says what limited it."""
-    row, _ = run_case(builtin_studies()["B.2"].cases[2], "travel-limited")
+    """B.2 at 3.5 m/s from free flight: the arrival's kinetic energy (490 J) is more than the
+    drives can take out over s_max (418 J: their push capacity falls from 1.7 kN at contact to
+    0.74 kN as the elbows fold), so no force profile parks it; the run fails and says so."""
+    row, res = run_case(builtin_studies()["B.2"].cases[2], "travel-limited")
     assert row["failed"]
-    assert row["limit_reason"] in {"bounce", "touchdown", "torque"}
+    assert row["limit_reason"] == "torque"
     assert row["torque_limited"] is True
+    assert res.summary.arrival_energy_j == pytest.approx(490.0)
+    assert 400.0 < res.summary.braking_energy_j < 440.0
+    assert "no force profile parks it" in row["verdict"]

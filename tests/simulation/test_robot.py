@@ -323,3 +323,14 @@ def test_a_robot_edited_from_the_built_in_file_parks_b1_within_the_bar(tmp_path)
     assert res.summary.s_max_m > 0.45  # longer forearms fold over more travel
     failed = [c for c in res.quality_checks() if not c.passed]
     assert failed == []
+
+
+def test_the_braking_energy_is_the_push_capacity_over_the_fold():
+    """The drives' braking energy lies between the least and the largest push capacity over the
+    fold times s_max (the capacity at contact is the largest), and is unbounded without limits."""
+    r = _robot()
+    assert math.isfinite(r.braking_energy_j)
+    assert 0.3 * r.push_capacity_n * r.s_max_m < r.braking_energy_j < r.push_capacity_n * r.s_max_m
+    from astropark.config import ActuatorConfig
+
+    assert math.isinf(build_robot(actuators=ActuatorConfig(set="unlimited")).braking_energy_j)

@@ -231,6 +231,8 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         final_vx_m_s=final["vx_m_s"],
         final_vy_m_s=final["vy_m_s"],
         final_yaw_rate_rad_s=final["omega_rad_s"],
+        braking_energy_j=robot.braking_energy_j,
+        arrival_energy_j=0.5 * sc.mass_kg * (sc.v_x_m_s**2 + sc.v_y_m_s**2),
         hand_slip_m=_hand_slip_m(traj),
         final_gap_m=final_gap,
         mean_normal_force_left_n=float(traj.column("fn_left_n")[k:].mean()),

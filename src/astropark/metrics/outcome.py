@@ -154,6 +154,12 @@ def failure_hint(s: RunSummary) -> str:
             'moment); try controller.allocation = "qp", which keeps a least normal force on each landed hand'
         )
     if f.kind in (FailureKind.TRAVEL_LIMIT, FailureKind.TORSO_HIT_WALL, FailureKind.DID_NOT_STOP):
+        if s.arrival_energy_j > s.braking_energy_j:
+            return (
+                f"the arrival brings {s.arrival_energy_j:.0f} J and the drives can take out at most "
+                f"{s.braking_energy_j:.0f} J over s_max = {s.s_max_m:.3f} m (their push capacity falls "
+                'as the elbows fold): no force profile parks it; try stronger drives (actuators.set = "unlimited")'
+            )
         if act is not None and act.torque_limited:
             return (
                 f"the drives were at their torque limits in {100 * act.limited_fraction:.0f} % of the ticks; try "

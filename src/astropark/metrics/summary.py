@@ -36,6 +36,9 @@ class RunSummary:
             max(5 ms, 0.2 t_s) after the first contact), at the physics step, N.
         final_yaw_deg: torso yaw at the end, degrees.
         final_vx_m_s, final_vy_m_s: torso velocity at the end, m/s.
+        braking_energy_j: the most kinetic energy the robot's drives can take out over s_max,
+            J (:func:`astropark.simulation.start_state.braking_energy_j`; inf: unlimited).
+        arrival_energy_j: the arrival's kinetic energy, J (the whole body at v_x and v_y).
         final_yaw_rate_rad_s: the torso's turn rate at the end, rad/s (not part of the rest
             check: with the push gone a flat wall cannot stop a turn, so it is reported).
         hand_slip_m: largest travel of a hand tip along the wall, m.
@@ -86,6 +89,8 @@ class RunSummary:
     lateral_bound_ratio: float = math.nan
     lateral_lead_m: float = 0.0
     final_yaw_rate_rad_s: float = 0.0
+    braking_energy_j: float = math.inf
+    arrival_energy_j: float = math.nan
     v_x_m_s: float = math.nan
     robot_cleaned: Features | None = None
     allocation: str = "heuristic"
@@ -139,6 +144,8 @@ class RunSummary:
             "lateral_bound_ratio": finite_or_none(self.lateral_bound_ratio),
             "beyond_lateral_bound": self.beyond_lateral_bound,
             "lateral_lead_m": self.lateral_lead_m,
+            "braking_energy_j": finite_or_none(self.braking_energy_j),
+            "arrival_energy_j": finite_or_none(self.arrival_energy_j),
             "at_human_case": self.at_human_case,
             "human": self.human.to_json_dict() | {"gamma": 1.0},
             "expected": self.expected.to_json_dict() | {"gamma": finite_or_none(self.expected_gamma)},

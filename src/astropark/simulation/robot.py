@@ -70,6 +70,7 @@ from .arm_geometry import ArmGeometry, arm_ik, normal_reach, travel_limit_m
 from .start_state import (
     approach_decel_max_m_s2,
     approach_state,
+    braking_energy_j,
     contact_state,
     hand_lever_m,
     lateral_lead_m,
@@ -168,6 +169,8 @@ class Robot:
     lateral_lead_m: float = 0.0
     #: How far the arms can lead the hands along the wall in the reach-out pose, m.
     lateral_room_m: float = 0.0
+    #: The most kinetic energy the drives can take out over s_max, J (inf: unlimited drives).
+    braking_energy_j: float = math.inf
 
     @property
     def total_mass_kg(self) -> float:
@@ -483,6 +486,7 @@ def build_robot(
         hand_lever_m=lever,
         lateral_lead_m=lead,
         lateral_room_m=room,
+        braking_energy_j=braking_energy_j(model, qpos0, ids, geom, robot, wall_x, travel_limit_m(geom, robot), torque),
     )
 
 

@@ -245,6 +245,40 @@ def push_capacity_n(
     return total
 
 
+def braking_energy_j(
+    model: mujoco.MjModel,
+    qpos0: np.ndarray,
+    ids: dict[str, int],
+    geom: ArmGeometry,
+    robot: RobotConfig,
+    wall_x: float,
+    s_max_m: float,
+    torque_limits_n_m: dict[str, float],
+    samples: int = 60,
+) -> float:
+    """The most kinetic energy the drives can take out over the travel limit, J: the push
+    capacity (:func:`push_capacity_n`) integrated over the fold, the hands square on the wall at
+    their contact points while the torso advances from the contact pose to ``s_max_m``. The
+    capacity falls as the elbows flex (their lever on the wall grows), so an arrival with more
+    kinetic energy than this cannot be parked within s_max by any force profile (inf: unlimited
+    drives)."""
+    if not all(math.isfinite(v) for v in torque_limits_n_m.values()):
+        return math.inf
+    travel = np.linspace(0.0, s_max_m, samples)
+    caps = []
+    for s in travel:
+        q = qpos0.copy()
+        q[ids["torso_x_qpos"]] = qpos0[ids["torso_x_qpos"]] + s
+        q[ids["torso_y_qpos"]] = 0.0
+        q[ids["torso_yaw_qpos"]] = 0.0
+        for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
+            shoulder = np.array([float(q[ids["torso_x_qpos"]]), y])
+            for j, val in zip(JOINTS, arm_ik(geom, robot.hand_offset_m, side, shoulder, wall_x, 0.0), strict=False):
+                q[ids[f"{j}_{side}_qpos"]] = val
+        caps.append(push_capacity_n(model, q, ids, torque_limits_n_m))
+    return float(np.trapezoid(caps, travel))
+
+
 def hand_lever_m(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int]) -> tuple[float, float]:
     """The hand tips' levers about the robot's centre of mass at ``qpos``, m: how far ahead of
     it they are along the wall normal (their mean), and half their spacing along the wall."""
