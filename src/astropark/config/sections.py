@@ -246,8 +246,10 @@ class ControllerConfig(_Section):
             18-19, and the envelope's turning arrivals need the 200).
         attitude_min_share: smallest share of the normal load each hand keeps.
         attitude_min_force_n: smallest normal force each landed hand keeps under the heuristic
-            split, N (half the load when that is less, so that the hands share a fading push
-            evenly at the end of a parking rather than one of them lifting off).
+            split, N (the hand's share of the moment-free split when that is less, so that the
+            hands share a fading push at the end of a parking rather than one of them lifting
+            off). Beyond ``attitude_latency_s`` of loop latency it grows with the square of the
+            latency over it (22 N at 10 ms of delay).
         k_f_max: cap of the tangential-to-normal force ratio k_f.
         tangential_v_min_m_s: floor of v_x in k_f = v_y / v_x, m/s.
         yaw_budget: fraction of the differential-force yaw capacity the tangential force may use.

@@ -515,7 +515,12 @@ def build_controller(
         NormalForceMap(expected, damping_law=s.damping_law),
         kinematics,
         tangential=TangentialControl(k_f_max=s.k_f_max, v_min_m_s=s.tangential_v_min_m_s),
-        attitude=AttitudeControl(s.attitude_kn_n_per_rad, k_d, s.attitude_min_share, s.attitude_min_force_n),
+        # and the hands' floor grows with the lag squared: a slow loop releases a landed pad late
+        # and too far (at 10 ms of delay 5 N left 6 of the fault study's 40 draws bouncing, 20 N
+        # none), and keeps more of the push even at the cost of the yaw's range
+        attitude=AttitudeControl(
+            s.attitude_kn_n_per_rad, k_d, s.attitude_min_share, s.attitude_min_force_n / min(1.0, slow) ** 2
+        ),
         velocity=VelocityMapping(
             k_p_s_per_m=s.velocity_kp_s_per_m,
             k_d_s_per_m=s.velocity_kd_s_per_m,

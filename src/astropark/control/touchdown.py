@@ -176,7 +176,7 @@ class TouchdownControl:
             if arm not in self.contact_time_s and is_pressed(
                 normal_force_n[arm], gap, self.contact_force_n, self.contact_gap_m
             ):
-                self.contact_time_s[arm] = time_s
+                self.contact_time_s[arm] = time_s - self.latency_s
 
     def handover_force_n(self, arm: str, time_s: float, wrist_vx_m_s: float) -> float:
         """The servo's hold of a landed hand, fading over ``handover_s`` after its detection: a
