@@ -209,67 +209,116 @@ class ParkingController:
         self._travel = None
 
     def compute(self, s: SensorReadings) -> ControlOutput:
-        v_x, v_y = s.torso_velocity_m_s
-        if self.com_velocity and s.com_velocity_m_s is not None:
-            # the expected model is a point mass: follow it with the body's centre of mass
-            v_x = s.com_velocity_m_s[0]
-        kin, td = self.kinematics, self.touchdown
+        """One control tick, phase by phase: the velocity the policy follows, contact detection
+        (free flight ends here with the approach servo), the policy's total normal force, the
+        landed hands' holds, their wall forces (the split or the QP), and tau = J^T F within
+        the drives' limits."""
+        v_x, v_y = self._followed_velocity(s)
+        kin = self.kinematics
         xy, vxy, yaw, omega = s.torso_position_m, s.torso_velocity_m_s, s.torso_yaw_rad, s.torso_omega_rad_s
         states = {a: kin.arm_state(a, xy, vxy, yaw, omega, s.q_rad[a], s.qd_rad_s[a]) for a in ARMS}
-        t_contact = 0.0
-        if td is not None:
-            td.detect(s.time_s, s.hand_force_n, s.hand_range_m)
-            first = td.first_contact_s
-            if first is None:  # free flight: both hands on the approach servo
-                approach: dict[str, tuple[float, float]] = {}
-                limited = False
-                for arm in ARMS:
-                    approach[arm], cut = self._approach_torque(arm, states[arm], s)
-                    limited = limited or cut
-                return ControlOutput(approach, 0.0, v_x, 1.0, limited, {a: False for a in ARMS})
-            t_contact = first
+        t_contact = self._detect_contact(s)
+        if t_contact is None:
+            return self._free_flight(s, states, v_x)
         time_s = s.time_s - t_contact  # the expected model's time, from the first contact
+        total, f_x, v_d, lam = self._parking_force(s, time_s, v_x)
+        td = self.touchdown
+        contact = {a: td is None or a in td.contact_time_s for a in ARMS}
+        # each landed hand's extra push at its tip besides its share of the wall force: the
+        # touchdown's handover and the hand hold (world x, y), N
+        extra = {a: self._hand_hold_n(a, states[a], s, td) for a in ARMS if contact[a]}
+        wall, attitude_limited = self._wall_forces(s, states, contact, extra, total, v_x, v_y, time_s)
+        torques, limited = self._joint_torques(s, states, contact, wall, extra, time_s)
+        return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited)
+
+    def _followed_velocity(self, s: SensorReadings) -> tuple[float, float]:
+        """The velocity the policy follows, m/s: the torso's, or along the wall normal the
+        centre of mass's (``com_velocity``: the expected model is a point mass)."""
+        v_x, v_y = s.torso_velocity_m_s
+        if self.com_velocity and s.com_velocity_m_s is not None:
+            v_x = s.com_velocity_m_s[0]
+        return v_x, v_y
+
+    def _detect_contact(self, s: SensorReadings) -> float | None:
+        """The first contact's time, s (0 without a touchdown: the run starts in contact; None:
+        still in free flight)."""
+        td = self.touchdown
+        if td is None:
+            return 0.0
+        td.detect(s.time_s, s.hand_force_n, s.hand_range_m)
+        return td.first_contact_s
+
+    def _free_flight(self, s: SensorReadings, states: Mapping[str, tuple[float, ...]], v_x: float) -> ControlOutput:
+        """Both hands on the approach servo."""
+        approach: dict[str, tuple[float, float]] = {}
+        limited = False
+        for arm in ARMS:
+            approach[arm], cut = self._approach_torque(arm, states[arm], s)
+            limited = limited or cut
+        return ControlOutput(approach, 0.0, v_x, 1.0, limited, {a: False for a in ARMS})
+
+    def _parking_force(self, s: SensorReadings, time_s: float, v_x: float) -> tuple[float, float, float, float]:
+        """The policy's (total normal force, the model's force, its velocity, lambda) at
+        ``time_s`` from contact, for the followed velocity ``v_x``."""
         # the travel since contact of the body the policy follows: its velocity integrated
         if self._travel is None:
             self._travel = (time_s, v_x, 0.0)
         else:
             t_prev, v_prev, x_prev = self._travel
             self._travel = (time_s, v_x, x_prev + 0.5 * (v_prev + v_x) * (time_s - t_prev))
-        law = self.law
         # the parking is over when the body and the torso have both stopped: following the
         # centre of mass alone, the rest would start while the torso still closes on the wall
         # and the arms still fold, and the hands, unloaded, would lift off the wall
         v_torso = s.torso_velocity_m_s[0]
         rest_v = v_x if abs(v_x) >= abs(v_torso) else v_torso
-        total, f_x, v_d, lam = law.total_force(time_s, v_x, self._travel[2], rest_v_m_s=rest_v)  # type: ignore[union-attr]
+        return self.law.total_force(time_s, v_x, self._travel[2], rest_v_m_s=rest_v)  # type: ignore[union-attr]
+
+    def _wall_forces(
+        self,
+        s: SensorReadings,
+        states: Mapping[str, tuple[float, ...]],
+        contact: dict[str, bool],
+        extra: dict[str, tuple[float, float, float]],
+        total: float,
+        v_x: float,
+        v_y: float,
+        time_s: float,
+    ) -> tuple[dict[str, tuple[float, float]], bool]:
+        """Each hand's wall force (normal, tangential), N, and whether the attitude's moment was
+        out of reach: the QP once both hands have landed and the handover is over, else the
+        heuristic split (during the touchdown the arms' momentum, not the allocation, sets the
+        contact forces)."""
+        td = self.touchdown
+        xy, yaw, omega = s.torso_position_m, s.torso_yaw_rad, s.torso_omega_rad_s
         left, right = states["left"], states["right"]
         # hands' lever arms about the torso centre: ahead (d_x) and half their spacing (d_y)
         d_x = max(0.5 * (left[0] + right[0]) - xy[0], 1e-3)
         d_y = max(0.5 * (left[1] - right[1]), 1e-3)
-        contact = {a: td is None or a in td.contact_time_s for a in ARMS}
         # the press: until the model's force peak, every landed hand pushes at least
         # press_force_n (keeps a hand on the wall while the model's force is still rising)
-        pressing = td is not None and td.press_force_n > 0.0 and time_s < law.press_until_s  # type: ignore[union-attr]
+        pressing = td is not None and td.press_force_n > 0.0 and time_s < self.law.press_until_s  # type: ignore[union-attr]
         press_n = td.press_force_n if pressing and td is not None else 0.0
-        # each landed hand's extra push at its tip besides its share of the wall force: the
-        # touchdown's handover and the hand hold (world x, y), N
-        extra: dict[str, tuple[float, float, float]] = {}
-        for arm in ARMS:
-            if contact[arm]:
-                extra[arm] = self._hand_hold_n(arm, states[arm], s, td)
         settled = td is None or all(
             a in td.contact_time_s and s.time_s - td.contact_time_s[a] >= td.handover_s for a in ARMS
         )
-        # the QP takes over once both hands have landed and the touchdown's handover is over
-        # (during the touchdown the arms' momentum, not the allocation, sets the contact forces)
         if self.allocation == "qp" and extra and settled:
-            wall, attitude_limited = self._qp_wall_forces(
-                states, extra, total, v_x, v_y, yaw, omega, d_y, press_n, xy, s.qd_rad_s
-            )
-        else:
-            ys = {a: states[a][1] - xy[1] for a in ARMS}  # the hands along the wall, from the torso
-            wall, attitude_limited = self._heuristic_wall_forces(contact, total, v_x, v_y, yaw, omega, d_x, ys, press_n)
-        rest = getattr(law, "rest", None)
+            return self._qp_wall_forces(states, extra, total, v_x, v_y, yaw, omega, d_y, press_n, xy, s.qd_rad_s)
+        ys = {a: states[a][1] - xy[1] for a in ARMS}  # the hands along the wall, from the torso
+        return self._heuristic_wall_forces(contact, total, v_x, v_y, yaw, omega, d_x, ys, press_n)
+
+    def _joint_torques(
+        self,
+        s: SensorReadings,
+        states: Mapping[str, tuple[float, ...]],
+        contact: dict[str, bool],
+        wall: dict[str, tuple[float, float]],
+        extra: dict[str, tuple[float, float, float]],
+        time_s: float,
+    ) -> tuple[dict[str, tuple[float, float]], bool]:
+        """tau = J^T F per arm within the drives' limits (a hand not yet landed stays on the
+        approach servo), with each pad's hold and, at rest, the joint brake; and whether any
+        was cut."""
+        rest = getattr(self.law, "rest", None)
         resting = rest.share(time_s) if isinstance(rest, RestRamp) else 0.0
         brake = self.rest_joint_damping_n_m_s_per_rad * resting
         torques: dict[str, tuple[float, float]] = {}
@@ -298,7 +347,7 @@ class ParkingController:
                 (j11 * gx + b1, j12 * gx + b2), (j21 * gy, j22 * gy), self.limits[arm], (qd[0], qd[1])
             )  # tau = J^T F within the limits, the normal force first
             limited = limited or cut
-        return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited)
+        return torques, limited
 
     def _swing_brake_n_m(
         self, arm: str, brake: float, q: tuple[float, ...], qd: tuple[float, ...]
