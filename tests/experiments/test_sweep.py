@@ -377,3 +377,13 @@ def test_fewer_samples_are_the_first_draws_of_the_spec():
     assert short.samples == 12
     assert short.fingerprint != spec.fingerprint
     assert [r.hash for r in short.runs()] == [r.hash for r in spec.runs()][:12]
+
+
+def test_rows_say_how_far_apart_the_hands_landed():
+    from types import SimpleNamespace
+
+    from astropark.experiments.sweep import _stagger_s
+
+    assert _stagger_s(SimpleNamespace(contact_time_s={"left": 0.120, "right": 0.165})) == pytest.approx(0.045)
+    assert _stagger_s(SimpleNamespace(contact_time_s={"left": 0.120})) is None
+    assert _stagger_s(None) is None

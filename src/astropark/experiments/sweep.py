@@ -23,6 +23,7 @@ import pandas as pd
 from ..config import ParkingConfig
 from ..constants import ACTUATED_JOINTS, ARMS
 from ..errors import ParameterError, PhysicsError
+from ..metrics.actuation import TouchdownSummary
 from ..metrics.failure import FailureKind, diverged
 from ..metrics.outcome import diverged_outcome
 from .parking import run_parking
@@ -63,6 +64,7 @@ def execute_run(config: ParkingConfig) -> dict[str, Any]:
                 "limit_reason": verdict.reason,
                 "bar_missed": ",".join(c.label or c.name for c in verdict.missed),
                 "first_contact_time_s": s.touchdown.first_contact_time_s if s.touchdown else None,
+                "touchdown_stagger_s": _stagger_s(s.touchdown),
                 "bounced": bool(s.touchdown and s.touchdown.bounced),
                 "torque_limited": bool(s.actuation and s.actuation.torque_limited),
                 **{
@@ -253,3 +255,11 @@ __all__ = [
     "stored_keys",
     "summarize",
 ]
+
+
+def _stagger_s(touchdown: TouchdownSummary | None) -> float | None:
+    """How long after the first hand the second one touched the wall, s (None: not both)."""
+    if touchdown is None or len(touchdown.contact_time_s) < 2:
+        return None
+    times = list(touchdown.contact_time_s.values())
+    return float(max(times) - min(times))
