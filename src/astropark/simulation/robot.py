@@ -454,6 +454,7 @@ def build_robot(
     )
     reach = plan.fold_m
     lever = hand_lever_m(model, qpos0, ids)
+    s_max = travel_limit_m(geom, robot)
     room = lead_room_m(geom, robot, touchdown, reach)
     lead = lateral_lead_m(scenario, touchdown, lever[0], room)
     qpos_a, qvel_a = approach_state(robot, scenario, geom, model, ids, wall_x, reach, lead)
@@ -470,7 +471,7 @@ def build_robot(
         model,
         geom,
         wall_x,
-        travel_limit_m(geom, robot),
+        s_max,
         qpos0,
         qvel0,
         ids,
@@ -486,7 +487,7 @@ def build_robot(
         hand_lever_m=lever,
         lateral_lead_m=lead,
         lateral_room_m=room,
-        braking_energy_j=braking_energy_j(model, qpos0, ids, geom, robot, wall_x, travel_limit_m(geom, robot), torque),
+        braking_energy_j=braking_energy_j(model, qpos0, ids, geom, robot, wall_x, s_max, torque),
     )
 
 
