@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 
 from ..config import ContactParams
+from .contact_kernels import palm_solve
 
 
 def step(x: float, x0: float, h0: float, x1: float, h1: float) -> float:
@@ -154,63 +155,13 @@ def make_palm_solver(p: ContactParams, stiffness_n_per_m: float, damping_n_s_per
     its rate delta_h_rate - r; r is the root of g(r) = IMPACT(surface) - P(e1, r), which
     decreases in r on the bracket where P >= 0. Newton's method from ``r0`` (the last step's
     rate), kept inside the bracket by bisection, to 1e-9 m/s. A surface out of the wall at the
-    bracket's lower end carries no force: the pad relaxes there with P = 0.
+    bracket's lower end carries no force: the pad relaxes there with P = 0. (The arithmetic is
+    :func:`astropark.simulation.contact_kernels.palm_solve`, compiled.)
     """
-    k_a, ex, c_max, d = p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m
-    k, lam, L = stiffness_n_per_m, damping_n_s_per_m2, travel_m
-    spring_scale, phase = 2.0 * k * L / math.pi, 0.5 * math.pi / L
-    tan = math.tan
-    e_top = L * (1.0 - 1e-6)
-
-    def g_and_slope(end: float, rate_h: float, e0: float, r: float) -> tuple[float, float, float]:
-        e1 = e0 + h * r
-        t = tan(phase * e1)
-        pad = spring_scale * t + lam * e1 * r
-        pad_slope = h * k * (1.0 + t * t) + lam * (h * r + e1)
-        delta, rate = end - e1, rate_h - r
-        if delta <= 0.0:
-            return -pad, -pad_slope, pad
-        if delta >= d:
-            c, dc = c_max, 0.0
-        else:
-            u = delta / d
-            c, dc = c_max * u * u * (3.0 - 2.0 * u), c_max * 6.0 * u * (1.0 - u) / d
-        imp = k_a * delta**ex + c * rate
-        if imp <= 0.0:
-            return -pad, -pad_slope, pad
-        imp_slope = -(h * (k_a * ex * delta ** (ex - 1.0) + dc * rate) + c)
-        return imp - pad, imp_slope - pad_slope, pad
+    law = (stiffness_n_per_m, damping_n_s_per_m2, travel_m, p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m)
 
     def solve(delta_h: float, delta_h_rate: float, e0: float, r0: float) -> tuple[float, float, float]:
-        end = delta_h + h * delta_h_rate
-        if end <= 0.0 and e0 <= 0.0:
-            return 0.0, 0.0, 0.0  # a relaxed pad, out of reach of the wall
-        lo = -e0 / h
-        if lam > 0.0 and e0 > 0.0:  # a free pad relaxes at -s(e)/(lam e) (first order)
-            lo = max(lo, -spring_scale * tan(phase * e0) / (lam * e0))
-        g_lo, _, pad_lo = g_and_slope(end, delta_h_rate, e0, lo)
-        if g_lo <= 0.0:
-            return 0.0, max(e0 + h * lo, 0.0), lo  # the surface is off the wall
-        hi = (e_top - e0) / h
-        r = min(max(r0, lo), hi)
-        pad = pad_lo
-        for _ in range(50):
-            g, slope, pad = g_and_slope(end, delta_h_rate, e0, r)
-            if g > 0.0:
-                lo = r
-            else:
-                hi = r
-            step = -g / slope if slope < 0.0 else 0.0
-            nxt = r + step
-            if not lo < nxt < hi:
-                nxt = 0.5 * (lo + hi)
-            if abs(nxt - r) < 1e-9 or hi - lo < 1e-9:
-                r = nxt
-                break
-            r = nxt
-        e1 = e0 + h * r
-        pad = spring_scale * tan(phase * e1) + lam * e1 * r
-        return (pad if pad > 0.0 else 0.0), e1, r
+        return palm_solve(delta_h, delta_h_rate, e0, r0, h, *law)  # type: ignore[no-any-return]
 
     return solve
 

@@ -14,6 +14,7 @@ from ..config import ContactParams
 from ..constants import ARMS
 from ..control.palm import Palm
 from .contact import make_hand_force, make_palm_solver, tangential_force
+from .contact_kernels import LAW_FIELDS, implicit_contact_apply, implicit_contact_record, law_vector
 
 #: How far out of the wall a tip that had touched must be to have left it, m: the IMPACT law's
 #: damping depth d (0.1 mm), the scale below which the contact is still forming.
@@ -24,8 +25,9 @@ class _ContactRecords:
     """What both hand-contact classes record for the simulator (see :class:`HandContact`)."""
 
     def __init__(self) -> None:
-        self.normal_force_n = {a: 0.0 for a in ARMS}
-        self.tangential_force_n = {a: 0.0 for a in ARMS}
+        #: per hand (left, right), the last step's normal and tangential forces, N
+        self._fn = np.zeros(2)
+        self._ft = np.zeros(2)
         self.peak_total_normal_n = 0.0
         self.touched_at_s: dict[str, float] = {}
         self.lost_contact = {a: False for a in ARMS}
@@ -33,6 +35,16 @@ class _ContactRecords:
         self.palm_compression_m = {a: 0.0 for a in ARMS}
         #: per hand, the palm's compression rate over the last step, m/s
         self.palm_rate_m_s = {a: 0.0 for a in ARMS}
+
+    @property
+    def normal_force_n(self) -> dict[str, float]:
+        """Per hand, the last step's normal force on it, N (>= 0; it pushes away from the wall)."""
+        return dict(zip(ARMS, self._fn.tolist(), strict=True))
+
+    @property
+    def tangential_force_n(self) -> dict[str, float]:
+        """Per hand, the last step's friction on it along +y, N."""
+        return dict(zip(ARMS, self._ft.tolist(), strict=True))
 
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n` and :attr:`lost_contact`."""
@@ -88,7 +100,7 @@ class HandContact(_ContactRecords):
         if with_palm:
             hand_force = self._palm_hand_force(params, palm, float(model.opt.timestep))  # type: ignore[arg-type]
         jac_site, dot = mujoco.mj_jacSite, np.dot
-        fn, ft = self.normal_force_n, self.tangential_force_n
+        fn, ft = self._fn, self._ft
         comp = self.palm_compression_m
         h = float(model.opt.timestep)
 
@@ -97,7 +109,8 @@ class HandContact(_ContactRecords):
             d_r = site_xpos[tip_r, 0] - wall
             if d_l <= 0.0 and d_r <= 0.0 and comp["left"] <= 0.0 and comp["right"] <= 0.0:
                 qfrc[:] = 0.0
-                fn["left"] = fn["right"] = ft["left"] = ft["right"] = 0.0
+                fn[:] = 0.0
+                ft[:] = 0.0
                 for a, d in (("left", d_l), ("right", d_r)):
                     if d < -clearance and a in touched:
                         lost[a] = True
@@ -118,7 +131,7 @@ class HandContact(_ContactRecords):
             # the wall pushes each hand in -x; friction acts along y
             force6[0], force6[1], force6[3], force6[4] = -fn_l, ft_l, -fn_r, ft_r
             dot(force6, jac6, out=qfrc)
-            fn["left"], fn["right"], ft["left"], ft["right"] = fn_l, fn_r, ft_l, ft_r
+            fn[0], fn[1], ft[0], ft[1] = fn_l, fn_r, ft_l, ft_r
             if fn_l + fn_r > self.peak_total_normal_n:
                 self.peak_total_normal_n = fn_l + fn_r
             for a, f, d, v in (("left", fn_l, d_l, vel6[0]), ("right", fn_r, d_r, vel6[3])):
@@ -186,20 +199,30 @@ class ImplicitHandContact(_ContactRecords):
     ) -> None:
         super().__init__()
         touched, lost = self.touched_at_s, self.lost_contact
-        clearance = BOUNCE_CLEARANCE_M
         h = float(model.opt.timestep)
+        compliant = palm is not None and palm.compliant
+        pad = palm if palm is not None and compliant else Palm()  # travel 0: rigid hands
+        law = law_vector(
+            {
+                **{name: getattr(params, name) for name in LAW_FIELDS[:8]},
+                "timestep_s": h,
+                "theta": NORMAL_DAMPING_THETA,
+                "clearance_m": BOUNCE_CLEARANCE_M,
+                # a compliant palm: its surface meets the wall; the force it carries is applied
+                # explicitly (the pad is soft: its damping over the hand's mass is far from stiff)
+                "palm_stiffness_n_per_m": pad.stiffness_n_per_m,
+                "palm_damping_n_s_per_m2": pad.damping_n_s_per_m2,
+                "palm_travel_m": pad.travel_m,
+            }
+        )
+        names = [(f"contact_normal_{a}", f"contact_tangential_{a}") for a in ARMS]
+        acts = np.array([[actuator_ids[n], actuator_ids[t]] for n, t in names], dtype=np.int64)
         length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
-        k, e, c_max, depth = params.k_n_per_m_e, params.exponent, params.c_max_n_s_per_m, params.depth_m
-        theta = NORMAL_DAMPING_THETA
-        h_e_theta = theta * float(model.opt.timestep) * e
-        mu_s, mu_k, vs, vd = params.mu_s, params.mu_k, params.v_stiction_m_s, params.v_friction_m_s
-        # the zero-slip STEP(w, -vs, mu_s, vs, -mu_s) = mu_s - 2 mu_s u^2 (3 - 2 u), u = (w + vs) / (2 vs)
-        two_vs, d_mu = 2.0 * vs, mu_k - mu_s
-        hands = [(a, actuator_ids[f"contact_normal_{a}"], actuator_ids[f"contact_tangential_{a}"]) for a in ARMS]
-        fn, ft = self.normal_force_n, self.tangential_force_n
+        fn2, ft2 = self._fn, self._ft
         # per hand, the law as set for the step under way: (explicit normal force, normal implicit
         # damping, friction offset, friction damping); its applied value is known at the step's end
-        applied = {a: (0.0, 0.0, 0.0, 0.0) for a in ARMS}
+        applied = np.zeros((2, 4))
+        palm_state = np.zeros((2, 2))  # per hand: the pad's compression, m, and its rate, m/s
         # The implicit step uses the start-of-step Jacobian: the force it applied is the law at
         # J(q_start) v_end, not at the next step's J(q_end) v_end (their difference, the arm's
         # curvature times h, is worth several newtons through the contact damping).
@@ -209,83 +232,31 @@ class ImplicitHandContact(_ContactRecords):
         qvel = data.qvel
         tips = [actuator_ids[f"tip_{a}"] for a in ARMS]
         jac_site, dot = mujoco.mj_jacSite, np.dot
-        # a compliant palm: its surface meets the wall; the force it carries is applied
-        # explicitly (the pad is soft: its damping over the hand's mass is far from stiff)
-        palm_solve = None
-        if palm is not None and palm.compliant:
-            palm_solve = make_palm_solver(params, palm.stiffness_n_per_m, palm.damping_n_s_per_m2, palm.travel_m, h)
         comp, comp_rate = self.palm_compression_m, self.palm_rate_m_s
+        kernel_apply, kernel_record = implicit_contact_apply, implicit_contact_record
+        left, right = ARMS
 
         def after_step() -> None:
             dot(jac6, qvel, out=vel6)
-            vel = vel6.tolist()
-            total = 0.0
-            for (arm, _, _), off in zip(hands, (0, 3), strict=True):
-                f_exp0, c_imp0, off0, d_imp0 = applied[arm]
-                if c_imp0 == 0.0 and f_exp0 == 0.0:
-                    fn[arm] = ft[arm] = 0.0
-                    continue
-                f_prev = f_exp0 + c_imp0 * vel[off]
-                fn[arm] = f_prev if f_prev > 0.0 else 0.0
-                ft[arm] = off0 - d_imp0 * vel[off + 1]
-                total += fn[arm]
-                if arm not in touched and fn[arm] > 0.0:
-                    touched[arm] = float(data.time) - h  # the step's start
-            if total > self.peak_total_normal_n:
-                self.peak_total_normal_n = total
+            total = kernel_record(vel6, applied, fn2, ft2)
+            if total > 0.0:
+                if len(touched) < 2:
+                    for arm, f in zip(ARMS, fn2.tolist(), strict=True):
+                        if f > 0.0 and arm not in touched:
+                            touched[arm] = float(data.time) - h  # the step's start
+                if total > self.peak_total_normal_n:
+                    self.peak_total_normal_n = total
 
         def apply() -> None:
-            vel, lengths = velocity.tolist(), length.tolist()
-            for (arm, n, t), tip, rows in zip(hands, tips, jac_rows, strict=True):
-                v = vel[n]
-                w = vel[t]
-                delta = lengths[n]
-                if palm_solve is not None:
-                    f, comp[arm], comp_rate[arm] = palm_solve(delta, v, comp[arm], comp_rate[arm])
-                    if delta + h * v - comp[arm] < -clearance and arm in touched:
-                        lost[arm] = True  # the palm's surface is out of the wall
-                    f_exp, c_imp = f, 0.0
-                elif delta > 0.0:
-                    if delta >= depth:
-                        c = c_max
-                    else:
-                        u = delta / depth
-                        c = c_max * u * u * (3.0 - 2.0 * u)
-                    spring = k * delta**e
-                    f = spring + c * v
-                    f_exp = spring + (1.0 - theta) * c * v
-                    c_imp = theta * c + h_e_theta * spring / delta
-                else:
-                    f = 0.0
-                    if delta < -clearance and arm in touched:
-                        lost[arm] = True  # the tip is out of the wall
-                if f <= 0.0:
-                    ctrl[n] = ctrl[t] = 0.0
-                    bias[n, 2] = bias[t, 2] = 0.0
-                    applied[arm] = (0.0, 0.0, 0.0, 0.0)
-                    continue
-                jac_site(model, data, rows, None, tip)
-                ctrl[n] = -f_exp
-                bias[n, 2] = -c_imp
-                # ADAMS friction and its slope at the current slip w
-                a = w if w >= 0.0 else -w
-                if a < vs:
-                    u = (w + vs) / two_vs
-                    mu = mu_s - 2.0 * mu_s * u * u * (3.0 - 2.0 * u)
-                    d_imp = 6.0 * mu_s * u * (1.0 - u) / vs * f  # -mu'(w) f_n >= 0
-                elif a < vd:
-                    u = (a - vs) / (vd - vs)
-                    mu = mu_s + d_mu * u * u * (3.0 - 2.0 * u)
-                    if w > 0.0:
-                        mu = -mu
-                    d_imp = 0.0  # negative damping: explicit
-                else:
-                    mu = -mu_k if w > 0.0 else mu_k
-                    d_imp = 0.0
-                off = mu * f + d_imp * w
-                ctrl[t] = off
-                bias[t, 2] = -d_imp
-                applied[arm] = (f_exp, c_imp, off, d_imp)
+            mask = kernel_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied)
+            if compliant:
+                (comp[left], comp_rate[left]), (comp[right], comp_rate[right]) = palm_state.tolist()
+            if mask:
+                for i, arm in enumerate(ARMS):
+                    if mask & (1 << 2 * i):
+                        jac_site(model, data, jac_rows[i], None, tips[i])
+                    if mask & (2 << 2 * i) and arm in touched:
+                        lost[arm] = True  # the tip (its palm's surface) is out of the wall
 
         #: Set the actuators from the current kinematics (call after ``mj_step1``).
         self.apply = apply

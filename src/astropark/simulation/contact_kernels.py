@@ -1,0 +1,222 @@
+"""The contact law compiled (numba) for the simulator's hot path, called every physics step.
+
+Same mathematics as :mod:`astropark.simulation.contact` (the tests hold them equal):
+
+- :func:`palm_solve`: the compliant palm's series balance with the IMPACT law over one step
+  (what :func:`astropark.simulation.contact.make_palm_solver` binds);
+- :func:`friction_and_slope`: ADAMS's friction coefficient and its damping -mu'(w) f_n;
+- :func:`implicit_contact_apply`: both hands' contact actuators of ``physics.mode = "implicit"``
+  set for the step under way, in one call (see
+  :class:`astropark.simulation.hand_contact.ImplicitHandContact`).
+
+Every function is plain Python under ``numba.njit``: ``fn.py_func`` runs it uncompiled. Compiled
+code is cached beside the module, so only the first process after an install compiles it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+@_jit
+def _palm_residual(end, rate_h, e0, r, h, k, lam, spring_scale, phase, k_a, ex, c_max, d):  # type: ignore[no-untyped-def]
+    """g(r) = IMPACT(surface) - P(e1, r) and dg/dr, for a compression rate r over the step."""
+    e1 = e0 + h * r
+    t = math.tan(phase * e1)
+    pad = spring_scale * t + lam * e1 * r
+    pad_slope = h * k * (1.0 + t * t) + lam * (h * r + e1)
+    delta = end - e1
+    rate = rate_h - r
+    if delta <= 0.0:
+        return -pad, -pad_slope
+    if delta >= d:
+        c = c_max
+        dc = 0.0
+    else:
+        u = delta / d
+        c = c_max * u * u * (3.0 - 2.0 * u)
+        dc = c_max * 6.0 * u * (1.0 - u) / d
+    imp = k_a * delta**ex + c * rate
+    if imp <= 0.0:
+        return -pad, -pad_slope
+    return imp - pad, -(h * (k_a * ex * delta ** (ex - 1.0) + dc * rate) + c) - pad_slope
+
+
+@_jit
+def palm_solve(delta_h, delta_h_rate, e0, r0, h, k, lam, travel, k_a, ex, c_max, d):  # type: ignore[no-untyped-def]
+    """One step of the pad in series with the IMPACT law -> (force_n, e1, r).
+
+    ``delta_h`` and ``delta_h_rate``: the hand tip's penetration past the wall plane, m, and its
+    rate, m/s; ``e0``, ``r0``: the pad's compression, m, and the last step's compression rate,
+    m/s (the warm start); ``h`` the step, s; ``k``, ``lam``, ``travel``: the pad's stiffness
+    N/m, damping N s/m^2 and travel m; ``k_a``, ``ex``, ``c_max``, ``d``: the IMPACT law's.
+    The method is :func:`astropark.simulation.contact.make_palm_solver`'s.
+    """
+    spring_scale = 2.0 * k * travel / math.pi
+    phase = 0.5 * math.pi / travel
+    e_top = travel * (1.0 - 1e-6)
+    end = delta_h + h * delta_h_rate
+    if end <= 0.0 and e0 <= 0.0:
+        return 0.0, 0.0, 0.0  # a relaxed pad, out of reach of the wall
+    lo = -e0 / h
+    if lam > 0.0 and e0 > 0.0:  # a free pad relaxes at -s(e)/(lam e) (first order)
+        lo = max(lo, -spring_scale * math.tan(phase * e0) / (lam * e0))
+    g_lo = _palm_residual(end, delta_h_rate, e0, lo, h, k, lam, spring_scale, phase, k_a, ex, c_max, d)[0]
+    if g_lo <= 0.0:
+        return 0.0, max(e0 + h * lo, 0.0), lo  # the surface is off the wall
+    hi = (e_top - e0) / h
+    r = min(max(r0, lo), hi)
+    for _ in range(50):
+        g, slope = _palm_residual(end, delta_h_rate, e0, r, h, k, lam, spring_scale, phase, k_a, ex, c_max, d)
+        if g > 0.0:
+            lo = r
+        else:
+            hi = r
+        step = -g / slope if slope < 0.0 else 0.0
+        nxt = r + step
+        if not lo < nxt < hi:
+            nxt = 0.5 * (lo + hi)
+        if abs(nxt - r) < 1e-9 or hi - lo < 1e-9:
+            r = nxt
+            break
+        r = nxt
+    e1 = e0 + h * r
+    pad = spring_scale * math.tan(phase * e1) + lam * e1 * r
+    return (pad if pad > 0.0 else 0.0), e1, r
+
+
+@_jit
+def friction_and_slope(w, f_n, mu_s, mu_k, vs, vd):  # type: ignore[no-untyped-def]
+    """ADAMS's friction at slip ``w`` (m/s) under ``f_n`` (N) -> (mu(w), D): the signed
+    coefficient of :func:`astropark.simulation.contact.friction_coefficient` and the damping
+    D = -mu'(w) f_n >= 0 through zero slip (0 elsewhere: the negative slope between v_s and v_d
+    stays explicit)."""
+    a = w if w >= 0.0 else -w
+    if a < vs:  # STEP(w, -vs, mu_s, vs, -mu_s), u = (w + vs) / (2 vs)
+        u = (w + vs) / (2.0 * vs)
+        return mu_s - 2.0 * mu_s * u * u * (3.0 - 2.0 * u), 6.0 * mu_s * u * (1.0 - u) / vs * f_n
+    if a < vd:
+        u = (a - vs) / (vd - vs)
+        mu = mu_s + (mu_k - mu_s) * u * u * (3.0 - 2.0 * u)
+        return (-mu if w > 0.0 else mu), 0.0
+    return (-mu_k if w > 0.0 else mu_k), 0.0
+
+
+#: :func:`implicit_contact_apply`'s ``law`` vector: its entries, in order.
+LAW_FIELDS = (
+    "k_n_per_m_e",
+    "exponent",
+    "c_max_n_s_per_m",
+    "depth_m",
+    "mu_s",
+    "mu_k",
+    "v_stiction_m_s",
+    "v_friction_m_s",
+    "timestep_s",
+    "theta",
+    "clearance_m",
+    "palm_stiffness_n_per_m",
+    "palm_damping_n_s_per_m2",
+    "palm_travel_m",
+)
+
+
+@_jit
+def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied):  # type: ignore[no-untyped-def]
+    """Set both hands' contact actuators for the step under way (after ``mj_step1``).
+
+    ``length``, ``velocity``, ``ctrl``: the model's actuator arrays; ``bias``: its
+    ``actuator_biasprm``; ``acts`` (2, 2): each hand's (normal, tangential) actuator ids; ``law``:
+    the values of :data:`LAW_FIELDS` (a palm travel of 0: rigid hands); ``palm_state`` (2, 2):
+    each hand's pad compression, m, and rate, m/s, advanced here; ``applied`` (2, 4): each hand's
+    (explicit normal force, implicit normal damping, friction offset, friction damping), set here.
+
+    Returns a bit mask: bit 2i, hand i carries a force this step (its Jacobian is needed); bit
+    2i + 1, hand i (its pad's surface, with a palm) is out of the wall by more than the clearance.
+    """
+    k, e, c_max, depth = law[0], law[1], law[2], law[3]
+    mu_s, mu_k, vs, vd = law[4], law[5], law[6], law[7]
+    h, theta, clearance = law[8], law[9], law[10]
+    pk, plam, ptravel = law[11], law[12], law[13]
+    mask = 0
+    for i in range(2):
+        n = acts[i, 0]
+        t = acts[i, 1]
+        v = velocity[n]
+        w = velocity[t]
+        delta = length[n]
+        f = 0.0
+        f_exp = 0.0
+        c_imp = 0.0
+        if ptravel > 0.0:
+            e0, r0 = palm_state[i, 0], palm_state[i, 1]
+            f, e1, r = palm_solve(delta, v, e0, r0, h, pk, plam, ptravel, k, e, c_max, depth)
+            palm_state[i, 0] = e1
+            palm_state[i, 1] = r
+            if delta + h * v - e1 < -clearance:
+                mask |= 2 << (2 * i)  # the palm's surface is out of the wall
+            f_exp = f
+        elif delta > 0.0:
+            if delta >= depth:
+                c = c_max
+            else:
+                u = delta / depth
+                c = c_max * u * u * (3.0 - 2.0 * u)
+            spring = k * delta**e
+            f = spring + c * v
+            f_exp = spring + (1.0 - theta) * c * v
+            c_imp = theta * c + theta * h * e * spring / delta
+        elif delta < -clearance:
+            mask |= 2 << (2 * i)  # the tip is out of the wall
+        if f <= 0.0:
+            ctrl[n] = 0.0
+            ctrl[t] = 0.0
+            bias[n, 2] = 0.0
+            bias[t, 2] = 0.0
+            applied[i, 0] = 0.0
+            applied[i, 1] = 0.0
+            applied[i, 2] = 0.0
+            applied[i, 3] = 0.0
+            continue
+        mask |= 1 << (2 * i)
+        mu, d_imp = friction_and_slope(w, f, mu_s, mu_k, vs, vd)
+        off = mu * f + d_imp * w
+        ctrl[n] = -f_exp
+        bias[n, 2] = -c_imp
+        ctrl[t] = off
+        bias[t, 2] = -d_imp
+        applied[i, 0] = f_exp
+        applied[i, 1] = c_imp
+        applied[i, 2] = off
+        applied[i, 3] = d_imp
+    return mask
+
+
+@_jit
+def implicit_contact_record(vel6, applied, fn, ft):  # type: ignore[no-untyped-def]
+    """The forces the step applied (after ``mj_step2``), from the tips' end-of-step velocities
+    ``vel6`` (the start-of-step Jacobians times qvel; per hand x, y, z) and ``applied``: each
+    hand's normal force into ``fn`` (N, >= 0) and friction into ``ft`` (N). Returns the total
+    normal force, N."""
+    total = 0.0
+    for i in range(2):
+        f_exp0, c_imp0, off0, d_imp0 = applied[i, 0], applied[i, 1], applied[i, 2], applied[i, 3]
+        if c_imp0 == 0.0 and f_exp0 == 0.0:
+            fn[i] = 0.0
+            ft[i] = 0.0
+            continue
+        f = f_exp0 + c_imp0 * vel6[3 * i]
+        fn[i] = f if f > 0.0 else 0.0
+        ft[i] = off0 - d_imp0 * vel6[3 * i + 1]
+        total += fn[i]
+    return total
+
+
+def law_vector(values: dict[str, float]) -> np.ndarray:
+    """:func:`implicit_contact_apply`'s ``law`` from named values (all of :data:`LAW_FIELDS`)."""
+    return np.array([float(values[name]) for name in LAW_FIELDS])

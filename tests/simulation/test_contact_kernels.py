@@ -1,0 +1,107 @@
+"""The compiled contact law against the uncompiled one and against the law's reference functions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from astropark.config import ContactParams
+from astropark.simulation.contact import friction_coefficient, friction_slope, normal_force
+from astropark.simulation.contact_kernels import (
+    LAW_FIELDS,
+    friction_and_slope,
+    implicit_contact_apply,
+    implicit_contact_record,
+    law_vector,
+    palm_solve,
+)
+
+P = ContactParams()
+H = 1e-4
+PAD = (1500.0, 1e4, 0.03)  # stiffness N/m, damping N s/m^2, travel m
+LAW = (P.k_n_per_m_e, P.exponent, P.c_max_n_s_per_m, P.depth_m)
+
+
+def _law(travel_m: float = 0.0) -> np.ndarray:
+    values = {name: getattr(P, name) for name in LAW_FIELDS[:8]}
+    pad = dict(zip(("palm_stiffness_n_per_m", "palm_damping_n_s_per_m2", "palm_travel_m"), PAD, strict=True))
+    if travel_m == 0.0:
+        pad = dict.fromkeys(pad, 0.0)
+    return law_vector(values | {"timestep_s": H, "theta": 0.5, "clearance_m": 1e-4} | pad)
+
+
+@pytest.mark.parametrize("w", np.linspace(-0.02, 0.02, 41).tolist() + [0.0, P.v_stiction_m_s, -P.v_friction_m_s])
+def test_friction_is_the_adams_coefficient_and_its_slope(w):
+    mu, damping = friction_and_slope(w, 80.0, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    assert mu == pytest.approx(friction_coefficient(w, P), abs=1e-12)
+    # the damping is -mu' f_n through zero slip, and 0 where the slope is left explicit
+    expected = -friction_slope(w, P) * 80.0 if abs(w) < P.v_stiction_m_s else 0.0
+    assert damping == pytest.approx(expected, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("delta_h", "rate", "e0", "r0"),
+    [(0.004, -0.3, 0.003, -0.2), (0.01, 0.5, 0.002, 0.4), (0.0201, 0.0, 0.02, 0.0), (-0.01, 1.0, 0.0, 0.0)],
+)
+def test_compiled_palm_solve_is_the_python_one_bit_for_bit(delta_h, rate, e0, r0):
+    args = (delta_h, rate, e0, r0, H, *PAD, *LAW)
+    assert palm_solve(*args) == palm_solve.py_func(*args)
+
+
+def test_palm_solve_balances_the_pad_and_the_wall():
+    f, e1, r = palm_solve(0.01, 0.5, 0.002, 0.4, H, *PAD, *LAW)
+    surface = 0.01 + H * 0.5 - e1
+    assert f > 0.0
+    assert f == pytest.approx(normal_force(surface, 0.5 - r, P), abs=1e-4)  # r to 1e-9 m/s
+
+
+def _actuator_arrays(delta: float, v: float, w: float):
+    # actuators 0, 1: the left hand's normal and tangential; 2, 3: the right hand's
+    length = np.array([delta, 0.0, -0.01, 0.0])
+    velocity = np.array([v, w, 0.2, 0.0])
+    return length, velocity, np.zeros(4), np.zeros((4, 10)), np.array([[0, 1], [2, 3]], dtype=np.int64)
+
+
+def test_rigid_hand_actuators_carry_the_law_and_its_implicit_parts():
+    delta, v, w = 2e-4, 0.05, 1e-3
+    length, velocity, ctrl, bias, acts = _actuator_arrays(delta, v, w)
+    applied, state = np.zeros((2, 4)), np.zeros((2, 2))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), state, applied)
+    assert mask == 0b1001  # the left hand carries a force; the right one is 1 cm out of the wall
+    f = normal_force(delta, v, P)
+    spring = P.k_n_per_m_e * delta**P.exponent
+    c = P.c_max_n_s_per_m  # delta beyond the damping depth
+    stiffness = P.exponent * spring / delta  # K = e k delta^(e - 1)
+    assert applied[0, 1] == pytest.approx(0.5 * c + 0.5 * H * stiffness)
+    # at the start-of-step velocity: the law plus the end-of-step spring's share h K v / 2
+    assert applied[0, 0] + applied[0, 1] * v == pytest.approx(f + 0.5 * H * stiffness * v, rel=1e-12)
+    assert ctrl[0] == -applied[0, 0] and bias[0, 2] == -applied[0, 1]
+    mu, d = friction_and_slope(w, f, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    assert ctrl[1] == pytest.approx(mu * f + d * w) and bias[1, 2] == -d
+    assert not applied[1].any() and ctrl[2] == ctrl[3] == 0.0
+    fn, ft = np.zeros(2), np.zeros(2)
+    vel6 = np.array([v, w, 0.0, 0.2, 0.0, 0.0])
+    total = implicit_contact_record(vel6, applied, fn, ft)
+    assert total == pytest.approx(f + 0.5 * H * stiffness * v, rel=1e-12) and fn[0] == total and fn[1] == 0.0
+    assert ft[0] == pytest.approx(mu * f, rel=1e-9)  # at the same slip the linearisation is exact
+
+
+def test_a_hand_out_of_the_wall_is_flagged():
+    length, velocity, ctrl, bias, acts = _actuator_arrays(-5e-4, 0.0, 0.0)
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), np.zeros((2, 4)))
+    assert mask == 0b1010  # both tips more than the clearance out of the wall
+    state = np.zeros((2, 2))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, np.zeros((2, 4)))
+    assert mask == 0b1010 and not state.any()  # relaxed pads out of reach: no compression
+
+
+def test_a_pressed_palm_advances_its_compression_as_the_solver_does():
+    delta, v = 0.01, 0.3
+    length, velocity, ctrl, bias, acts = _actuator_arrays(delta, v, 0.0)
+    state = np.array([[0.005, 0.2], [0.0, 0.0]])
+    applied = np.zeros((2, 4))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, applied)
+    f, e1, r = palm_solve(delta, v, 0.005, 0.2, H, *PAD, *LAW)
+    assert mask & 1 and f > 0.0
+    assert (state[0, 0], state[0, 1]) == (e1, r)
+    assert applied[0, 0] == f and applied[0, 1] == 0.0  # the pad's force is applied explicitly
