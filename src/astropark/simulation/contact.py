@@ -161,7 +161,7 @@ def make_palm_solver(p: ContactParams, stiffness_n_per_m: float, damping_n_s_per
     law = (stiffness_n_per_m, damping_n_s_per_m2, travel_m, p.k_n_per_m_e, p.exponent, p.c_max_n_s_per_m, p.depth_m)
 
     def solve(delta_h: float, delta_h_rate: float, e0: float, r0: float) -> tuple[float, float, float]:
-        return palm_solve(delta_h, delta_h_rate, e0, r0, h, *law)  # type: ignore[no-any-return]
+        return palm_solve(delta_h, delta_h_rate, e0, r0, h, *law)
 
     return solve
 

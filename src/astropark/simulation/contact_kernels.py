@@ -24,7 +24,7 @@ _jit = numba.njit(cache=True, nogil=True)
 
 
 @_jit
-def _palm_residual(end, rate_h, e0, r, h, k, lam, spring_scale, phase, k_a, ex, c_max, d):  # type: ignore[no-untyped-def]
+def _palm_residual(end, rate_h, e0, r, h, k, lam, spring_scale, phase, k_a, ex, c_max, d):
     """g(r) = IMPACT(surface) - P(e1, r) and dg/dr, for a compression rate r over the step."""
     e1 = e0 + h * r
     t = math.tan(phase * e1)
@@ -48,7 +48,7 @@ def _palm_residual(end, rate_h, e0, r, h, k, lam, spring_scale, phase, k_a, ex, 
 
 
 @_jit
-def palm_solve(delta_h, delta_h_rate, e0, r0, h, k, lam, travel, k_a, ex, c_max, d):  # type: ignore[no-untyped-def]
+def palm_solve(delta_h, delta_h_rate, e0, r0, h, k, lam, travel, k_a, ex, c_max, d):
     """One step of the pad in series with the IMPACT law -> (force_n, e1, r).
 
     ``delta_h`` and ``delta_h_rate``: the hand tip's penetration past the wall plane, m, and its
@@ -91,7 +91,7 @@ def palm_solve(delta_h, delta_h_rate, e0, r0, h, k, lam, travel, k_a, ex, c_max,
 
 
 @_jit
-def friction_and_slope(w, f_n, mu_s, mu_k, vs, vd):  # type: ignore[no-untyped-def]
+def friction_and_slope(w, f_n, mu_s, mu_k, vs, vd):
     """ADAMS's friction at slip ``w`` (m/s) under ``f_n`` (N) -> (mu(w), D): the signed
     coefficient of :func:`astropark.simulation.contact.friction_coefficient` and the damping
     D = -mu'(w) f_n >= 0 through zero slip (0 elsewhere: the negative slope between v_s and v_d
@@ -127,7 +127,7 @@ LAW_FIELDS = (
 
 
 @_jit
-def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied):  # type: ignore[no-untyped-def]
+def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied):
     """Set both hands' contact actuators for the step under way (after ``mj_step1``).
 
     ``length``, ``velocity``, ``ctrl``: the model's actuator arrays; ``bias``: its
@@ -198,7 +198,7 @@ def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, 
 
 
 @_jit
-def implicit_contact_record(vel6, applied, fn, ft):  # type: ignore[no-untyped-def]
+def implicit_contact_record(vel6, applied, fn, ft):
     """The forces the step applied (after ``mj_step2``), from the tips' end-of-step velocities
     ``vel6`` (the start-of-step Jacobians times qvel; per hand x, y, z) and ``applied``: each
     hand's normal force into ``fn`` (N, >= 0) and friction into ``ft`` (N). Returns the total
