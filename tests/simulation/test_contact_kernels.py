@@ -80,8 +80,9 @@ def test_rigid_hand_actuators_carry_the_law_and_its_implicit_parts():
     assert ctrl[1] == pytest.approx(mu * f + d * w) and bias[1, 2] == -d
     assert not applied[1].any() and ctrl[2] == ctrl[3] == 0.0
     fn, ft = np.zeros(2), np.zeros(2)
-    vel6 = np.array([v, w, 0.0, 0.2, 0.0, 0.0])
-    total = implicit_contact_record(vel6, applied, fn, ft)
+    # each actuator's moment row picks one velocity (actuator i: qvel[i]), as a site's Jacobian row
+    qvel, moment, one_each = np.array([v, w, 0.2, 0.0]), np.ones(4), np.arange(4, dtype=np.int32)
+    total = implicit_contact_record(qvel, moment, one_each, np.ones(4, dtype=np.int32), one_each, acts, applied, fn, ft)
     assert total == pytest.approx(f + 0.5 * H * stiffness * v, rel=1e-12) and fn[0] == total and fn[1] == 0.0
     assert ft[0] == pytest.approx(mu * f, rel=1e-9)  # at the same slip the linearisation is exact
 

@@ -91,40 +91,50 @@ def _recorded_columns(result, before: pd.DataFrame) -> np.ndarray:
     return result.trajectory[list(before.columns)].to_numpy()
 
 
+#: The contact forces as the log records them: recomputed after each step from the applied law
+#: and the end-of-step velocity (a sum whose order may change with the code computing it), so
+#: they hold to round-off; every other column, the physics itself, holds bit for bit.
+RECORDED_FORCES = ("fn_left_n", "fn_right_n", "ft_left_n", "ft_right_n", "fn_max_in_period_n")
+
+
+def _assert_same_run(before: pd.DataFrame, result, name: str) -> None:
+    now = _recorded_columns(result, before)
+    forces = [i for i, c in enumerate(before.columns) if c in RECORDED_FORCES]
+    rest = [i for i in range(len(before.columns)) if i not in forces]
+    np.testing.assert_array_equal(before.to_numpy()[:, rest], now[:, rest], err_msg=recorded_with(name))
+    np.testing.assert_allclose(
+        now[:, forces], before.to_numpy()[:, forces], rtol=0, atol=1e-9, err_msg=recorded_with(name)
+    )
+
+
 @pytest.mark.slow
 def test_b1_trajectory_unchanged(b1):
     """B.1 caught at contact is bit for bit the recorded trajectory (recorded with the implicit
     contact physics and the ADAMS friction law; the configuration redesign before them was
-    checked bit-identical to astropark 0.1)."""
-    before = pd.read_parquet(DATA / "b1_trajectory.parquet")
-    np.testing.assert_array_equal(
-        before.to_numpy(), _recorded_columns(b1, before), err_msg=recorded_with("b1_trajectory.parquet")
-    )
+    checked bit-identical to astropark 0.1), its recorded forces to round-off."""
+    _assert_same_run(pd.read_parquet(DATA / "b1_trajectory.parquet"), b1, "b1_trajectory.parquet")
 
 
 @pytest.mark.slow
 def test_b1_approach_trajectory_unchanged():
     """B.1 from free flight with the default drives is bit for bit its recorded trajectory
     (re-record ``tests/data/b1_approach_trajectory.parquet`` when the physics or the touchdown
-    is changed on purpose)."""
+    is changed on purpose); its recorded forces to round-off."""
     res = run_parking(CASES["b1_approach_trajectory.parquet"]())
-    before = pd.read_parquet(DATA / "b1_approach_trajectory.parquet")
-    np.testing.assert_array_equal(
-        before.to_numpy(), _recorded_columns(res, before), err_msg=recorded_with("b1_approach_trajectory.parquet")
-    )
+    name = "b1_approach_trajectory.parquet"
+    _assert_same_run(pd.read_parquet(DATA / name), res, name)
 
 
 @pytest.mark.slow
 def test_b4_trajectory_unchanged():
     res = run_parking(CASES["b4_trajectory.parquet"]())
     before = pd.read_parquet(DATA / "b4_trajectory.parquet")
-    np.testing.assert_allclose(
-        _recorded_columns(res, before),
-        before.to_numpy(),
-        rtol=0,
-        atol=1e-12,
-        err_msg=recorded_with("b4_trajectory.parquet"),
-    )
+    now = _recorded_columns(res, before)
+    forces = np.isin(before.columns, RECORDED_FORCES)
+    for cols, atol in ((~forces, 1e-12), (forces, 1e-9)):
+        np.testing.assert_allclose(
+            now[:, cols], before.to_numpy()[:, cols], rtol=0, atol=atol, err_msg=recorded_with("b4_trajectory.parquet")
+        )
     # the outcome, not only the trajectory. The catch starts with the hands straight ahead of
     # the shoulders (no lead toward the drift), and at 0.28 the arrival is close to the hands'
     # lateral bound there (0.32). The split gives the leading left hand most of the load, the

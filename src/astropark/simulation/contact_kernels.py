@@ -198,11 +198,15 @@ def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, 
 
 
 @_jit
-def implicit_contact_record(vel6, applied, fn, ft):
-    """The forces the step applied (after ``mj_step2``), from the tips' end-of-step velocities
-    ``vel6`` (the start-of-step Jacobians times qvel; per hand x, y, z) and ``applied``: each
-    hand's normal force into ``fn`` (N, >= 0) and friction into ``ft`` (N). Returns the total
-    normal force, N."""
+def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn, ft):
+    """The forces the step applied (after ``mj_step2``): each hand's normal force into ``fn``
+    (N, >= 0) and friction into ``ft`` (N). Returns the total normal force, N.
+
+    The implicit step used the start-of-step transmission: the force it applied is the law at
+    the actuator's moment row (still the step's start, ``actuator_moment`` with its sparse
+    ``rowadr``, ``rownnz``, ``colind``) times the end-of-step ``qvel``, not at the next step's
+    (their difference, the arm's curvature times h, is worth several newtons through the
+    contact damping). ``acts`` and ``applied`` as in :func:`implicit_contact_apply`."""
     total = 0.0
     for i in range(2):
         f_exp0, c_imp0, off0, d_imp0 = applied[i, 0], applied[i, 1], applied[i, 2], applied[i, 3]
@@ -210,9 +214,17 @@ def implicit_contact_record(vel6, applied, fn, ft):
             fn[i] = 0.0
             ft[i] = 0.0
             continue
-        f = f_exp0 + c_imp0 * vel6[3 * i]
+        v = 0.0
+        w = 0.0
+        n = acts[i, 0]
+        for j in range(rowadr[n], rowadr[n] + rownnz[n]):
+            v += moment[j] * qvel[colind[j]]
+        t = acts[i, 1]
+        for j in range(rowadr[t], rowadr[t] + rownnz[t]):
+            w += moment[j] * qvel[colind[j]]
+        f = f_exp0 + c_imp0 * v
         fn[i] = f if f > 0.0 else 0.0
-        ft[i] = off0 - d_imp0 * vel6[3 * i + 1]
+        ft[i] = off0 - d_imp0 * w
         total += fn[i]
     return total
 

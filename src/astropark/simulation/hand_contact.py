@@ -223,22 +223,14 @@ class ImplicitHandContact(_ContactRecords):
         # damping, friction offset, friction damping); its applied value is known at the step's end
         applied = np.zeros((2, 4))
         palm_state = np.zeros((2, 2))  # per hand: the pad's compression, m, and its rate, m/s
-        # The implicit step uses the start-of-step Jacobian: the force it applied is the law at
-        # J(q_start) v_end, not at the next step's J(q_end) v_end (their difference, the arm's
-        # curvature times h, is worth several newtons through the contact damping).
-        jac6 = np.zeros((6, model.nv))
-        jac_rows = (jac6[0:3], jac6[3:6])
-        vel6 = np.zeros(6)
-        qvel = data.qvel
-        tips = [actuator_ids[f"tip_{a}"] for a in ARMS]
-        jac_site, dot = mujoco.mj_jacSite, np.dot
         comp, comp_rate = self.palm_compression_m, self.palm_rate_m_s
         kernel_apply, kernel_record = implicit_contact_apply, implicit_contact_record
+        qvel, moment = data.qvel, data.actuator_moment
+        rowadr, rownnz, colind = data.moment_rowadr, data.moment_rownnz, data.moment_colind
         left, right = ARMS
 
         def after_step() -> None:
-            dot(jac6, qvel, out=vel6)
-            total = kernel_record(vel6, applied, fn2, ft2)
+            total = kernel_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn2, ft2)
             if total > 0.0:
                 if len(touched) < 2:
                     for arm, f in zip(ARMS, fn2.tolist(), strict=True):
@@ -251,10 +243,8 @@ class ImplicitHandContact(_ContactRecords):
             mask = kernel_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied)
             if compliant:
                 (comp[left], comp_rate[left]), (comp[right], comp_rate[right]) = palm_state.tolist()
-            if mask:
+            if mask and touched:
                 for i, arm in enumerate(ARMS):
-                    if mask & (1 << 2 * i):
-                        jac_site(model, data, jac_rows[i], None, tips[i])
                     if mask & (2 << 2 * i) and arm in touched:
                         lost[arm] = True  # the tip (its palm's surface) is out of the wall
 

@@ -127,10 +127,8 @@ class TickLogger:
     """
 
     def __init__(self, log: TrajectoryLog, ids: dict[str, int], wall_x_m: float) -> None:
-        self._state = log.row_writer(_STATE_COLUMNS)
-        self._torque = log.row_writer(_TORQUE_COLUMNS)
-        self._contact = log.row_writer(_CONTACT_COLUMNS)
-        self._control = log.row_writer(_CONTROL_COLUMNS)
+        # one assignment per tick: the values in this order, into these columns
+        self._row = log.row_writer((*_STATE_COLUMNS, *_TORQUE_COLUMNS, *_CONTROL_COLUMNS, *_CONTACT_COLUMNS))
         self._motor_dofs = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ACTUATED_JOINTS]
         self._torso = ids["torso"]
         self._q = [ids[f"{j}_qpos"] for j in ("torso_x", "torso_y", "torso_yaw")] + [
@@ -146,13 +144,21 @@ class TickLogger:
         """Log ``data`` (MuJoCo state), ``out`` (the controller's output), ``hands`` (the contact),
         ``applied`` (the four motor torques the drives give, N m) and ``readings`` (the sensors)."""
         q, v = data.qpos[self._q].tolist(), data.qvel[self._v].tolist()
-        self._state(row, (*q[:3], *v[:3], *q[3:], *v[3:]))
-        self._torque(row, applied)
         qd = data.qvel[self._motor_dofs].tolist()
         rng = readings.hand_range_m
-        self._control(
+        fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall
+        tl, tr = self._tips
+        self._row(
             row,
             (
+                # state
+                *q[:3],
+                *v[:3],
+                *q[3:],
+                *v[3:],
+                # torques
+                *applied,
+                # touchdown, drives, centre of mass
                 rng["left"] if rng["left"] is not None else np.nan,
                 rng["right"] if rng["right"] is not None else np.nan,
                 float(out.contact["left"]),
@@ -166,13 +172,7 @@ class TickLogger:
                 # the torso's velocity toward the wall as the controller had it (read or estimated)
                 readings.torso_velocity_m_s[0],
                 float(out.attitude_limited),
-            ),
-        )
-        fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall
-        tl, tr = self._tips
-        self._contact(
-            row,
-            (
+                # contact
                 time_s,
                 fn["left"],
                 ft["left"],

@@ -77,6 +77,10 @@ class SensorReader:
             "ax": sl["torso_accel"].start,
             "ay": sl["torso_accel"].start + 1,
         }
+        self._joint_idx = {
+            a: (tuple(self._idx[f"{j}_{a}_pos"] for j in _J), tuple(self._idx[f"{j}_{a}_vel"] for j in _J))
+            for a in ARMS
+        }
         # each range sensor sits behind its tip on the hand's axis: the tip's gap is the
         # reading minus that setback
         self._setback = {}
@@ -111,10 +115,10 @@ class SensorReader:
     def read(self, sensordata: np.ndarray, time_s: float, hand_force_n: dict[str, float]) -> SensorReadings:
         """The readings at ``time_s``; ``hand_force_n``: each hand's force pad, N (the contact
         law's normal force of the last physics step)."""
-        sd, i = sensordata.tolist(), self._idx
-        q = {a: tuple(sd[i[f"{j}_{a}_pos"]] for j in _J) for a in ARMS}
-        qd = {a: tuple(sd[i[f"{j}_{a}_vel"]] for j in _J) for a in ARMS}
-        ranges = {a: sd[i[f"range_{a}"]] for a in ARMS}
+        sd, i, joints = sensordata.tolist(), self._idx, self._joint_idx
+        q = {a: tuple(sd[k] for k in joints[a][0]) for a in ARMS}
+        qd = {a: tuple(sd[k] for k in joints[a][1]) for a in ARMS}
+        ranges = {a: sd[i["range_" + a]] for a in ARMS}
         readings = SensorReadings(
             time_s=time_s,
             torso_yaw_rad=sd[i["yaw"]],

@@ -16,7 +16,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import mujoco
-import numpy as np
 
 from ..config import ContactParams, SensingConfig
 from ..constants import ACTUATED_JOINTS, ARMS, CONTROL_PERIOD_S, RK4_REFUSAL
@@ -106,16 +105,24 @@ class Simulator:
         step1, step2, apply, after = mujoco.mj_step1, mujoco.mj_step2, hands.apply, hands.after_step
         before = data.time
         probe = self.on_step
-        for _ in range(self.substeps):
-            step1(model, data)
-            apply()
-            step2(model, data)
-            after()
-            if probe is not None:
+        if probe is None:
+            for _ in range(self.substeps):
+                step1(model, data)
+                apply()
+                step2(model, data)
+                after()
+        else:
+            for _ in range(self.substeps):
+                step1(model, data)
+                apply()
+                step2(model, data)
+                after()
                 probe(data)
         if not data.time > before:
             raise PhysicsError(f"simulation time did not advance at t = {before:.6f} s")
-        if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
+        qpos, qvel = data.qpos, data.qvel
+        # a non-finite entry (or one beyond 1e154, far past any parking) makes the sum of squares non-finite
+        if not math.isfinite(qpos.dot(qpos) + qvel.dot(qvel)):
             raise PhysicsError(f"non-finite state at t = {data.time:.6f} s (diverged)")
         if data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number:
             raise PhysicsError(f"MuJoCo warning mjWARN_BADQACC (unstable accelerations) at t = {data.time:.6f} s")
