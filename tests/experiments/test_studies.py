@@ -162,3 +162,17 @@ def test_fast_approach_reports_a_physical_limit():
     assert res.summary.arrival_energy_j == pytest.approx(490.0)
     assert 400.0 < res.summary.braking_energy_j < 440.0
     assert "no force profile parks it" in row["verdict"]
+
+
+@pytest.mark.slow
+def test_fast_approach_with_enough_braking_energy_names_the_profile_not_the_scaling():
+    """B.2 at 3.5 m/s with 160 N m drives: they could take out 557 J, more than the arrival's
+    490 J, but the travel-limited model (which fits within s_max) asks for its force late, when
+    the folded arms cannot give it. The hint names the drives, not a scaling already in use."""
+    stronger = ParkingConfig().replace({"actuators.shoulder_torque_n_m": 160.0, "actuators.elbow_torque_n_m": 160.0})
+    row, res = run_case(builtin_studies()["B.2"].cases[2], "travel-limited", stronger)
+    assert row["failed"] and row["limit_reason"] == "torque"
+    s = res.summary
+    assert s.braking_energy_j > s.arrival_energy_j and s.expected_travel_m < s.s_max_m
+    assert "fits within s_max" in row["verdict"] and "stronger drives" in row["verdict"]
+    assert "expected.scaling" not in row["verdict"]
