@@ -161,15 +161,15 @@ def failure_hint(s: RunSummary) -> str:
                 'as the elbows fold): no force profile parks it; try stronger drives (actuators.set = "unlimited")'
             )
         if act is not None and act.torque_limited:
-            share = f"the drives were at their torque limits in {100 * act.limited_fraction:.0f} % of the ticks"
+            limited = f"the drives were at their torque limits in {100 * act.limited_fraction:.0f} % of the ticks"
             if s.expected_travel_m < s.s_max_m:  # the model fits: its forces are what the drives lack
                 return (
-                    f"{share}, and the expected model's {s.expected_travel_m:.3f} m of travel fits within s_max = "
+                    f"{limited}, and the expected model's {s.expected_travel_m:.3f} m of travel fits within s_max = "
                     f"{s.s_max_m:.3f} m: its forces are beyond the drives as the elbows fold; try stronger drives "
                     '(actuators.*_torque_n_m, or actuators.set = "unlimited")'
                 )
             return (
-                f'{share}; try expected.scaling = "travel-limited" (a stiffer model within s_max) or '
+                f'{limited}; try expected.scaling = "travel-limited" (a stiffer model within s_max) or '
                 'actuators.set = "unlimited"'
             )
         if s.expected_travel_m >= s.s_max_m:
