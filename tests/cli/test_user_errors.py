@@ -236,3 +236,17 @@ def test_importing_the_package_changes_no_global_state():
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ["False", "pdf"]
+
+
+@pytest.mark.parametrize(
+    "key",
+    ["scenario.v_z_m_s=0.3", "scenario.roll_rad=0.05", "scenario.pitch_rad=-0.05", "scenario.pitch_rate_rad_s=0.1"],
+)
+def test_a_planar_robot_refuses_an_arrival_out_of_its_plane(key, capsys, tmp_path):
+    one_line_exit_2(["run", "--set", key, "--out", str(tmp_path / "r")], capsys, "must be 0 for a planar robot")
+    assert not (tmp_path / "r").exists()  # refused before any work
+
+
+def test_out_of_plane_angles_and_rates_are_bounded_like_yaw(capsys, tmp_path):
+    one_line_exit_2(["run", "--set", "scenario.roll_rad=0.9", "--out", str(tmp_path / "r")], capsys, "+-0.5 rad")
+    one_line_exit_2(["run", "--set", "scenario.roll_rate_rad_s=3", "--out", str(tmp_path / "r")], capsys, "+-2 rad/s")

@@ -80,6 +80,11 @@ class _Section:
 STARTS = ("approach", "catch")
 
 
+#: The scenario's keys that leave the plane of motion (x, y, yaw): refused by a planar robot
+#: unless 0.
+OUT_OF_PLANE_KEYS = ("v_z_m_s", "roll_rad", "pitch_rad", "roll_rate_rad_s", "pitch_rate_rad_s")
+
+
 @dataclass(frozen=True)
 class ScenarioConfig(_Section):
     """The parking to simulate.
@@ -93,6 +98,11 @@ class ScenarioConfig(_Section):
         yaw_rad: torso yaw at the start, rad (counter-clockwise positive).
         yaw_rate_rad_s: torso yaw rate at the start, rad/s (counter-clockwise positive). In free
             flight the whole robot turns rigidly at this rate about its centre of mass.
+        v_z_m_s: speed along the wall's vertical (world z) before contact, m/s.
+        roll_rad, pitch_rad: torso roll (about x, the wall normal) and pitch (about y) at the
+            start, rad (right-handed), with their rates ``roll_rate_rad_s`` and
+            ``pitch_rate_rad_s``, rad/s. These five leave the plane of motion: a planar robot
+            refuses any of them that is not 0 (:data:`OUT_OF_PLANE_KEYS`).
         duration_s: simulated time after the first contact, s. Unset (the default): what the
             expected model needs, its stabilization time t_d with a margin
             (max(1.2, 1.25 t_d + 0.2) s). A duration shorter than t_d + 0.1 s is refused
@@ -110,6 +120,11 @@ class ScenarioConfig(_Section):
     v_y_m_s: float = 0.0
     yaw_rad: float = 0.0
     yaw_rate_rad_s: float = 0.0
+    v_z_m_s: float = 0.0
+    roll_rad: float = 0.0
+    pitch_rad: float = 0.0
+    roll_rate_rad_s: float = 0.0
+    pitch_rate_rad_s: float = 0.0
     duration_s: float | None = None
     start: str = "approach"
     approach_gap_m: float = 0.10
@@ -118,12 +133,21 @@ class ScenarioConfig(_Section):
         self._positive("mass_kg", "v_x_m_s", "approach_gap_m")
         if self.duration_s is not None:
             self._positive("duration_s")
-        self._finite("v_y_m_s", "yaw_rad", "yaw_rate_rad_s")
+        self._finite("v_y_m_s", "yaw_rad", "yaw_rate_rad_s", *OUT_OF_PLANE_KEYS)
         self._choice("start", STARTS)
-        if abs(self.yaw_rad) > 0.5:
-            self._fail("yaw_rad", "within +-0.5 rad for the hands to reach the wall")
-        if abs(self.yaw_rate_rad_s) > 2.0:
-            self._fail("yaw_rate_rad_s", "within +-2 rad/s (a faster spin is no parking)")
+        for angle in ("yaw_rad", "roll_rad", "pitch_rad"):
+            if abs(getattr(self, angle)) > 0.5:
+                self._fail(angle, "within +-0.5 rad for the hands to reach the wall")
+        for rate in ("yaw_rate_rad_s", "roll_rate_rad_s", "pitch_rate_rad_s"):
+            if abs(getattr(self, rate)) > 2.0:
+                self._fail(rate, "within +-2 rad/s (a faster spin is no parking)")
+
+    def require_planar(self) -> None:
+        """Refuse an arrival out of a planar robot's plane: any of :data:`OUT_OF_PLANE_KEYS`
+        that is not 0 (:class:`ParameterError` naming the first)."""
+        for key in OUT_OF_PLANE_KEYS:
+            if getattr(self, key) != 0.0:
+                self._fail(key, "0 for a planar robot (it moves in x, y and yaw only)")
 
 
 #: The built-in robot's asset, as ``robot.mjcf`` names it.

@@ -180,6 +180,7 @@ class ParkingConfig:
             self.physics.step_s,
             "physics.timestep_s",
         )
+        self.scenario.require_planar()  # every robot is planar: refused before any work
 
     # ----- access -------------------------------------------------------------------------
 

@@ -391,6 +391,7 @@ def build_robot(
     touchdown = touchdown or TouchdownConfig()
     path = mjcf_path(robot)
     source = "robot.mjcf" if robot.mjcf == BUILTIN_ROBOT else path.name
+    scenario.require_planar()
     try:
         spec = mujoco.MjSpec.from_file(str(path))
         model = spec.compile()
