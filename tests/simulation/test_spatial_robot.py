@@ -1,0 +1,175 @@
+"""The spatial robot: the planar robot's masses and lengths, the planar robot's motion in the
+plane, and the conservation laws of a free-floating body."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from astropark.errors import ParameterError
+from astropark.simulation.robot import RobotModelError
+from astropark.simulation.spatial_robot import (
+    SPATIAL_ASSET,
+    SPATIAL_DRIVEN_JOINTS,
+    build_spatial_robot,
+    momentum,
+)
+
+PLANAR_ASSET = SPATIAL_ASSET.with_name("robot_astronaut.xml")
+ARMS = ("left", "right")
+
+
+def _planar(timestep_s: float, integrator: int) -> mujoco.MjModel:
+    spec = mujoco.MjSpec.from_file(str(PLANAR_ASSET))
+    spec.option.timestep = timestep_s
+    spec.option.integrator = integrator
+    return spec.compile()
+
+
+def test_masses_and_lengths_are_the_planar_robots():
+    spatial = build_spatial_robot(mass_kg=80.0).model
+    planar = _planar(1e-4, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+    for name in ("torso", *(f"{b}_{a}" for a in ARMS for b in ("upper_arm", "forearm", "hand"))):
+        s, p = spatial.body(name), planar.body(name)
+        assert s.mass[0] == p.mass[0], name
+        np.testing.assert_array_equal(s.inertia, p.inertia, err_msg=name)
+        np.testing.assert_array_equal(s.pos, p.pos, err_msg=name)
+    for a in ARMS:
+        np.testing.assert_array_equal(spatial.site(f"hand_tip_{a}").pos, planar.site(f"hand_tip_{a}").pos)
+
+
+def test_mass_is_scaled_to_the_scenario():
+    robot = build_spatial_robot(mass_kg=60.0)
+    assert robot.mass_kg == pytest.approx(60.0)
+    assert robot.model.body("torso").mass[0] == pytest.approx(67.0 * 60.0 / 80.0)
+
+
+def test_bad_parameters_and_a_robot_without_the_names_are_refused(tmp_path):
+    with pytest.raises(ParameterError, match="mass_kg"):
+        build_spatial_robot(mass_kg=0.0)
+    with pytest.raises(ParameterError, match="integrator"):
+        build_spatial_robot(integrator="rk5")
+    with pytest.raises(RobotModelError, match="shoulder_pitch_left"):
+        build_spatial_robot(mjcf=PLANAR_ASSET)  # the planar robot has no second shoulder joint
+
+
+def _torques(t: float) -> dict[str, float]:
+    """A smooth, uneven torque program on the planar joints, N m."""
+    return {
+        "shoulder_left": 3.0 * np.sin(7.0 * t),
+        "elbow_left": -2.0 * np.cos(5.0 * t),
+        "shoulder_right": 1.5 * np.sin(11.0 * t + 0.3),
+        "elbow_right": 2.5 * np.sin(3.0 * t),
+    }
+
+
+def test_in_the_plane_it_moves_as_the_planar_robot():
+    """The same start (drifting and turning in the plane) and the same torques on the planar
+    joints: the spatial robot's torso and arms follow the planar robot's, and nothing leaves
+    the plane."""
+    h, steps = 1e-4, 5000
+    integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spatial = build_spatial_robot(mass_kg=80.0, timestep_s=h)
+    ms, ids = spatial.model, spatial.ids
+    mp = _planar(h, integrator)
+    ds, dp = mujoco.MjData(ms), mujoco.MjData(mp)
+    v, omega = (1.07, 0.2), 0.15
+    dp.qvel[mp.joint("torso_x").dofadr[0]], dp.qvel[mp.joint("torso_y").dofadr[0]] = v
+    dp.qvel[mp.joint("torso_yaw").dofadr[0]] = omega
+    free = ids["torso_free_dof"]
+    ds.qvel[free : free + 2] = v
+    ds.qvel[free + 5] = omega  # about the torso's z axis (a free joint's rotation is in its own frame)
+    for a in ARMS:
+        for j, q in (("shoulder", 0.3), ("elbow", -0.6 if a == "left" else 0.6), ("wrist", 0.2)):
+            dp.qpos[mp.joint(f"{j}_{a}").qposadr[0]] = ds.qpos[ids[f"{j}_{a}_qpos"]] = q
+    for k in range(steps):
+        tau = _torques(k * h)
+        for name, value in tau.items():
+            dp.ctrl[mp.actuator(f"{name}_motor").id] = ds.ctrl[ms.actuator(f"{name}_motor").id] = value
+        mujoco.mj_step(mp, dp)
+        mujoco.mj_step(ms, ds)
+    qs = ds.qpos
+    w, x, y, z = qs[spatial.torso_quat_qpos()]
+    yaw = 2.0 * np.arctan2(z, w)
+    assert abs(x) < 1e-12 and abs(y) < 1e-12  # no roll or pitch
+    assert abs(qs[ids["torso_free_qpos"] + 2]) < 1e-12  # no vertical motion
+    np.testing.assert_allclose(qs[ids["torso_free_qpos"] : ids["torso_free_qpos"] + 2], dp.qpos[:2], atol=1e-9)
+    assert yaw == pytest.approx(dp.qpos[mp.joint("torso_yaw").qposadr[0]], abs=1e-9)
+    for a in ARMS:
+        assert abs(qs[ids[f"shoulder_pitch_{a}_qpos"]]) < 1e-12
+        for j in ("shoulder", "elbow", "wrist"):
+            assert qs[ids[f"{j}_{a}_qpos"]] == pytest.approx(dp.qpos[mp.joint(f"{j}_{a}").qposadr[0]], abs=1e-9)
+
+
+def _spin_up(robot, steps: int, torque_scale: float = 1.0) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Drive every motor (the shoulders' pitch too, so the robot moves in 3D), free-floating
+    with no contact; the momentum after each step."""
+    m, ids = robot.model, robot.ids
+    d = mujoco.MjData(m)
+    d.qvel[ids["torso_free_dof"] : ids["torso_free_dof"] + 6] = (1.0, 0.3, -0.2, 0.1, -0.05, 0.2)
+    for a in ARMS:  # elbows flexed, away from their limits (a limit is a constraint, not a torque)
+        d.qpos[ids[f"elbow_{a}_qpos"]] = -0.8 if a == "left" else 0.8
+    motors = [m.actuator(f"{j}_{a}_motor").id for a in ARMS for j in SPATIAL_DRIVEN_JOINTS]
+    out = []
+    h = m.opt.timestep
+    for k in range(steps):
+        t = k * h
+        for i, motor in enumerate(motors):
+            d.ctrl[motor] = torque_scale * 4.0 * np.sin((3.0 + i) * t + i)
+        mujoco.mj_step(m, d)
+        out.append(momentum(m, d, ids["torso"]))
+    return out
+
+
+def test_internal_torques_conserve_linear_and_angular_momentum():
+    """Driven in 3D with no contact, by RK4 (whose error is far below the tolerances)."""
+    robot = build_spatial_robot(mass_kg=80.0, timestep_s=1e-4, integrator="rk4")
+    history = _spin_up(robot, 4000)
+    p0, l0 = history[0]
+    assert np.linalg.norm(p0) > 50.0 and np.linalg.norm(l0) > 0.5  # a real drift and spin
+    for p, ang in history:
+        np.testing.assert_allclose(p, p0, rtol=0, atol=1e-9 * np.linalg.norm(p0))
+        np.testing.assert_allclose(ang, l0, rtol=0, atol=1e-7 * np.linalg.norm(l0))
+
+
+def test_momentum_error_of_the_default_integrator_converges_with_the_step():
+    """implicitfast (the default physics' integrator) keeps the momentum to first order."""
+    errors = []
+    for h in (2e-4, 1e-4, 5e-5):
+        robot = build_spatial_robot(mass_kg=80.0, timestep_s=h)
+        history = _spin_up(robot, int(round(0.4 / h)))
+        p0, l0 = history[0]
+        errors.append(max(np.linalg.norm(p - p0) + np.linalg.norm(ang - l0) for p, ang in history))
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[1] / errors[2] > 1.6  # first order
+
+
+def test_energy_is_conserved_without_damping():
+    """No drive, no joint damping, the wrists' springs only: kinetic plus spring energy is
+    constant, to the integrator's error, which falls with the step."""
+    drift = []
+    for h in (2e-4, 1e-4):
+        spec = mujoco.MjSpec.from_file(str(SPATIAL_ASSET))
+        for j in spec.joints:
+            j.damping = [0.0] * len(j.damping) if hasattr(j.damping, "__len__") else 0.0
+        spec.option.timestep = h
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+        spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+        m = spec.compile()
+        d = mujoco.MjData(m)
+        d.qvel[:6] = (0.5, 0.1, 0.0, 0.2, -0.1, 0.3)
+        for a in ARMS:  # elbows flexed, away from their limits (a limit is a constraint)
+            d.qpos[m.joint(f"elbow_{a}").qposadr[0]] = -0.8 if a == "left" else 0.8
+            d.qvel[m.joint(f"shoulder_{a}").dofadr[0]] = 1.0
+            d.qvel[m.joint(f"shoulder_pitch_{a}").dofadr[0]] = -0.5
+            d.qvel[m.joint(f"wrist_{a}").dofadr[0]] = 2.0
+        mujoco.mj_forward(m, d)
+        e0 = float(d.energy.sum())
+        worst = 0.0
+        for _ in range(int(round(0.5 / h))):
+            mujoco.mj_step(m, d)
+            worst = max(worst, abs(float(d.energy.sum()) - e0))
+        drift.append(worst / e0)
+    assert drift[1] < 1e-8
+    assert drift[0] > drift[1]
