@@ -173,3 +173,43 @@ def test_energy_is_conserved_without_damping():
         drift.append(worst / e0)
     assert drift[1] < 1e-8
     assert drift[0] > drift[1]
+
+
+@pytest.fixture(scope="module")
+def b1_both():
+    from astropark import ParkingConfig
+    from astropark.experiments.parking import run_parking
+
+    return run_parking(ParkingConfig()), run_parking(ParkingConfig().replace({"robot.model": "spatial"}))
+
+
+@pytest.mark.slow
+def test_the_spatial_robot_parks_b1_as_the_planar_robot(b1_both):
+    """The plane as an oracle: B.1 from free flight, the same controller and contact law."""
+    planar, spatial = b1_both
+    assert planar.summary.outcome.parked and spatial.summary.outcome.parked
+    p, s = planar.summary.robot, spatial.summary.robot
+    for name in ("peak_force_n", "stabilization_time_s", "parking_distance_m"):
+        assert getattr(s, name) == pytest.approx(getattr(p, name), rel=1e-6), name
+    assert spatial.summary.gamma == pytest.approx(planar.summary.gamma, rel=1e-6)
+    a, b = planar.trajectory, spatial.trajectory
+    assert len(a) == len(b)
+    np.testing.assert_allclose(b["torso_x_m"], a["torso_x_m"], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(b["fn_left_n"], a["fn_left_n"], rtol=0, atol=1e-4)
+
+
+def test_the_robot_kind_must_match_its_mjcf():
+    from astropark import ParkingConfig
+    from astropark.simulation import build_robot_for
+
+    with pytest.raises(RobotModelError, match="robot.model = 'planar'"):
+        build_robot_for(ParkingConfig().replace({"robot.model": "spatial", "robot.mjcf": str(PLANAR_ASSET)}))
+    with pytest.raises(RobotModelError, match="robot.model = 'spatial'"):
+        build_robot_for(ParkingConfig().replace({"robot.mjcf": str(SPATIAL_ASSET)}))
+
+
+def test_an_arrival_out_of_the_plane_is_refused_for_the_spatial_robot_too():
+    from astropark import ParkingConfig
+
+    with pytest.raises(ParameterError, match="scenario.v_z_m_s must be 0: the wall's contact law"):
+        ParkingConfig().replace({"robot.model": "spatial", "scenario.v_z_m_s": 0.3})

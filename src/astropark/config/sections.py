@@ -101,8 +101,8 @@ class ScenarioConfig(_Section):
         v_z_m_s: speed along the wall's vertical (world z) before contact, m/s.
         roll_rad, pitch_rad: torso roll (about x, the wall normal) and pitch (about y) at the
             start, rad (right-handed), with their rates ``roll_rate_rad_s`` and
-            ``pitch_rate_rad_s``, rad/s. These five leave the plane of motion: a planar robot
-            refuses any of them that is not 0 (:data:`OUT_OF_PLANE_KEYS`).
+            ``pitch_rate_rad_s``, rad/s. These five leave the plane of motion: a run refuses any
+            of them that is not 0 (:meth:`require_in_plane`, :data:`OUT_OF_PLANE_KEYS`).
         duration_s: simulated time after the first contact, s. Unset (the default): what the
             expected model needs, its stabilization time t_d with a margin
             (max(1.2, 1.25 t_d + 0.2) s). A duration shorter than t_d + 0.1 s is refused
@@ -142,16 +142,23 @@ class ScenarioConfig(_Section):
             if abs(getattr(self, rate)) > 2.0:
                 self._fail(rate, "within +-2 rad/s (a faster spin is no parking)")
 
-    def require_planar(self) -> None:
-        """Refuse an arrival out of a planar robot's plane: any of :data:`OUT_OF_PLANE_KEYS`
-        that is not 0 (:class:`ParameterError` naming the first)."""
+    def require_in_plane(self, robot_model: str = "planar") -> None:
+        """Refuse an arrival out of the x-y plane: any of :data:`OUT_OF_PLANE_KEYS` that is not
+        0 (:class:`ParameterError` naming the first). A planar robot cannot leave the plane; the
+        spatial robot can, but the wall's contact law and the controller act in the plane."""
+        why = {
+            "planar": "0 for a planar robot (it moves in x, y and yaw only)",
+            "spatial": "0: the wall's contact law and the controller act in the x-y plane",
+        }[robot_model]
         for key in OUT_OF_PLANE_KEYS:
             if getattr(self, key) != 0.0:
-                self._fail(key, "0 for a planar robot (it moves in x, y and yaw only)")
+                self._fail(key, why)
 
 
 #: The built-in robot's asset, as ``robot.mjcf`` names it.
 BUILTIN_ROBOT = "builtin"
+#: The kinds of robot (``robot.model``).
+ROBOT_MODELS = ("planar", "spatial")
 
 
 @dataclass(frozen=True)
@@ -161,6 +168,9 @@ class RobotConfig(_Section):
     Attributes:
         mjcf: ``builtin`` (the package's robot astronaut) or the path of your own MJCF file
             (see the README for the names it must have).
+        model: ``planar`` (default: the torso slides and turns in the x-y plane) or ``spatial``
+            (a free-floating torso and a second shoulder joint per arm; the built-in one is
+            ``assets/spatial_astronaut.xml``). An MJCF file of your own must be of this kind.
         initial_elbow_flexion_rad: elbow bend in the contact pose, rad (0 = straight arm). The
             default gives the built-in robot the paper's s_max = 0.433 m.
         hand_offset_m: how far outside the shoulder line each hand touches the wall, m.
@@ -177,6 +187,7 @@ class RobotConfig(_Section):
 
     SECTION: ClassVar[str] = "robot"
     mjcf: str = BUILTIN_ROBOT
+    model: str = "planar"
     initial_elbow_flexion_rad: float = 0.8766502
     hand_offset_m: float = 0.0
     catch_tangential: bool = True
@@ -195,6 +206,7 @@ class RobotConfig(_Section):
                 self._non_negative(name)
         if not isinstance(self.mjcf, str) or not self.mjcf:
             self._fail("mjcf", f"'{BUILTIN_ROBOT}' or the path of an MJCF file")
+        self._choice("model", ROBOT_MODELS)
         self._optional_positive("upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad")
         if self.wrist_stiffness_n_m_per_rad is not None:
             self._non_negative("wrist_stiffness_n_m_per_rad")

@@ -180,7 +180,7 @@ class ParkingConfig:
             self.physics.step_s,
             "physics.timestep_s",
         )
-        self.scenario.require_planar()  # every robot is planar: refused before any work
+        self.scenario.require_in_plane(self.robot.model)  # refused before any work
 
     # ----- access -------------------------------------------------------------------------
 

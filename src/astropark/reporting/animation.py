@@ -20,6 +20,7 @@ import pandas as pd
 from ..constants import ARM_JOINTS
 from ..errors import AstroparkError, ParameterError, require_positive
 from ..expected.model import ExpectedModelParams, model_state
+from ..simulation.torso import set_torso_yaw
 
 FORMATS = ("mp4", "gif")
 FORCE_ARROW_M_PER_N = 0.003  # arrow length per newton of normal force, m/N
@@ -69,7 +70,6 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
     cols = {
         "torso_x_qpos": "torso_x_m",
         "torso_y_qpos": "torso_y_m",
-        "torso_yaw_qpos": "torso_yaw_rad",
         **{f"{j}_{a}_qpos": f"q_{j}_{a}_rad" for a in ("left", "right") for j in ARM_JOINTS},
     }
     width, height = size
@@ -85,6 +85,7 @@ def render_mujoco(df: pd.DataFrame, summary: dict, idx: np.ndarray, size: tuple[
         row = df.iloc[int(i)]
         for adr_key, col in cols.items():
             data.qpos[ids[adr_key]] = row[col]
+        set_torso_yaw(data.qpos, ids, float(row["torso_yaw_rad"]))
         mujoco.mj_forward(model, data)
         renderer.update_scene(data, camera=cam)
         scene = renderer.scene

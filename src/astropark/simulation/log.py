@@ -14,6 +14,7 @@ from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from ..metrics.failure import Failure
 from ..trials.record import ParkingRecord
 from ..trials.trial import Trial
+from .torso import torso_yaw_rad
 
 _J = ARM_JOINTS
 #: The touchdown, drive and centre-of-mass columns (written as one group per tick).
@@ -131,7 +132,11 @@ class TickLogger:
         self._row = log.row_writer((*_STATE_COLUMNS, *_TORQUE_COLUMNS, *_CONTROL_COLUMNS, *_CONTACT_COLUMNS))
         self._motor_dofs = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ACTUATED_JOINTS]
         self._torso = ids["torso"]
-        self._q = [ids[f"{j}_qpos"] for j in ("torso_x", "torso_y", "torso_yaw")] + [
+        # a free torso has no yaw entry in qpos: its yaw is read from its orientation
+        self._free = ids["torso_yaw_qpos"] < 0
+        self._ids = ids
+        yaw = ids["torso_x_qpos"] if self._free else ids["torso_yaw_qpos"]
+        self._q = [ids["torso_x_qpos"], ids["torso_y_qpos"], yaw] + [
             ids[f"{j}_{a}_qpos"] for a in ARMS for j in _JOINTS
         ]
         self._v = [ids[f"{j}_dof"] for j in ("torso_x", "torso_y", "torso_yaw")] + [
@@ -144,6 +149,8 @@ class TickLogger:
         """Log ``data`` (MuJoCo state), ``out`` (the controller's output), ``hands`` (the contact),
         ``applied`` (the four motor torques the drives give, N m) and ``readings`` (the sensors)."""
         q, v = data.qpos[self._q].tolist(), data.qvel[self._v].tolist()
+        if self._free:
+            q[2] = torso_yaw_rad(data.qpos, self._ids)
         qd = data.qvel[self._motor_dofs].tolist()
         rng = readings.hand_range_m
         fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall

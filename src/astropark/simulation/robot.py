@@ -80,8 +80,11 @@ from .start_state import (
     tip_impact_mass_kg,
     tip_inertia_kg,
 )
+from .torso import FREE_TORSO_JOINT, PLANAR_TORSO_JOINTS, has_free_torso, torso_ids
 
 ASSET = "robot_astronaut.xml"
+#: The built-in spatial robot's asset (``robot.model = "spatial"``).
+SPATIAL_ASSET = "spatial_astronaut.xml"
 #: Name of the keyframe holding the state at first contact (the catch start).
 CONTACT_KEY = "contact"
 #: Name of the keyframe holding the free-flight start.
@@ -94,7 +97,8 @@ INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco
 _OBJ = mujoco.mjtObj
 REQUIRED_NAMES: dict[str, tuple[str, ...]] = {
     "body": ("torso",),
-    "joint": ("torso_x", "torso_y", "torso_yaw", *(f"{j}_{a}" for a in ARMS for j in JOINTS)),
+    # and the torso's joints: PLANAR_TORSO_JOINTS, or the spatial robot's FREE_TORSO_JOINT
+    "joint": tuple(f"{j}_{a}" for a in ARMS for j in JOINTS),
     "site": ("torso_front", *(f"hand_tip_{a}" for a in ARMS)),
     "actuator": tuple(f"{j}_{a}_motor" for a in ARMS for j in ACTUATED_JOINTS),
 }
@@ -105,6 +109,12 @@ _OBJ_TYPES = {
     "actuator": _OBJ.mjOBJ_ACTUATOR,
 }
 
+#: The torso's yaw sensor: a joint position on the planar torso, the orientation on a free one.
+YAW_SENSORS: dict[bool, tuple[str, tuple[mujoco.mjtSensor, mujoco.mjtObj, str]]] = {
+    False: ("torso_yaw_pos", (mujoco.mjtSensor.mjSENS_JOINTPOS, _OBJ.mjOBJ_JOINT, "torso_yaw")),
+    True: ("torso_quat", (mujoco.mjtSensor.mjSENS_FRAMEQUAT, _OBJ.mjOBJ_SITE, "torso_center")),
+}
+
 #: Sensors the controller reads: name -> (type, object type, object name).
 SENSORS: dict[str, tuple[mujoco.mjtSensor, mujoco.mjtObj, str]] = {
     "torso_pos": (mujoco.mjtSensor.mjSENS_FRAMEPOS, _OBJ.mjOBJ_SITE, "torso_center"),
@@ -112,7 +122,6 @@ SENSORS: dict[str, tuple[mujoco.mjtSensor, mujoco.mjtObj, str]] = {
     "torso_angvel": (mujoco.mjtSensor.mjSENS_FRAMEANGVEL, _OBJ.mjOBJ_SITE, "torso_center"),
     # the IMU's accelerometer, in the torso's frame (gravity is off: it reads the acceleration)
     "torso_accel": (mujoco.mjtSensor.mjSENS_ACCELEROMETER, _OBJ.mjOBJ_SITE, "torso_center"),
-    "torso_yaw_pos": (mujoco.mjtSensor.mjSENS_JOINTPOS, _OBJ.mjOBJ_JOINT, "torso_yaw"),
     **{f"{j}_{a}_pos": (mujoco.mjtSensor.mjSENS_JOINTPOS, _OBJ.mjOBJ_JOINT, f"{j}_{a}") for a in ARMS for j in JOINTS},
     **{f"{j}_{a}_vel": (mujoco.mjtSensor.mjSENS_JOINTVEL, _OBJ.mjOBJ_JOINT, f"{j}_{a}") for a in ARMS for j in JOINTS},
     **{f"hand_range_{a}": (mujoco.mjtSensor.mjSENS_RANGEFINDER, _OBJ.mjOBJ_SITE, f"hand_range_{a}") for a in ARMS},
@@ -180,7 +189,8 @@ class Robot:
 def mjcf_path(robot: RobotConfig) -> Path:
     """The MJCF file of ``robot.mjcf`` (the package's asset for ``builtin``)."""
     if robot.mjcf == BUILTIN_ROBOT:
-        with resources.as_file(resources.files("astropark.simulation") / "assets" / ASSET) as p:
+        asset = SPATIAL_ASSET if robot.model == "spatial" else ASSET
+        with resources.as_file(resources.files("astropark.simulation") / "assets" / asset) as p:
             return Path(p)
     p = Path(robot.mjcf).expanduser()
     if not p.is_file():
@@ -194,19 +204,35 @@ def _rod_inertia(mass: float, length: float, radius: float) -> list[float]:
     return [axial, transverse, transverse]
 
 
-def _check_names(model: mujoco.MjModel, source: str) -> None:
+def _check_names(model: mujoco.MjModel, source: str, kind: str = "planar") -> None:
     missing = [
         f"{kind} {name}"
         for kind, names in REQUIRED_NAMES.items()
         for name in names
         if mujoco.mj_name2id(model, _OBJ_TYPES[kind], name) < 0
     ]
+    spatial = has_free_torso(model)
+    if not spatial:
+        missing += [f"joint {j}" for j in PLANAR_TORSO_JOINTS if mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, j) < 0]
     if missing:
         raise RobotModelError(f"{source}: not an astropark robot, missing: {', '.join(missing)}")
+    if spatial != (kind == "spatial"):
+        found = (
+            f"a free joint {FREE_TORSO_JOINT!r}" if spatial else f"the planar joints {', '.join(PLANAR_TORSO_JOINTS)}"
+        )
+        raise RobotModelError(
+            f"{source}: its torso has {found}; set robot.model = {'spatial' if spatial else 'planar'!r}"
+        )
     want = {
-        "torso_x": (mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
-        "torso_y": (mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
-        "torso_yaw": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)),
+        **(
+            {}
+            if spatial
+            else {
+                "torso_x": (mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
+                "torso_y": (mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
+                "torso_yaw": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)),
+            }
+        ),
         **{f"{j}_{a}": (mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)) for a in ARMS for j in JOINTS},
     }
     for name, (jtype, axis) in want.items():
@@ -332,7 +358,8 @@ def _ensure_sensors_and_wall(spec: mujoco.MjSpec, model: mujoco.MjModel, palm_tr
                 quat=[math.sqrt(0.5), 0.0, math.sqrt(0.5), 0.0],
                 size=[0.004, 0, 0],
             )
-    for name, (stype, otype, oname) in SENSORS.items():
+    yaw_name, yaw_sensor = YAW_SENSORS[has_free_torso(model)]
+    for name, (stype, otype, oname) in (SENSORS | {yaw_name: yaw_sensor}).items():
         if spec.sensor(name) is None:
             sensor = spec.add_sensor(name=name, type=stype, objtype=otype, objname=oname)
             if stype == mujoco.mjtSensor.mjSENS_RANGEFINDER:
@@ -391,13 +418,13 @@ def build_robot(
     touchdown = touchdown or TouchdownConfig()
     path = mjcf_path(robot)
     source = "robot.mjcf" if robot.mjcf == BUILTIN_ROBOT else path.name
-    scenario.require_planar()
+    scenario.require_in_plane(robot.model)
     try:
         spec = mujoco.MjSpec.from_file(str(path))
         model = spec.compile()
     except (ValueError, RuntimeError) as exc:
         raise RobotModelError(f"{source}: MuJoCo cannot load it ({' '.join(str(exc).split())})") from None
-    _check_names(model, source)
+    _check_names(model, source, robot.model)
     for key in (CONTACT_KEY, APPROACH_KEY):
         if spec.key(key) is not None:
             raise RobotModelError(f"{source}: the keyframe name {key!r} is reserved for the start states")
@@ -531,8 +558,5 @@ def _ids(model: mujoco.MjModel) -> dict[str, int]:
             ids[f"{j}_{side}_motor"] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, f"{j}_{side}_motor")
     for name in contact_actuators():
         ids[name] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, name)  # -1 in reference mode
-    for j in ("torso_x", "torso_y", "torso_yaw"):
-        jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, j)
-        ids[f"{j}_qpos"] = int(model.jnt_qposadr[jid])
-        ids[f"{j}_dof"] = int(model.jnt_dofadr[jid])
+    ids.update(torso_ids(model))
     return ids

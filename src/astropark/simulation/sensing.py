@@ -23,6 +23,7 @@ from ..control.controller import SensorReadings
 from ..control.estimator import HAND_VELOCITY_STD_FLOOR_M_S, VelocityEstimator
 from ..control.kinematics import ArmKinematics, normal_gap_m
 from ..control.protocol import is_pressed
+from .torso import yaw_from_quat
 
 _J = ARM_JOINTS
 #: Time a hand must have been pressed on the wall before its kinematics are fused, s.
@@ -63,7 +64,8 @@ class SensorReader:
         self._sl = sl
         # scalar positions in sensordata, read from one list per tick (faster than slicing)
         self._idx = {
-            "yaw": sl["torso_yaw_pos"].start,
+            # the planar torso's yaw joint, or (a free torso) the first of its orientation's four
+            "yaw": sl["torso_yaw_pos"].start if "torso_yaw_pos" in sl else sl["torso_quat"].start,
             "omega": sl["torso_angvel"].start + 2,
             "px": sl["torso_pos"].start,
             "py": sl["torso_pos"].start + 1,
@@ -77,6 +79,7 @@ class SensorReader:
             "ax": sl["torso_accel"].start,
             "ay": sl["torso_accel"].start + 1,
         }
+        self._yaw_from_quat = "torso_yaw_pos" not in sl
         self._joint_idx = {
             a: (tuple(self._idx[f"{j}_{a}_pos"] for j in _J), tuple(self._idx[f"{j}_{a}_vel"] for j in _J))
             for a in ARMS
@@ -119,9 +122,11 @@ class SensorReader:
         q = {a: tuple(sd[k] for k in joints[a][0]) for a in ARMS}
         qd = {a: tuple(sd[k] for k in joints[a][1]) for a in ARMS}
         ranges = {a: sd[i["range_" + a]] for a in ARMS}
+        k = i["yaw"]
+        yaw = yaw_from_quat(sd[k], sd[k + 1], sd[k + 2], sd[k + 3]) if self._yaw_from_quat else sd[k]
         readings = SensorReadings(
             time_s=time_s,
-            torso_yaw_rad=sd[i["yaw"]],
+            torso_yaw_rad=yaw,
             torso_omega_rad_s=sd[i["omega"]],
             torso_position_m=(sd[i["px"]], sd[i["py"]]),
             torso_velocity_m_s=(sd[i["vx"]], sd[i["vy"]]),

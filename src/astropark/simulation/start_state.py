@@ -14,6 +14,7 @@ import numpy as np
 from ..config import RobotConfig, ScenarioConfig, TouchdownConfig
 from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from .arm_geometry import ArmGeometry, arm_ik, lateral_room_m, normal_reach
+from .torso import set_torso_yaw
 
 JOINTS = ARM_JOINTS
 
@@ -111,7 +112,7 @@ def contact_state(
     """The catch: hand tips on the wall at rest along its normal, the torso at (v_x, v_y)."""
     qpos = np.zeros(model.nq)
     qvel = np.zeros(model.nv)
-    qpos[ids["torso_yaw_qpos"]] = scenario.yaw_rad
+    set_torso_yaw(qpos, ids, scenario.yaw_rad)
     c, s = math.cos(scenario.yaw_rad), math.sin(scenario.yaw_rad)
     for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
         shoulder = np.array([-s * y, c * y])
@@ -167,7 +168,7 @@ def approach_state(
         q = (q[0], q[1], float(model.qpos_spring[model.jnt_qposadr[wrist]]))
         for j, val in zip(JOINTS, q, strict=False):
             qpos[ids[f"{j}_{side}_qpos"]] = val
-    qpos[ids["torso_yaw_qpos"]] = scenario.yaw_rad
+    set_torso_yaw(qpos, ids, scenario.yaw_rad)
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
@@ -270,7 +271,7 @@ def braking_energy_j(
         q = qpos0.copy()
         q[ids["torso_x_qpos"]] = qpos0[ids["torso_x_qpos"]] + s
         q[ids["torso_y_qpos"]] = 0.0
-        q[ids["torso_yaw_qpos"]] = 0.0
+        set_torso_yaw(q, ids, 0.0)
         for side, y in (("left", geom.shoulder_y_m), ("right", -geom.shoulder_y_m)):
             shoulder = np.array([float(q[ids["torso_x_qpos"]]), y])
             for j, val in zip(JOINTS, arm_ik(geom, robot.hand_offset_m, side, shoulder, wall_x, 0.0), strict=False):

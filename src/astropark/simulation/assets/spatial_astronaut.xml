@@ -98,4 +98,10 @@
     <jointvel name="elbow_right_vel" joint="elbow_right"/>
     <jointvel name="wrist_right_vel" joint="wrist_right"/>
   </sensor>
+  <!-- The planar robot's compliant palm on each hand tip (astropark.control.palm). -->
+  <custom>
+    <numeric name="palm_stiffness_n_per_m" data="1500"/>
+    <numeric name="palm_damping_n_s_per_m2" data="10000"/>
+    <numeric name="palm_travel_m" data="0.03"/>
+  </custom>
 </mujoco>
