@@ -1,57 +1,55 @@
-"""The spatial robot: the planar robot's masses and lengths, the planar robot's motion in the
-plane, and the conservation laws of a free-floating body."""
+"""The spatial robot (``robot.model = "spatial"``): the planar robot's masses and lengths, the
+planar robot's motion in the plane, and the conservation laws of a free-floating body."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 
+from astropark import ParkingConfig
 from astropark.errors import ParameterError
+from astropark.simulation import build_robot_for
 from astropark.simulation.robot import RobotModelError
-from astropark.simulation.spatial_robot import (
-    SPATIAL_ASSET,
-    SPATIAL_DRIVEN_JOINTS,
-    build_spatial_robot,
-    momentum,
-)
 
-PLANAR_ASSET = SPATIAL_ASSET.with_name("robot_astronaut.xml")
+ASSETS = Path(__file__).resolve().parents[2] / "src" / "astropark" / "simulation" / "assets"
+PLANAR_ASSET, SPATIAL_ASSET = ASSETS / "robot_astronaut.xml", ASSETS / "spatial_astronaut.xml"
 ARMS = ("left", "right")
+DRIVEN = ("shoulder_pitch", "shoulder", "elbow")
+SPATIAL = {"robot.model": "spatial"}
 
 
-def _planar(timestep_s: float, integrator: int) -> mujoco.MjModel:
-    spec = mujoco.MjSpec.from_file(str(PLANAR_ASSET))
+def _asset(path: Path, timestep_s: float, integrator: int) -> mujoco.MjModel:
+    spec = mujoco.MjSpec.from_file(str(path))
     spec.option.timestep = timestep_s
     spec.option.integrator = integrator
     return spec.compile()
 
 
+def _spatial(timestep_s: float = 1e-4, mass_kg: float = 80.0) -> mujoco.MjModel:
+    cfg = ParkingConfig().replace({**SPATIAL, "physics.timestep_s": timestep_s, "scenario.mass_kg": mass_kg})
+    return build_robot_for(cfg).model
+
+
+def _momentum(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """The robot's linear momentum and its angular momentum about its centre of mass (world)."""
+    mujoco.mj_subtreeVel(model, data)
+    torso = model.body("torso").id
+    return model.body_subtreemass[torso] * data.subtree_linvel[torso].copy(), data.subtree_angmom[torso].copy()
+
+
 def test_masses_and_lengths_are_the_planar_robots():
-    spatial = build_spatial_robot(mass_kg=80.0).model
-    planar = _planar(1e-4, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+    spatial, planar = build_robot_for(ParkingConfig().replace(SPATIAL)).model, build_robot_for(ParkingConfig()).model
     for name in ("torso", *(f"{b}_{a}" for a in ARMS for b in ("upper_arm", "forearm", "hand"))):
         s, p = spatial.body(name), planar.body(name)
-        assert s.mass[0] == p.mass[0], name
-        np.testing.assert_array_equal(s.inertia, p.inertia, err_msg=name)
+        assert s.mass[0] == pytest.approx(p.mass[0], rel=1e-12), name
+        np.testing.assert_allclose(s.inertia, p.inertia, rtol=1e-12, err_msg=name)
         np.testing.assert_array_equal(s.pos, p.pos, err_msg=name)
     for a in ARMS:
         np.testing.assert_array_equal(spatial.site(f"hand_tip_{a}").pos, planar.site(f"hand_tip_{a}").pos)
-
-
-def test_mass_is_scaled_to_the_scenario():
-    robot = build_spatial_robot(mass_kg=60.0)
-    assert robot.mass_kg == pytest.approx(60.0)
-    assert robot.model.body("torso").mass[0] == pytest.approx(67.0 * 60.0 / 80.0)
-
-
-def test_bad_parameters_and_a_robot_without_the_names_are_refused(tmp_path):
-    with pytest.raises(ParameterError, match="mass_kg"):
-        build_spatial_robot(mass_kg=0.0)
-    with pytest.raises(ParameterError, match="integrator"):
-        build_spatial_robot(integrator="rk5")
-    with pytest.raises(RobotModelError, match="shoulder_pitch_left"):
-        build_spatial_robot(mjcf=PLANAR_ASSET)  # the planar robot has no second shoulder joint
+    assert float(np.sum(_spatial(mass_kg=60.0).body_mass)) == pytest.approx(60.0)
 
 
 def _torques(t: float) -> dict[str, float]:
@@ -65,67 +63,67 @@ def _torques(t: float) -> dict[str, float]:
 
 
 def test_in_the_plane_it_moves_as_the_planar_robot():
-    """The same start (drifting and turning in the plane) and the same torques on the planar
-    joints: the spatial robot's torso and arms follow the planar robot's, and nothing leaves
-    the plane."""
+    """The two assets from the same start (drifting and turning in the plane) under the same
+    torques on the planar joints: the spatial robot's torso and arms follow the planar robot's,
+    and nothing leaves the plane."""
     h, steps = 1e-4, 5000
     integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spatial = build_spatial_robot(mass_kg=80.0, timestep_s=h)
-    ms, ids = spatial.model, spatial.ids
-    mp = _planar(h, integrator)
+    ms, mp = _asset(SPATIAL_ASSET, h, integrator), _asset(PLANAR_ASSET, h, integrator)
     ds, dp = mujoco.MjData(ms), mujoco.MjData(mp)
     v, omega = (1.07, 0.2), 0.15
     dp.qvel[mp.joint("torso_x").dofadr[0]], dp.qvel[mp.joint("torso_y").dofadr[0]] = v
     dp.qvel[mp.joint("torso_yaw").dofadr[0]] = omega
-    free = ids["torso_free_dof"]
-    ds.qvel[free : free + 2] = v
-    ds.qvel[free + 5] = omega  # about the torso's z axis (a free joint's rotation is in its own frame)
+    free_q, free_v = ms.joint("torso_free").qposadr[0], ms.joint("torso_free").dofadr[0]
+    ds.qvel[free_v : free_v + 2] = v
+    ds.qvel[free_v + 5] = omega  # about the torso's z axis (a free joint's rotation is in its own frame)
     for a in ARMS:
         for j, q in (("shoulder", 0.3), ("elbow", -0.6 if a == "left" else 0.6), ("wrist", 0.2)):
-            dp.qpos[mp.joint(f"{j}_{a}").qposadr[0]] = ds.qpos[ids[f"{j}_{a}_qpos"]] = q
+            dp.qpos[mp.joint(f"{j}_{a}").qposadr[0]] = ds.qpos[ms.joint(f"{j}_{a}").qposadr[0]] = q
     for k in range(steps):
-        tau = _torques(k * h)
-        for name, value in tau.items():
+        for name, value in _torques(k * h).items():
             dp.ctrl[mp.actuator(f"{name}_motor").id] = ds.ctrl[ms.actuator(f"{name}_motor").id] = value
         mujoco.mj_step(mp, dp)
         mujoco.mj_step(ms, ds)
-    qs = ds.qpos
-    w, x, y, z = qs[spatial.torso_quat_qpos()]
-    yaw = 2.0 * np.arctan2(z, w)
+    w, x, y, z = ds.qpos[free_q + 3 : free_q + 7]
     assert abs(x) < 1e-12 and abs(y) < 1e-12  # no roll or pitch
-    assert abs(qs[ids["torso_free_qpos"] + 2]) < 1e-12  # no vertical motion
-    np.testing.assert_allclose(qs[ids["torso_free_qpos"] : ids["torso_free_qpos"] + 2], dp.qpos[:2], atol=1e-9)
-    assert yaw == pytest.approx(dp.qpos[mp.joint("torso_yaw").qposadr[0]], abs=1e-9)
+    assert abs(ds.qpos[free_q + 2]) < 1e-12  # no vertical motion
+    np.testing.assert_allclose(ds.qpos[free_q : free_q + 2], dp.qpos[:2], atol=1e-9)
+    assert 2.0 * np.arctan2(z, w) == pytest.approx(dp.qpos[mp.joint("torso_yaw").qposadr[0]], abs=1e-9)
     for a in ARMS:
-        assert abs(qs[ids[f"shoulder_pitch_{a}_qpos"]]) < 1e-12
+        assert abs(ds.qpos[ms.joint(f"shoulder_pitch_{a}").qposadr[0]]) < 1e-12
         for j in ("shoulder", "elbow", "wrist"):
-            assert qs[ids[f"{j}_{a}_qpos"]] == pytest.approx(dp.qpos[mp.joint(f"{j}_{a}").qposadr[0]], abs=1e-9)
+            assert ds.qpos[ms.joint(f"{j}_{a}").qposadr[0]] == pytest.approx(
+                dp.qpos[mp.joint(f"{j}_{a}").qposadr[0]], abs=1e-9
+            )
 
 
-def _spin_up(robot, steps: int, torque_scale: float = 1.0) -> list[tuple[np.ndarray, np.ndarray]]:
+def _spin_up(model: mujoco.MjModel, steps: int) -> list[tuple[np.ndarray, np.ndarray]]:
     """Drive every motor (the shoulders' pitch too, so the robot moves in 3D), free-floating
     with no contact; the momentum after each step."""
-    m, ids = robot.model, robot.ids
-    d = mujoco.MjData(m)
-    d.qvel[ids["torso_free_dof"] : ids["torso_free_dof"] + 6] = (1.0, 0.3, -0.2, 0.1, -0.05, 0.2)
+    d = mujoco.MjData(model)
+    free = model.joint("torso_free").dofadr[0]
+    d.qvel[free : free + 6] = (1.0, 0.3, -0.2, 0.1, -0.05, 0.2)
     for a in ARMS:  # elbows flexed, away from their limits (a limit is a constraint, not a torque)
-        d.qpos[ids[f"elbow_{a}_qpos"]] = -0.8 if a == "left" else 0.8
-    motors = [m.actuator(f"{j}_{a}_motor").id for a in ARMS for j in SPATIAL_DRIVEN_JOINTS]
+        d.qpos[model.joint(f"elbow_{a}").qposadr[0]] = -0.8 if a == "left" else 0.8
+        wrist = model.joint(f"wrist_{a}").qposadr[0]
+        d.qpos[wrist] = model.qpos_spring[wrist]  # relaxed: its stiff spring is not set ringing
+    motors = [model.actuator(f"{j}_{a}_motor").id for a in ARMS for j in DRIVEN]
     out = []
-    h = m.opt.timestep
+    h = model.opt.timestep
     for k in range(steps):
-        t = k * h
         for i, motor in enumerate(motors):
-            d.ctrl[motor] = torque_scale * 4.0 * np.sin((3.0 + i) * t + i)
-        mujoco.mj_step(m, d)
-        out.append(momentum(m, d, ids["torso"]))
+            d.ctrl[motor] = 4.0 * np.sin((3.0 + i) * k * h + i)
+        mujoco.mj_step(model, d)
+        out.append(_momentum(model, d))
     return out
 
 
 def test_internal_torques_conserve_linear_and_angular_momentum():
-    """Driven in 3D with no contact, by RK4 (whose error is far below the tolerances)."""
-    robot = build_spatial_robot(mass_kg=80.0, timestep_s=1e-4, integrator="rk4")
-    history = _spin_up(robot, 4000)
+    """Driven in 3D with no contact (the hand-contact actuators idle), by RK4, whose error is
+    far below the tolerances."""
+    model = _spatial(1e-4)
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    history = _spin_up(model, 4000)
     p0, l0 = history[0]
     assert np.linalg.norm(p0) > 50.0 and np.linalg.norm(l0) > 0.5  # a real drift and spin
     for p, ang in history:
@@ -137,8 +135,7 @@ def test_momentum_error_of_the_default_integrator_converges_with_the_step():
     """implicitfast (the default physics' integrator) keeps the momentum to first order."""
     errors = []
     for h in (2e-4, 1e-4, 5e-5):
-        robot = build_spatial_robot(mass_kg=80.0, timestep_s=h)
-        history = _spin_up(robot, int(round(0.4 / h)))
+        history = _spin_up(_spatial(h), int(round(0.4 / h)))
         p0, l0 = history[0]
         errors.append(max(np.linalg.norm(p - p0) + np.linalg.norm(ang - l0) for p, ang in history))
     assert errors[0] > errors[1] > errors[2]
@@ -152,7 +149,7 @@ def test_energy_is_conserved_without_damping():
     for h in (2e-4, 1e-4):
         spec = mujoco.MjSpec.from_file(str(SPATIAL_ASSET))
         for j in spec.joints:
-            j.damping = [0.0] * len(j.damping) if hasattr(j.damping, "__len__") else 0.0
+            j.damping = [0.0] * len(j.damping)
         spec.option.timestep = h
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
         spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
@@ -177,10 +174,9 @@ def test_energy_is_conserved_without_damping():
 
 @pytest.fixture(scope="module")
 def b1_both():
-    from astropark import ParkingConfig
     from astropark.experiments.parking import run_parking
 
-    return run_parking(ParkingConfig()), run_parking(ParkingConfig().replace({"robot.model": "spatial"}))
+    return run_parking(ParkingConfig()), run_parking(ParkingConfig().replace(SPATIAL))
 
 
 @pytest.mark.slow
@@ -199,17 +195,12 @@ def test_the_spatial_robot_parks_b1_as_the_planar_robot(b1_both):
 
 
 def test_the_robot_kind_must_match_its_mjcf():
-    from astropark import ParkingConfig
-    from astropark.simulation import build_robot_for
-
     with pytest.raises(RobotModelError, match="robot.model = 'planar'"):
-        build_robot_for(ParkingConfig().replace({"robot.model": "spatial", "robot.mjcf": str(PLANAR_ASSET)}))
+        build_robot_for(ParkingConfig().replace({**SPATIAL, "robot.mjcf": str(PLANAR_ASSET)}))
     with pytest.raises(RobotModelError, match="robot.model = 'spatial'"):
         build_robot_for(ParkingConfig().replace({"robot.mjcf": str(SPATIAL_ASSET)}))
 
 
 def test_an_arrival_out_of_the_plane_is_refused_for_the_spatial_robot_too():
-    from astropark import ParkingConfig
-
     with pytest.raises(ParameterError, match="scenario.v_z_m_s must be 0: the wall's contact law"):
-        ParkingConfig().replace({"robot.model": "spatial", "scenario.v_z_m_s": 0.3})
+        ParkingConfig().replace({**SPATIAL, "scenario.v_z_m_s": 0.3})
