@@ -14,7 +14,7 @@ from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from ..metrics.failure import Failure
 from ..trials.record import ParkingRecord
 from ..trials.trial import Trial
-from .torso import torso_yaw_rad
+from .torso import roll_pitch_rad, torso_yaw_rad
 
 _J = ARM_JOINTS
 #: The touchdown, drive and centre-of-mass columns (written as one group per tick).
@@ -30,6 +30,9 @@ _CONTROL_COLUMNS = (
     "sensed_vx_m_s",
     "attitude_limited",
 )
+#: The torso's motion out of the x-y plane (0 on a planar robot): height, vertical speed, roll
+#: about x and pitch about y (z-y-x Euler angles of its orientation).
+_SPATIAL_COLUMNS = ("torso_z_m", "torso_vz_m_s", "torso_roll_rad", "torso_pitch_rad")
 #: The columns of a trajectory, SI units in the names.
 LOG_COLUMNS: tuple[str, ...] = (
     "time_s",
@@ -55,6 +58,7 @@ LOG_COLUMNS: tuple[str, ...] = (
     "expected_velocity_m_s",
     "lambda",
     *_CONTROL_COLUMNS,
+    *_SPATIAL_COLUMNS,
 )
 
 
@@ -129,7 +133,9 @@ class TickLogger:
 
     def __init__(self, log: TrajectoryLog, ids: dict[str, int], wall_x_m: float) -> None:
         # one assignment per tick: the values in this order, into these columns
-        self._row = log.row_writer((*_STATE_COLUMNS, *_TORQUE_COLUMNS, *_CONTROL_COLUMNS, *_CONTACT_COLUMNS))
+        self._row = log.row_writer(
+            (*_STATE_COLUMNS, *_TORQUE_COLUMNS, *_CONTROL_COLUMNS, *_CONTACT_COLUMNS, *_SPATIAL_COLUMNS)
+        )
         self._motor_dofs = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ACTUATED_JOINTS]
         self._torso = ids["torso"]
         # a free torso has no yaw entry in qpos: its yaw is read from its orientation
@@ -149,8 +155,12 @@ class TickLogger:
         """Log ``data`` (MuJoCo state), ``out`` (the controller's output), ``hands`` (the contact),
         ``applied`` (the four motor torques the drives give, N m) and ``readings`` (the sensors)."""
         q, v = data.qpos[self._q].tolist(), data.qvel[self._v].tolist()
+        spatial = (0.0, 0.0, 0.0, 0.0)
         if self._free:
             q[2] = torso_yaw_rad(data.qpos, self._ids)
+            ids = self._ids
+            roll, pitch = roll_pitch_rad(data.qpos, ids)
+            spatial = (float(data.qpos[ids["torso_z_qpos"]]), float(data.qvel[ids["torso_z_dof"]]), roll, pitch)
         qd = data.qvel[self._motor_dofs].tolist()
         rng = readings.hand_range_m
         fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall
@@ -193,6 +203,8 @@ class TickLogger:
                 out.expected_force_n,
                 out.expected_velocity_m_s,
                 out.lam,
+                # out of the plane
+                *spatial,
             ),
         )
 
