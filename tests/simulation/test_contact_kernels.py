@@ -9,6 +9,7 @@ from astropark.config import ContactParams
 from astropark.simulation.contact import friction_coefficient, friction_slope, normal_force
 from astropark.simulation.contact_kernels import (
     LAW_FIELDS,
+    friction_2d,
     friction_and_slope,
     implicit_contact_apply,
     implicit_contact_record,
@@ -65,7 +66,7 @@ def _actuator_arrays(delta: float, v: float, w: float):
 def test_rigid_hand_actuators_carry_the_law_and_its_implicit_parts():
     delta, v, w = 2e-4, 0.05, 1e-3
     length, velocity, ctrl, bias, acts = _actuator_arrays(delta, v, w)
-    applied, state = np.zeros((2, 4)), np.zeros((2, 2))
+    applied, state = np.zeros((2, 6)), np.zeros((2, 2))
     mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), state, applied)
     assert mask == 0b1001  # the left hand carries a force; the right one is 1 cm out of the wall
     f = normal_force(delta, v, P)
@@ -82,17 +83,18 @@ def test_rigid_hand_actuators_carry_the_law_and_its_implicit_parts():
     fn, ft = np.zeros(2), np.zeros(2)
     # each actuator's moment row picks one velocity (actuator i: qvel[i]), as a site's Jacobian row
     qvel, moment, one_each = np.array([v, w, 0.2, 0.0]), np.ones(4), np.arange(4, dtype=np.int32)
-    total = implicit_contact_record(qvel, moment, one_each, np.ones(4, dtype=np.int32), one_each, acts, applied, fn, ft)
+    nnz, fz = np.ones(4, dtype=np.int32), np.zeros(2)
+    total = implicit_contact_record(qvel, moment, one_each, nnz, one_each, acts, applied, fn, ft, fz)
     assert total == pytest.approx(f + 0.5 * H * stiffness * v, rel=1e-12) and fn[0] == total and fn[1] == 0.0
     assert ft[0] == pytest.approx(mu * f, rel=1e-9)  # at the same slip the linearisation is exact
 
 
 def test_a_hand_out_of_the_wall_is_flagged():
     length, velocity, ctrl, bias, acts = _actuator_arrays(-5e-4, 0.0, 0.0)
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), np.zeros((2, 4)))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), np.zeros((2, 6)))
     assert mask == 0b1010  # both tips more than the clearance out of the wall
     state = np.zeros((2, 2))
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, np.zeros((2, 4)))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, np.zeros((2, 6)))
     assert mask == 0b1010 and not state.any()  # relaxed pads out of reach: no compression
 
 
@@ -100,9 +102,53 @@ def test_a_pressed_palm_advances_its_compression_as_the_solver_does():
     delta, v = 0.01, 0.3
     length, velocity, ctrl, bias, acts = _actuator_arrays(delta, v, 0.0)
     state = np.array([[0.005, 0.2], [0.0, 0.0]])
-    applied = np.zeros((2, 4))
+    applied = np.zeros((2, 6))
     mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, applied)
     f, e1, r = palm_solve(delta, v, 0.005, 0.2, H, *PAD, *LAW)
     assert mask & 1 and f > 0.0
     assert (state[0, 0], state[0, 1]) == (e1, r)
     assert applied[0, 0] == f and applied[0, 1] == 0.0  # the pad's force is applied explicitly
+
+
+@pytest.mark.parametrize("w", [-4e-3, -1e-3, 0.0, 2e-3, 5e-3, 0.05])
+def test_friction_2d_along_the_wall_is_the_planar_law(w):
+    f_y, f_z, d_y, d_z = friction_2d(w, 0.0, 80.0, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    mu, d = friction_and_slope(w, 80.0, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    assert f_y == pytest.approx(mu * 80.0, rel=1e-12, abs=1e-12) and f_z == 0.0
+    if w != 0.0:
+        assert d_y == pytest.approx(d, rel=1e-9, abs=1e-9)  # the tangent along the slip
+        assert d_z == pytest.approx(abs(mu) * 80.0 / abs(w), rel=1e-12)  # the secant across it
+    else:
+        assert d_y == d_z == pytest.approx(1.5 * P.mu_s * 80.0 / P.v_stiction_m_s)
+    assert d_y >= 0.0 and d_z >= 0.0
+
+
+@pytest.mark.parametrize("angle", [0.3, 1.2, 2.5, -2.0])
+@pytest.mark.parametrize("speed", [1e-3, 6e-3, 0.1])
+def test_friction_2d_is_isotropic(angle, speed):
+    wy, wz = speed * np.cos(angle), speed * np.sin(angle)
+    f_y, f_z, _, _ = friction_2d(wy, wz, 80.0, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    mu, _ = friction_and_slope(speed, 80.0, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    assert np.hypot(f_y, f_z) == pytest.approx(abs(mu) * 80.0, rel=1e-12)
+    assert f_y * wy + f_z * wz < 0.0  # it opposes the slip
+    assert f_y * wz - f_z * wy == pytest.approx(0.0, abs=1e-9)  # along it
+
+
+def test_a_vertical_actuator_carries_the_vertical_friction():
+    delta, v, wy, wz = 2e-4, 0.05, 1e-3, -2e-3
+    length = np.array([delta, 0.0, 0.0, -0.01, 0.0, 0.0])
+    velocity = np.array([v, wy, wz, 0.2, 0.0, 0.0])
+    ctrl, bias = np.zeros(6), np.zeros((6, 10))
+    acts = np.array([[0, 1, 2], [3, 4, 5]], dtype=np.int64)
+    applied = np.zeros((2, 6))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), applied)
+    assert mask & 1
+    f = applied[0, 0] + applied[0, 1] * v  # the normal force the step starts with (its explicit part)
+    f_start = normal_force(delta, v, P)
+    f_y, f_z, d_y, d_z = friction_2d(wy, wz, f_start, P.mu_s, P.mu_k, P.v_stiction_m_s, P.v_friction_m_s)
+    assert (ctrl[1], bias[1, 2], ctrl[2], bias[2, 2]) == pytest.approx((f_y + d_y * wy, -d_y, f_z + d_z * wz, -d_z))
+    fn, ft, fz = np.zeros(2), np.zeros(2), np.zeros(2)
+    qvel, moment, one_each = velocity.copy(), np.ones(6), np.arange(6, dtype=np.int32)
+    implicit_contact_record(qvel, moment, one_each, np.ones(6, dtype=np.int32), one_each, acts, applied, fn, ft, fz)
+    assert (ft[0], fz[0]) == pytest.approx((f_y, f_z), rel=1e-9)  # at the same slip the linearisation is exact
+    assert f > 0.0 and not applied[1].any()

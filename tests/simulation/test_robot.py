@@ -247,7 +247,7 @@ def test_missing_file_and_unloadable_file(tmp_path):
 def test_sensors_site_and_wall_are_added_where_missing(tmp_path):
     import re
 
-    from astropark.simulation.robot import SENSORS, mjcf_path
+    from astropark.simulation.robot import SENSORS, YAW_SENSORS, mjcf_path
 
     text = mjcf_path(RobotConfig()).read_text()
     text = re.sub(r"<sensor>.*</sensor>", "", text, flags=re.S)
@@ -257,7 +257,7 @@ def test_sensors_site_and_wall_are_added_where_missing(tmp_path):
     src.write_text(text)
     r = _robot(robot={"mjcf": str(src)})
     names = {mujoco.mj_id2name(r.model, mujoco.mjtObj.mjOBJ_SENSOR, i) for i in range(r.model.nsensor)}
-    assert names == set(SENSORS)
+    assert names == set(SENSORS) | {YAW_SENSORS[False][0]}  # the planar torso's yaw joint sensor
     ref = _robot()
     np.testing.assert_array_equal(r.qpos0, ref.qpos0)
     assert r.s_max_m == ref.s_max_m

@@ -5,6 +5,7 @@ Same mathematics as :mod:`astropark.simulation.contact` (the tests hold them equ
 - :func:`palm_solve`: the compliant palm's series balance with the IMPACT law over one step
   (what :func:`astropark.simulation.contact.make_palm_solver` binds);
 - :func:`friction_and_slope`: ADAMS's friction coefficient and its damping -mu'(w) f_n;
+- :func:`friction_2d`: the same, isotropic in a wall's plane (a spatial robot's hands);
 - :func:`implicit_contact_apply`: both hands' contact actuators of ``physics.mode = "implicit"``
   set for the step under way, in one call (see
   :class:`astropark.simulation.hand_contact.ImplicitHandContact`).
@@ -107,6 +108,28 @@ def friction_and_slope(w, f_n, mu_s, mu_k, vs, vd):
     return (-mu_k if w > 0.0 else mu_k), 0.0
 
 
+@_jit
+def friction_2d(wy, wz, f_n, mu_s, mu_k, vs, vd):
+    """Isotropic ADAMS friction at the slip (``wy``, ``wz``) on a wall, m/s, under ``f_n``, N
+    -> (f_y, f_z, D_yy, D_zz): the force mu(|w|) f_n along the slip (its signed coefficient of
+    the slip speed, :func:`friction_and_slope`) and the diagonal of its damping matrix -df/dw.
+
+    That matrix is D_t u u^T + D_s (1 - u u^T) with u the slip's direction, D_t = -mu'(|w|) f_n
+    along it (0 where the planar law leaves the slope explicit) and D_s = -mu(|w|) f_n / |w| >= 0
+    across it (the secant); the off-diagonal terms stay explicit. At zero slip both are the
+    slope through zero, 1.5 mu_s f_n / v_s."""
+    s = math.sqrt(wy * wy + wz * wz)
+    if s == 0.0:
+        d0 = 1.5 * mu_s / vs * f_n
+        return 0.0, 0.0, d0, d0
+    mu, d_t = friction_and_slope(s, f_n, mu_s, mu_k, vs, vd)
+    d_s = -mu * f_n / s
+    uy = wy / s
+    uz = wz / s
+    f = mu * f_n
+    return f * uy, f * uz, d_t * uy * uy + d_s * uz * uz, d_t * uz * uz + d_s * uy * uy
+
+
 #: :func:`implicit_contact_apply`'s ``law`` vector: its entries, in order.
 LAW_FIELDS = (
     "k_n_per_m_e",
@@ -131,10 +154,12 @@ def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, 
     """Set both hands' contact actuators for the step under way (after ``mj_step1``).
 
     ``length``, ``velocity``, ``ctrl``: the model's actuator arrays; ``bias``: its
-    ``actuator_biasprm``; ``acts`` (2, 2): each hand's (normal, tangential) actuator ids; ``law``:
-    the values of :data:`LAW_FIELDS` (a palm travel of 0: rigid hands); ``palm_state`` (2, 2):
-    each hand's pad compression, m, and rate, m/s, advanced here; ``applied`` (2, 4): each hand's
-    (explicit normal force, implicit normal damping, friction offset, friction damping), set here.
+    ``actuator_biasprm``; ``acts`` (2, 2): each hand's (normal, tangential) actuator ids, or
+    (2, 3) with a vertical one (a spatial robot: the friction is isotropic in the wall's plane,
+    :func:`friction_2d`); ``law``: the values of :data:`LAW_FIELDS` (a palm travel of 0: rigid
+    hands); ``palm_state`` (2, 2): each hand's pad compression, m, and rate, m/s, advanced here;
+    ``applied`` (2, 6): each hand's (explicit normal force, implicit normal damping, friction
+    offset and damping along the wall, the same vertically), set here.
 
     Returns a bit mask: bit 2i, hand i carries a force this step (its Jacobian is needed); bit
     2i + 1, hand i (its pad's surface, with a palm) is out of the wall by more than the clearance.
@@ -174,33 +199,46 @@ def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, 
         elif delta < -clearance:
             mask |= 2 << (2 * i)  # the tip is out of the wall
         if f <= 0.0:
-            ctrl[n] = 0.0
-            ctrl[t] = 0.0
-            bias[n, 2] = 0.0
-            bias[t, 2] = 0.0
-            applied[i, 0] = 0.0
-            applied[i, 1] = 0.0
-            applied[i, 2] = 0.0
-            applied[i, 3] = 0.0
+            for col in range(acts.shape[1]):
+                ctrl[acts[i, col]] = 0.0
+                bias[acts[i, col], 2] = 0.0
+            for col in range(6):
+                applied[i, col] = 0.0
             continue
         mask |= 1 << (2 * i)
-        mu, d_imp = friction_and_slope(w, f, mu_s, mu_k, vs, vd)
-        off = mu * f + d_imp * w
         ctrl[n] = -f_exp
         bias[n, 2] = -c_imp
-        ctrl[t] = off
-        bias[t, 2] = -d_imp
         applied[i, 0] = f_exp
         applied[i, 1] = c_imp
-        applied[i, 2] = off
-        applied[i, 3] = d_imp
+        if acts.shape[1] == 2:
+            mu, d_imp = friction_and_slope(w, f, mu_s, mu_k, vs, vd)
+            off = mu * f + d_imp * w
+            ctrl[t] = off
+            bias[t, 2] = -d_imp
+            applied[i, 2] = off
+            applied[i, 3] = d_imp
+        else:
+            z = acts[i, 2]
+            wz = velocity[z]
+            f_y, f_z, d_y, d_z = friction_2d(w, wz, f, mu_s, mu_k, vs, vd)
+            off_y = f_y + d_y * w
+            off_z = f_z + d_z * wz
+            ctrl[t] = off_y
+            bias[t, 2] = -d_y
+            ctrl[z] = off_z
+            bias[z, 2] = -d_z
+            applied[i, 2] = off_y
+            applied[i, 3] = d_y
+            applied[i, 4] = off_z
+            applied[i, 5] = d_z
     return mask
 
 
 @_jit
-def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn, ft):
+def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn, ft, fz):
     """The forces the step applied (after ``mj_step2``): each hand's normal force into ``fn``
-    (N, >= 0) and friction into ``ft`` (N). Returns the total normal force, N.
+    (N, >= 0), its friction along the wall into ``ft`` and (``acts`` with a vertical actuator)
+    vertically into ``fz``, N. Returns the total normal force, N.
 
     The implicit step used the start-of-step transmission: the force it applied is the law at
     the actuator's moment row (still the step's start, ``actuator_moment`` with its sparse
@@ -213,6 +251,7 @@ def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied,
         if c_imp0 == 0.0 and f_exp0 == 0.0:
             fn[i] = 0.0
             ft[i] = 0.0
+            fz[i] = 0.0
             continue
         v = 0.0
         w = 0.0
@@ -225,6 +264,12 @@ def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied,
         f = f_exp0 + c_imp0 * v
         fn[i] = f if f > 0.0 else 0.0
         ft[i] = off0 - d_imp0 * w
+        if acts.shape[1] == 3:
+            z = acts[i, 2]
+            wz = 0.0
+            for j in range(rowadr[z], rowadr[z] + rownnz[z]):
+                wz += moment[j] * qvel[colind[j]]
+            fz[i] = applied[i, 4] - applied[i, 5] * wz
         total += fn[i]
     return total
 

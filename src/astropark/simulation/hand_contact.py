@@ -28,6 +28,8 @@ class _ContactRecords:
         #: per hand (left, right), the last step's normal and tangential forces, N
         self._fn = np.zeros(2)
         self._ft = np.zeros(2)
+        #: per hand, the last step's vertical friction (a spatial robot's hands), N
+        self._fz = np.zeros(2)
         self.peak_total_normal_n = 0.0
         self.touched_at_s: dict[str, float] = {}
         self.lost_contact = {a: False for a in ARMS}
@@ -45,6 +47,11 @@ class _ContactRecords:
     def tangential_force_n(self) -> dict[str, float]:
         """Per hand, the last step's friction on it along +y, N."""
         return dict(zip(ARMS, self._ft.tolist(), strict=True))
+
+    @property
+    def vertical_force_n(self) -> dict[str, float]:
+        """Per hand, the last step's friction on it along +z, N (0 but on a spatial robot)."""
+        return dict(zip(ARMS, self._fz.tolist(), strict=True))
 
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n` and :attr:`lost_contact`."""
@@ -215,13 +222,14 @@ class ImplicitHandContact(_ContactRecords):
                 "palm_travel_m": pad.travel_m,
             }
         )
-        names = [(f"contact_normal_{a}", f"contact_tangential_{a}") for a in ARMS]
-        acts = np.array([[actuator_ids[n], actuator_ids[t]] for n, t in names], dtype=np.int64)
+        # a spatial robot's hands also carry a vertical friction actuator (isotropic friction)
+        axes = ["normal", "tangential"] + (["vertical"] if actuator_ids.get("contact_vertical_left", -1) >= 0 else [])
+        acts = np.array([[actuator_ids[f"contact_{axis}_{a}"] for axis in axes] for a in ARMS], dtype=np.int64)
         length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
-        fn2, ft2 = self._fn, self._ft
+        fn2, ft2, fz2 = self._fn, self._ft, self._fz
         # per hand, the law as set for the step under way: (explicit normal force, normal implicit
         # damping, friction offset, friction damping); its applied value is known at the step's end
-        applied = np.zeros((2, 4))
+        applied = np.zeros((2, 6))
         palm_state = np.zeros((2, 2))  # per hand: the pad's compression, m, and its rate, m/s
         comp, comp_rate = self.palm_compression_m, self.palm_rate_m_s
         kernel_apply, kernel_record = implicit_contact_apply, implicit_contact_record
@@ -230,7 +238,7 @@ class ImplicitHandContact(_ContactRecords):
         left, right = ARMS
 
         def after_step() -> None:
-            total = kernel_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn2, ft2)
+            total = kernel_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn2, ft2, fz2)
             if total > 0.0:
                 if len(touched) < 2:
                     for arm, f in zip(ARMS, fn2.tolist(), strict=True):

@@ -380,18 +380,18 @@ def _ensure_sensors_and_wall(spec: mujoco.MjSpec, model: mujoco.MjModel, palm_tr
 #: The hand-contact actuators of ``physics.mode = "implicit"``: name -> (hand tip site, gear).
 #: Site transmission at the tip with the wall surface as ``refsite``: their length is the tip's
 #: position in the wall frame (x: penetration, y: along the wall) and their velocity its rate.
-def contact_actuators() -> dict[str, tuple[str, list[float]]]:
-    return {
-        f"contact_{axis}_{side}": (f"hand_tip_{side}", gear)
-        for side in ARMS
-        for axis, gear in (("normal", [1.0, 0, 0, 0, 0, 0]), ("tangential", [0, 1.0, 0, 0, 0, 0]))
-    }
+#: A spatial robot's hands also have a vertical one (z: up the wall).
+def contact_actuators(spatial: bool = True) -> dict[str, tuple[str, list[float]]]:
+    axes = [("normal", [1.0, 0, 0, 0, 0, 0]), ("tangential", [0, 1.0, 0, 0, 0, 0])]
+    if spatial:
+        axes.append(("vertical", [0, 0, 1.0, 0, 0, 0]))
+    return {f"contact_{axis}_{side}": (f"hand_tip_{side}", gear) for side in ARMS for axis, gear in axes}
 
 
-def _add_contact_actuators(spec: mujoco.MjSpec) -> None:
+def _add_contact_actuators(spec: mujoco.MjSpec, spatial: bool) -> None:
     """Affine actuators force = ctrl - c v: the contact law's spring and rest in ``ctrl``, its
     stiff damping in the velocity bias, which ``implicitfast`` integrates implicitly."""
-    for name, (site, gear) in contact_actuators().items():
+    for name, (site, gear) in contact_actuators(spatial).items():
         if spec.actuator(name) is not None:
             raise RobotModelError(f"the actuator name {name!r} is reserved for the hand contact")
         act = spec.add_actuator(name=name, target=site, refsite="wall_surface", gear=gear)
@@ -437,7 +437,7 @@ def build_robot(
     palm = _palm(model, robot, source)
     _ensure_sensors_and_wall(spec, model, palm.travel_m)
     if physics.mode == "implicit":
-        _add_contact_actuators(spec)
+        _add_contact_actuators(spec, has_free_torso(model))
     model = spec.compile()
     geom = _geometry(model, source)
     if not robot.initial_elbow_flexion_rad < geom.elbow_limit_rad:
