@@ -201,6 +201,29 @@ def test_the_robot_kind_must_match_its_mjcf():
         build_robot_for(ParkingConfig().replace({"robot.mjcf": str(SPATIAL_ASSET)}))
 
 
-def test_an_arrival_out_of_the_plane_is_refused_for_the_spatial_robot_too():
-    with pytest.raises(ParameterError, match="scenario.v_z_m_s must be 0: the wall's contact law"):
-        ParkingConfig().replace({**SPATIAL, "scenario.v_z_m_s": 0.3})
+def test_the_spatial_robot_may_drift_vertically_but_starts_level():
+    ParkingConfig().replace({**SPATIAL, "scenario.v_z_m_s": 0.3})
+    with pytest.raises(ParameterError, match="scenario.roll_rad must be 0 .the spatial robot starts level"):
+        ParkingConfig().replace({**SPATIAL, "scenario.roll_rad": 0.05})
+    with pytest.raises(ParameterError, match="scenario.v_z_m_s must be 0 for a planar robot"):
+        ParkingConfig().replace({"scenario.v_z_m_s": 0.3})
+
+
+@pytest.mark.slow
+def test_without_a_grasp_a_vertical_drift_pitches_the_robot_off_the_wall():
+    """The paper's claim for 3D: the hands' friction can take out a vertical drift as it does a
+    lateral one, but its moment about the centre of mass (the hands d_x ahead of it) turns the
+    body in pitch, and two hands pressing on a flat wall at one height have no lever to cancel
+    it. B.1 with v_z = 0.3 m/s: the robot pitches past 30 deg and a hand comes off; it does
+    not park. (A grasp's torsion about a horizontal rail is that moment.)"""
+    from astropark.experiments.parking import run_parking
+
+    res = run_parking(ParkingConfig().replace({**SPATIAL, "scenario.v_z_m_s": 0.3}))
+    s = res.summary
+    assert not s.outcome.parked
+    assert s.final_pitch_deg > 30.0 and abs(s.final_roll_deg) < 1e-6  # it turns about y only
+    t = res.trajectory
+    # the hands did carry vertical friction: the torso's vertical speed fell while they held
+    k = int(np.argmax((t["fn_left_n"] > 0).to_numpy()))
+    assert t["torso_vz_m_s"].iloc[k : k + 150].min() < 0.29
+    assert abs(t["torso_pitch_rad"].iloc[k]) < 1e-3  # level when it landed

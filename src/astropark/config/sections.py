@@ -145,12 +145,12 @@ class ScenarioConfig(_Section):
     def require_in_plane(self, robot_model: str = "planar") -> None:
         """Refuse an arrival out of the x-y plane: any of :data:`OUT_OF_PLANE_KEYS` that is not
         0 (:class:`ParameterError` naming the first). A planar robot cannot leave the plane; the
-        spatial robot can, but the wall's contact law and the controller act in the plane."""
-        why = {
-            "planar": "0 for a planar robot (it moves in x, y and yaw only)",
-            "spatial": "0: the wall's contact law and the controller act in the x-y plane",
-        }[robot_model]
-        for key in OUT_OF_PLANE_KEYS:
+        spatial robot may drift vertically (``v_z_m_s``), and starts level."""
+        keys: tuple[str, ...] = OUT_OF_PLANE_KEYS
+        why = "0 for a planar robot (it moves in x, y and yaw only)"
+        if robot_model == "spatial":  # it may drift vertically; it starts level and not turning
+            keys, why = OUT_OF_PLANE_KEYS[1:], "0 (the spatial robot starts level, not turning about x or y)"
+        for key in keys:
             if getattr(self, key) != 0.0:
                 self._fail(key, why)
 
@@ -318,6 +318,10 @@ class ControllerConfig(_Section):
             B.4 with the hands led toward the drift turned on at 0.064 rad/s without it). Scaled
             down as the yaw PD's damping is beyond ``attitude_latency_s`` of loop latency (with
             10 ms of delay the full brake lifted a hand at rest).
+        pitch_hold_kp_n_m_per_rad, pitch_hold_kd_n_m_s_per_rad: the spatial robot's shoulder-pitch
+            drives hold each arm in the torso's x-y plane with this joint PD (within the
+            shoulder's torque and speed limits): the arms' stiffness out of the plane, through
+            which the hands' vertical friction stops a vertical drift.
         kind: the parking policy (:mod:`astropark.control.policies`): ``humanoid`` (this
             package's controller), ``paper`` (the paper's controller as printed),
             ``impedance`` (a critically damped spring-damper tuned to the expected travel) or
@@ -370,6 +374,8 @@ class ControllerConfig(_Section):
     rest_ramp_s: float = 0.05
     rest_damping_n_s_per_m: float = 300.0
     rest_joint_damping_n_m_s_per_rad: float = 20.0
+    pitch_hold_kp_n_m_per_rad: float = 1000.0
+    pitch_hold_kd_n_m_s_per_rad: float = 60.0
     velocity_feedback: str = "auto"
     kind: str = "humanoid"
     mass_error: float = 0.0
@@ -411,6 +417,8 @@ class ControllerConfig(_Section):
             "rest_damping_n_s_per_m",
             "rest_joint_damping_n_m_s_per_rad",
             "attitude_min_force_n",
+            "pitch_hold_kp_n_m_per_rad",
+            "pitch_hold_kd_n_m_s_per_rad",
         )
         self._finite("lambda_max")
         if not self.lambda_max > max(1.0, self.lambda_min):

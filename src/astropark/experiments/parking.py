@@ -20,6 +20,7 @@ import pandas as pd
 from ..config import ParkingConfig, PhysicsConfig
 from ..constants import ACTUATED_JOINTS, ARMS
 from ..control import ArmKinematics, build_controller
+from ..control.pitch_hold import PitchHold
 from ..control.torque_limits import JointLimits
 from ..control.touchdown import TouchdownControl, build_touchdown
 from ..errors import FeatureError, ParameterError, UnstableStepError
@@ -183,7 +184,10 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
     # record; it is not filtered (it may be too short for the filter).
     cleaned = robot_rec if failure is not None else prepare_trial(traj.to_trial(), check_consistency=False).record
     cleaned_features = rf if failure is not None else extract_features(cleaned, th)
-    final = {k: float(traj.column(f"torso_{k}")[-1]) for k in ("vx_m_s", "vy_m_s", "yaw_rad", "omega_rad_s")}
+    final = {
+        k: float(traj.column(f"torso_{k}")[-1])
+        for k in ("vx_m_s", "vy_m_s", "yaw_rad", "omega_rad_s", "vz_m_s", "roll_rad", "pitch_rad")
+    }
     robot_score = score(
         cleaned,
         human.record,
@@ -196,7 +200,14 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         failure = did_not_stop(duration_s, t_d_expected)
         robot_score = score(cleaned, human.record, human_features=human.features, failure=failure)
     if robot_score.failure is None:  # it stopped its approach; did it come to rest, square?
-        unsettled = not_settled(final["vx_m_s"], final["vy_m_s"], math.degrees(final["yaw_rad"]))
+        unsettled = not_settled(
+            final["vx_m_s"],
+            final["vy_m_s"],
+            math.degrees(final["yaw_rad"]),
+            final_vz_m_s=final["vz_m_s"],
+            final_roll_deg=math.degrees(final["roll_rad"]),
+            final_pitch_deg=math.degrees(final["pitch_rad"]),
+        )
         if unsettled is not None:
             failure = unsettled
             robot_score = score(cleaned, human.record, human_features=human.features, failure=failure)
@@ -231,8 +242,11 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         final_vx_m_s=final["vx_m_s"],
         final_vy_m_s=final["vy_m_s"],
         final_yaw_rate_rad_s=final["omega_rad_s"],
+        final_vz_m_s=final["vz_m_s"],
+        final_roll_deg=math.degrees(final["roll_rad"]),
+        final_pitch_deg=math.degrees(final["pitch_rad"]),
         braking_energy_j=robot.braking_energy_j,
-        arrival_energy_j=0.5 * sc.mass_kg * (sc.v_x_m_s**2 + sc.v_y_m_s**2),
+        arrival_energy_j=0.5 * sc.mass_kg * (sc.v_x_m_s**2 + sc.v_y_m_s**2 + sc.v_z_m_s**2),
         hand_slip_m=_hand_slip_m(traj),
         final_gap_m=final_gap,
         mean_normal_force_left_n=float(traj.column("fn_left_n")[k:].mean()),
@@ -364,6 +378,11 @@ def build_simulator(
         sensing=cfg.sensing,
         actuation_delay_s=cfg.actuators.delay_s,
         on_step=on_step,
+        pitch_hold=(
+            PitchHold(cfg.controller.pitch_hold_kp_n_m_per_rad, cfg.controller.pitch_hold_kd_n_m_s_per_rad)
+            if robot.ids.get("shoulder_pitch_left_motor", -1) >= 0
+            else None
+        ),
     )
     return sim, params
 

@@ -87,17 +87,26 @@ def hand_left_wall(final_gap_m: float) -> Failure | None:
     return None
 
 
-def not_settled(final_vx_m_s: float, final_vy_m_s: float, final_yaw_deg: float) -> Failure | None:
-    """A failure if the torso ends still moving (faster than :data:`REST_SPEED_M_S` along or
-    across the wall) or turned (beyond :data:`SQUARE_YAW_DEG`): it stopped its approach but did
-    not come to rest square at the wall."""
+def not_settled(
+    final_vx_m_s: float,
+    final_vy_m_s: float,
+    final_yaw_deg: float,
+    *,
+    final_vz_m_s: float = 0.0,
+    final_roll_deg: float = 0.0,
+    final_pitch_deg: float = 0.0,
+) -> Failure | None:
+    """A failure if the torso ends still moving (faster than :data:`REST_SPEED_M_S` along any
+    axis) or turned (beyond :data:`SQUARE_YAW_DEG` about any axis; roll, pitch and v_z are 0 on
+    a planar robot): it stopped its approach but did not come to rest square at the wall."""
     parts = [
         f"{name} {value:+.3f} m/s"
-        for name, value in (("v_x", final_vx_m_s), ("v_y", final_vy_m_s))
+        for name, value in (("v_x", final_vx_m_s), ("v_y", final_vy_m_s), ("v_z", final_vz_m_s))
         if not abs(value) < REST_SPEED_M_S
     ]
-    if not abs(final_yaw_deg) < SQUARE_YAW_DEG:
-        parts.append(f"yaw {final_yaw_deg:+.1f} deg")
+    for name, value in (("yaw", final_yaw_deg), ("roll", final_roll_deg), ("pitch", final_pitch_deg)):
+        if not abs(value) < SQUARE_YAW_DEG:
+            parts.append(f"{name} {value:+.1f} deg")
     if not parts:
         return None
     return Failure(

@@ -41,6 +41,8 @@ class RunSummary:
         arrival_energy_j: the arrival's kinetic energy, J (the whole body at v_x and v_y).
         final_yaw_rate_rad_s: the torso's turn rate at the end, rad/s (not part of the rest
             check: with the push gone a flat wall cannot stop a turn, so it is reported).
+        final_vz_m_s, final_roll_deg, final_pitch_deg: the torso's vertical speed, m/s, and its
+            roll and pitch, degrees, at the end (0 on a planar robot).
         hand_slip_m: largest travel of a hand tip along the wall, m.
         final_gap_m: largest hand-tip distance from the wall at the end, m.
         mean_normal_force_left_n, mean_normal_force_right_n: each hand's mean normal force, N.
@@ -89,6 +91,9 @@ class RunSummary:
     lateral_bound_ratio: float = math.nan
     lateral_lead_m: float = 0.0
     final_yaw_rate_rad_s: float = 0.0
+    final_vz_m_s: float = 0.0
+    final_roll_deg: float = 0.0
+    final_pitch_deg: float = 0.0
     braking_energy_j: float = math.inf
     arrival_energy_j: float = math.nan
     v_x_m_s: float = math.nan
@@ -129,6 +134,9 @@ class RunSummary:
             "final_vx_m_s": self.final_vx_m_s,
             "final_vy_m_s": self.final_vy_m_s,
             "final_yaw_rate_rad_s": self.final_yaw_rate_rad_s,
+            "final_vz_m_s": self.final_vz_m_s,
+            "final_roll_deg": self.final_roll_deg,
+            "final_pitch_deg": self.final_pitch_deg,
             "hand_slip_m": self.hand_slip_m,
             "final_gap_m": self.final_gap_m,
             "mean_normal_force_left_n": self.mean_normal_force_left_n,

@@ -525,8 +525,12 @@ def _apply_actuator_limits(spec: mujoco.MjSpec, actuators: ActuatorConfig) -> di
     Returns joint -> (peak torque N m, no-load speed rad/s)."""
     limits = {j: (actuators.torque_limit_n_m(j), actuators.speed_limit_rad_s(j)) for j in ACTUATED_JOINTS}
     for side in ARMS:
-        for j in ACTUATED_JOINTS:
-            motor = spec.actuator(f"{j}_{side}_motor")
+        # a spatial robot's shoulder-pitch drive has the shoulder's limits
+        motors = [(j, spec.actuator(f"{j}_{side}_motor")) for j in ACTUATED_JOINTS]
+        pitch = spec.actuator(f"shoulder_pitch_{side}_motor")
+        if pitch is not None:
+            motors.append(("shoulder", pitch))
+        for j, motor in motors:
             if math.isfinite(limits[j][0]):
                 motor.ctrllimited = True
                 motor.ctrlrange = [-limits[j][0], limits[j][0]]
@@ -559,4 +563,10 @@ def _ids(model: mujoco.MjModel) -> dict[str, int]:
     for name in contact_actuators():
         ids[name] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, name)  # -1 in reference mode
     ids.update(torso_ids(model))
+    for side in ARMS:  # the spatial robot's second shoulder joint (-1 on a planar robot)
+        jid = mujoco.mj_name2id(model, _OBJ.mjOBJ_JOINT, f"shoulder_pitch_{side}")
+        ids[f"shoulder_pitch_{side}_qpos"] = int(model.jnt_qposadr[jid]) if jid >= 0 else -1
+        ids[f"shoulder_pitch_{side}_dof"] = int(model.jnt_dofadr[jid]) if jid >= 0 else -1
+        motor = f"shoulder_pitch_{side}_motor"
+        ids[motor] = mujoco.mj_name2id(model, _OBJ.mjOBJ_ACTUATOR, motor)
     return ids

@@ -20,6 +20,7 @@ import mujoco
 from ..config import ContactParams, SensingConfig
 from ..constants import ACTUATED_JOINTS, ARMS, CONTROL_PERIOD_S, RK4_REFUSAL
 from ..control.controller import ControlOutput, SensorReadings
+from ..control.pitch_hold import PitchHold
 from ..control.protocol import Controller
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, no_contact, torso_hit_wall
@@ -55,6 +56,7 @@ class Simulator:
         sensing: SensingConfig | None = None,
         actuation_delay_s: float = 0.0,
         on_step: Callable[[mujoco.MjData], None] | None = None,
+        pitch_hold: PitchHold | None = None,
     ) -> None:
         require_positive("control_period_s", control_period_s)
         if not (math.isfinite(actuation_delay_s) and actuation_delay_s >= 0.0):
@@ -70,6 +72,8 @@ class Simulator:
         self.sensing = sensing
         self.actuation_delay_s = actuation_delay_s
         self.on_step = on_step
+        #: the spatial robot's shoulder-pitch drives (None: they give no torque)
+        self.pitch_hold = pitch_hold
 
     def start_state(self) -> mujoco.MjData:
         """A fresh start state (the robot's ``approach`` or ``contact`` keyframe, as
@@ -212,7 +216,7 @@ class Simulator:
             n_max=n_max,
             log=log,
             logger=TickLogger(log, robot.ids, robot.wall_x_m),
-            drives=_Drives(robot, data),
+            drives=_Drives(robot, data, self.pitch_hold),
             t0=float(data.time),
             warn0=int(sum(w.number for w in data.warning)),
             t_end=None if self.approaching else duration_s,
@@ -380,10 +384,24 @@ class _Drives:
     MuJoCo ``ctrl`` (the ``ctrlrange`` clamps the peak torque again), held for the control
     period. Returns the four torques given, N m (shoulder, elbow; left, right)."""
 
-    def __init__(self, robot: Robot, data: mujoco.MjData) -> None:
+    def __init__(self, robot: Robot, data: mujoco.MjData, pitch_hold: PitchHold | None = None) -> None:
         ids = robot.ids
         self._ctrl = data.ctrl
         self._qvel = data.qvel
+        self._qpos = data.qpos
+        self._hold = pitch_hold
+        # the spatial robot's shoulder-pitch drives, within the shoulder's limits
+        self._pitch = [
+            (
+                ids[f"shoulder_pitch_{a}_motor"],
+                ids[f"shoulder_pitch_{a}_qpos"],
+                ids[f"shoulder_pitch_{a}_dof"],
+                robot.torque_limits_n_m.get(f"shoulder_{a}", math.inf),
+                robot.speed_limits_rad_s.get(f"shoulder_{a}", math.inf),
+            )
+            for a in ARMS
+            if pitch_hold is not None and ids.get(f"shoulder_pitch_{a}_motor", -1) >= 0
+        ]
         self._slots = [
             (
                 ids[f"{j}_{a}_motor"],
@@ -405,4 +423,11 @@ class _Drives:
                 tau = max(-cap, min(cap, tau))
             self._ctrl[motor] = tau
             given.append(tau)
+        for motor, qpos, dof, peak, top in self._pitch:
+            qd = self._qvel[dof]
+            tau = self._hold.torque_n_m(self._qpos[qpos], qd)  # type: ignore[union-attr]
+            if math.isfinite(peak):
+                cap = peak if tau * qd <= 0.0 or not math.isfinite(top) else peak * max(0.0, 1.0 - abs(qd) / top)
+                tau = max(-cap, min(cap, tau))
+            self._ctrl[motor] = tau
         return tuple(given)

@@ -123,6 +123,8 @@ def contact_state(
     qvel[ids["torso_x_dof"]] = scenario.v_x_m_s
     qvel[ids["torso_y_dof"]] = scenario.v_y_m_s
     qvel[ids["torso_yaw_dof"]] = omega
+    if "torso_z_dof" in ids:  # a spatial robot's vertical drift
+        qvel[ids["torso_z_dof"]] = scenario.v_z_m_s
     # Catch: joint rates that hold each hand tip still along the wall normal, and keep the hand
     # square to the wall (wrist rate cancels the others and the torso's turn), while it moves
     # along y with the torso.
@@ -185,6 +187,8 @@ def approach_state(
     qvel[ids["torso_x_dof"]] = scenario.v_x_m_s + omega * float(lever[1])
     qvel[ids["torso_y_dof"]] = scenario.v_y_m_s - omega * float(lever[0])
     qvel[ids["torso_yaw_dof"]] = omega
+    if "torso_z_dof" in ids:  # a spatial robot's vertical drift (the whole robot's)
+        qvel[ids["torso_z_dof"]] = scenario.v_z_m_s
     return qpos, qvel
 
 
