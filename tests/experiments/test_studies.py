@@ -176,3 +176,13 @@ def test_fast_approach_with_enough_braking_energy_names_the_profile_not_the_scal
     assert s.braking_energy_j > s.arrival_energy_j and s.expected_travel_m < s.s_max_m
     assert "fits within s_max" in row["verdict"] and "stronger drives" in row["verdict"]
     assert "expected.scaling" not in row["verdict"]
+
+
+def test_the_spatial_study_file_loads_with_its_cases():
+    from pathlib import Path
+
+    st = load_study(Path(__file__).resolve().parents[2] / "examples" / "studies" / "spatial.toml")
+    configs = {c.name: c.config("travel-limited") for c in st.cases}
+    assert set(configs) == {"B.1-spatial", "vz0.3-no-grasp"}
+    assert all(cfg.robot.model == "spatial" for cfg in configs.values())
+    assert configs["vz0.3-no-grasp"].scenario.v_z_m_s == 0.3

@@ -227,3 +227,23 @@ def test_without_a_grasp_a_vertical_drift_pitches_the_robot_off_the_wall():
     k = int(np.argmax((t["fn_left_n"] > 0).to_numpy()))
     assert t["torso_vz_m_s"].iloc[k : k + 150].min() < 0.29
     assert abs(t["torso_pitch_rad"].iloc[k]) < 1e-3  # level when it landed
+
+
+@pytest.mark.slow
+def test_a_spatial_robot_edited_from_the_built_in_file_parks_b1_within_the_bar(tmp_path):
+    """A second 3D robot: the built-in spatial MJCF edited through MjSpec (forearms 0.38 m, hands
+    of 1 kg) parks B.1 from free flight within the quality bar, with nothing tuned."""
+    from astropark.experiments.parking import run_parking
+
+    spec = mujoco.MjSpec.from_file(str(SPATIAL_ASSET))
+    for side in ARMS:
+        spec.body(f"hand_{side}").pos = [0.38, 0, 0]
+        spec.geom(f"forearm_{side}_geom").fromto = [0, 0, 0, 0.38, 0, 0]
+        spec.body(f"forearm_{side}").ipos = [0.19, 0, 0]
+        spec.body(f"hand_{side}").mass = 1.0
+    src = tmp_path / "long_forearms_spatial.xml"
+    src.write_text(spec.to_xml())
+    res = run_parking(ParkingConfig().replace({**SPATIAL, "robot.mjcf": str(src)}))
+    assert res.summary.outcome.parked
+    assert [c for c in res.quality_checks() if not c.passed] == []
+    assert res.summary.s_max_m > 0.45
