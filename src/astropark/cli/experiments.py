@@ -109,11 +109,14 @@ def _ratio(a: object, b: object) -> str:
 def _print_study(rows: list[dict[str, Any]]) -> None:
     """The studies as one table (split by columns where the console is narrow); the runs that
     missed the bar or failed are numbered in it, with their verdicts below it."""
+    # runs out of the plane (the spatial robot) also show their pitch and vertical speed
+    spatial = any(row.get(k) for row in rows for k in ("final_pitch_deg", "final_vz_m_s", "final_roll_deg"))
+    out_of_plane = ("roll end (deg)", "pitch end (deg)", "v_z end (m/s)") if spatial else ()
     columns = [
         Column("case", text=True),
         Column("scaling", text=True),
         *(Column(c) for c in ("f_max (N)", "t_d (s)", "s (m)", "Gamma", "touchdown / f_max")),
-        *(Column(c) for c in ("yaw end (deg)", "v_y end (m/s)")),
+        *(Column(c) for c in ("yaw end (deg)", "v_y end (m/s)", *out_of_plane)),
         Column("limit", text=True),
         Column("bar", text=True),
     ]
@@ -147,12 +150,22 @@ def _print_study(rows: list[dict[str, Any]]) -> None:
                 _ratio(row.get("touchdown_peak_force_n"), e.get("peak_force_n")),
                 format_number(row.get("final_yaw_deg"), floor=1e-3),
                 format_number(row.get("final_vy_m_s"), floor=1e-4),
+                *(
+                    (
+                        format_number(row.get("final_roll_deg"), floor=1e-3),
+                        format_number(row.get("final_pitch_deg"), floor=1e-3),
+                        format_number(row.get("final_vz_m_s"), floor=1e-4),
+                    )
+                    if spatial
+                    else ()
+                ),
                 limit,
                 bar,
             ]
         )
     print_table(out, "studies: robot (top) and its expected model (below)", columns, cells, key=2)
-    out.print("Gamma: the robot's against the human (1 = the human's parking). yaw and v_y: the robot's at the end.")
+    at_end = "yaw, v_y, roll, pitch and v_z" if spatial else "yaw and v_y"
+    out.print(f"Gamma: the robot's against the human (1 = the human's parking). {at_end}: the robot's at the end.")
     for note in notes:
         out.print(note, highlight=False)
 
