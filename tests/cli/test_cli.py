@@ -122,6 +122,7 @@ SUMMARY_KEYS = {
     "robot_cleaned",
     "expected_parameters",
     "wall_x_m",
+    "grasp",
 }
 ROBOT_KEYS = FEATURE_KEYS | {
     "start",

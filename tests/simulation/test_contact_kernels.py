@@ -67,7 +67,7 @@ def test_rigid_hand_actuators_carry_the_law_and_its_implicit_parts():
     delta, v, w = 2e-4, 0.05, 1e-3
     length, velocity, ctrl, bias, acts = _actuator_arrays(delta, v, w)
     applied, state = np.zeros((2, 6)), np.zeros((2, 2))
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), state, applied)
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), state, applied, np.zeros(2))
     assert mask == 0b1001  # the left hand carries a force; the right one is 1 cm out of the wall
     f = normal_force(delta, v, P)
     spring = P.k_n_per_m_e * delta**P.exponent
@@ -91,10 +91,11 @@ def test_rigid_hand_actuators_carry_the_law_and_its_implicit_parts():
 
 def test_a_hand_out_of_the_wall_is_flagged():
     length, velocity, ctrl, bias, acts = _actuator_arrays(-5e-4, 0.0, 0.0)
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), np.zeros((2, 6)))
+    none, open_hands = np.zeros((2, 6)), np.zeros(2)
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), none, open_hands)
     assert mask == 0b1010  # both tips more than the clearance out of the wall
     state = np.zeros((2, 2))
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, np.zeros((2, 6)))
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, none, open_hands)
     assert mask == 0b1010 and not state.any()  # relaxed pads out of reach: no compression
 
 
@@ -103,7 +104,7 @@ def test_a_pressed_palm_advances_its_compression_as_the_solver_does():
     length, velocity, ctrl, bias, acts = _actuator_arrays(delta, v, 0.0)
     state = np.array([[0.005, 0.2], [0.0, 0.0]])
     applied = np.zeros((2, 6))
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, applied)
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(PAD[2]), state, applied, np.zeros(2))
     f, e1, r = palm_solve(delta, v, 0.005, 0.2, H, *PAD, *LAW)
     assert mask & 1 and f > 0.0
     assert (state[0, 0], state[0, 1]) == (e1, r)
@@ -141,7 +142,7 @@ def test_a_vertical_actuator_carries_the_vertical_friction():
     ctrl, bias = np.zeros(6), np.zeros((6, 10))
     acts = np.array([[0, 1, 2], [3, 4, 5]], dtype=np.int64)
     applied = np.zeros((2, 6))
-    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), applied)
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, _law(), np.zeros((2, 2)), applied, np.zeros(2))
     assert mask & 1
     f = applied[0, 0] + applied[0, 1] * v  # the normal force the step starts with (its explicit part)
     f_start = normal_force(delta, v, P)

@@ -247,3 +247,55 @@ def test_a_spatial_robot_edited_from_the_built_in_file_parks_b1_within_the_bar(t
     assert res.summary.outcome.parked
     assert [c for c in res.quality_checks() if not c.passed] == []
     assert res.summary.s_max_m > 0.45
+
+
+def test_a_grip_ramps_its_squeeze_and_holds_torsion_within_its_bound():
+    from astropark.simulation.grasp import GripSettings
+
+    robot = build_robot_for(ParkingConfig().replace(SPATIAL))
+    m, ids = robot.model, robot.ids
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    settings = GripSettings(200.0, 0.05, 500.0, 0.0, 0.8, 0.017)
+    grasp = settings.build(m, d, (ids["hand_left"], ids["hand_right"]))
+    forces = np.array([50.0, 0.0])
+    grasp.update(0.0, {}, forces)  # no hand has landed: open
+    assert not grasp.squeeze_n.any() and not d.xfrc_applied.any()
+    grasp.update(0.025, {"left": 0.0}, forces)  # half-way closed, at the pose of the grasp
+    assert grasp.squeeze_n[0] == pytest.approx(100.0) and grasp.squeeze_n[1] == 0.0
+    assert grasp.torsion_n_m[0] == 0.0
+    # the hand turns 0.1 rad about y (its arm pitched): the spring asks 50 N m, the grip holds
+    # mu_s (f_n + 2 G) R = 0.8 (50 + 400) 0.017 = 6.12 N m, and slips the rest
+    d.qpos[ids["shoulder_pitch_left_qpos"]] = 0.1
+    mujoco.mj_kinematics(m, d)
+    grasp.update(0.05, {"left": 0.0}, forces)
+    cap = 0.8 * (50.0 + 400.0) * 0.017
+    assert grasp.squeeze_n[0] == pytest.approx(200.0)
+    assert grasp.torsion_n_m[0] == pytest.approx(-cap)
+    assert d.xfrc_applied[ids["hand_left"], 4] == pytest.approx(-cap)
+    assert grasp.slip_rad["left"] == pytest.approx(0.1 - cap / 500.0, rel=1e-6)
+    summary = grasp.summary()
+    assert summary["left"]["gripped"] and not summary["right"]["gripped"]
+    assert summary["left"]["max_grip_force_n"] == 200.0
+
+
+@pytest.mark.slow
+def test_a_grip_holds_a_vertical_drift_better_but_its_torsion_bound_decides():
+    """With a 200 N grip on a 34 mm rail the same vertical drift pitches the robot 29 deg, not
+    62: the grip holds at its torsion bound and slips, and a hand still comes off."""
+    from astropark.experiments.parking import run_parking
+
+    drift = {**SPATIAL, "scenario.v_z_m_s": 0.3}
+    open_hands = run_parking(ParkingConfig().replace(drift)).summary
+    gripped = run_parking(ParkingConfig().replace({**drift, "controller.grasp": "grip"})).summary
+    assert gripped.grasp is not None and open_hands.grasp is None
+    assert all(g["gripped"] and g["max_grip_force_n"] == 200.0 for g in gripped.grasp.values())
+    assert all(g["torsion_slip_rad"] > 0.0 for g in gripped.grasp.values())
+    assert 15.0 < gripped.final_pitch_deg < 0.7 * open_hands.final_pitch_deg
+    assert not gripped.outcome.parked
+    assert "grip slipped at its bound" in gripped.outcome.verdict()
+
+
+def test_a_grasp_needs_the_spatial_robot():
+    with pytest.raises(ParameterError, match="controller.grasp = 'grip' needs robot.model = 'spatial'"):
+        ParkingConfig().replace({"controller.grasp": "grip"})

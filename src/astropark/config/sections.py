@@ -125,12 +125,13 @@ class ScenarioConfig(_Section):
     pitch_rad: float = 0.0
     roll_rate_rad_s: float = 0.0
     pitch_rate_rad_s: float = 0.0
+    rail_diameter_m: float = 0.034
     duration_s: float | None = None
     start: str = "approach"
     approach_gap_m: float = 0.10
 
     def __post_init__(self) -> None:
-        self._positive("mass_kg", "v_x_m_s", "approach_gap_m")
+        self._positive("mass_kg", "v_x_m_s", "approach_gap_m", "rail_diameter_m")
         if self.duration_s is not None:
             self._positive("duration_s")
         self._finite("v_y_m_s", "yaw_rad", "yaw_rate_rad_s", *OUT_OF_PLANE_KEYS)
@@ -157,6 +158,8 @@ class ScenarioConfig(_Section):
 
 #: The built-in robot's asset, as ``robot.mjcf`` names it.
 BUILTIN_ROBOT = "builtin"
+#: The hands' grasp (``controller.grasp``).
+GRASPS = ("none", "grip")
 #: The kinds of robot (``robot.model``).
 ROBOT_MODELS = ("planar", "spatial")
 
@@ -322,6 +325,13 @@ class ControllerConfig(_Section):
             drives hold each arm in the torso's x-y plane with this joint PD (within the
             shoulder's torque and speed limits): the arms' stiffness out of the plane, through
             which the hands' vertical friction stops a vertical drift.
+        grasp: ``none`` (default: open hands) or ``grip`` (the spatial robot only): each hand
+            closes on the rail once it has landed (:mod:`astropark.simulation.grasp`).
+        grip_force_n: a closed hand's squeeze, N (200: an engineering choice, the order of a
+            two-finger robot gripper's rated grip; no datasheet is cited here).
+        grip_close_s: time from a hand's first contact to its full squeeze, s.
+        grip_stiffness_n_m_per_rad, grip_damping_n_m_s_per_rad: the grasp's rotational spring
+            and damper about the rail's axis, held within the squeeze's friction bound.
         kind: the parking policy (:mod:`astropark.control.policies`): ``humanoid`` (this
             package's controller), ``paper`` (the paper's controller as printed),
             ``impedance`` (a critically damped spring-damper tuned to the expected travel) or
@@ -376,6 +386,11 @@ class ControllerConfig(_Section):
     rest_joint_damping_n_m_s_per_rad: float = 20.0
     pitch_hold_kp_n_m_per_rad: float = 1000.0
     pitch_hold_kd_n_m_s_per_rad: float = 60.0
+    grasp: str = "none"
+    grip_force_n: float = 200.0
+    grip_close_s: float = 0.05
+    grip_stiffness_n_m_per_rad: float = 500.0
+    grip_damping_n_m_s_per_rad: float = 5.0
     velocity_feedback: str = "auto"
     kind: str = "humanoid"
     mass_error: float = 0.0
@@ -419,7 +434,12 @@ class ControllerConfig(_Section):
             "attitude_min_force_n",
             "pitch_hold_kp_n_m_per_rad",
             "pitch_hold_kd_n_m_s_per_rad",
+            "grip_force_n",
+            "grip_stiffness_n_m_per_rad",
+            "grip_damping_n_m_s_per_rad",
         )
+        self._positive("grip_close_s")
+        self._choice("grasp", GRASPS)
         self._finite("lambda_max")
         if not self.lambda_max > max(1.0, self.lambda_min):
             self._fail("lambda_max", "> 1 and > controller.lambda_min")

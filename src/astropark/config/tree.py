@@ -181,6 +181,11 @@ class ParkingConfig:
             "physics.timestep_s",
         )
         self.scenario.require_in_plane(self.robot.model)  # refused before any work
+        if self.controller.grasp != "none" and self.robot.model != "spatial":
+            raise ConfigError(
+                f"controller.grasp = {self.controller.grasp!r} needs robot.model = 'spatial' (a planar robot's hands "
+                "meet a flat wall)"
+            )
 
     # ----- access -------------------------------------------------------------------------
 

@@ -36,6 +36,7 @@ from ..metrics.summary import RunSummary
 from ..simulation import Robot, Simulator, Trajectory, build_robot_for
 from ..simulation.contact import explicit_step_limit_s
 from ..simulation.delays import whole_ticks
+from ..simulation.grasp import GripSettings
 from ..simulation.hand_contact import BOUNCE_CLEARANCE_M
 from ..trials.features import Features, StopThresholds, extract_features
 from ..trials.preprocess import PreparedTrial, prepare_trial
@@ -267,6 +268,7 @@ def _score(run: PreparedParking, traj: Trajectory) -> ParkingResult:
         v_x_m_s=sc.v_x_m_s,
         robot_cleaned=cleaned_features,
         allocation=cfg.controller.allocation,
+        grasp=traj.meta.get("grasp"),  # type: ignore[arg-type]
     )
     return ParkingResult(cfg, human, params, expected, traj, robot_rec, robot_score, expected_score, summary)
 
@@ -381,6 +383,18 @@ def build_simulator(
         pitch_hold=(
             PitchHold(cfg.controller.pitch_hold_kp_n_m_per_rad, cfg.controller.pitch_hold_kd_n_m_s_per_rad)
             if robot.ids.get("shoulder_pitch_left_motor", -1) >= 0
+            else None
+        ),
+        grip=(
+            GripSettings(
+                grip_force_n=cfg.controller.grip_force_n,
+                close_s=cfg.controller.grip_close_s,
+                stiffness_n_m_per_rad=cfg.controller.grip_stiffness_n_m_per_rad,
+                damping_n_m_s_per_rad=cfg.controller.grip_damping_n_m_s_per_rad,
+                mu_s=cfg.contact.mu_s,
+                rail_radius_m=0.5 * cfg.scenario.rail_diameter_m,
+            )
+            if cfg.controller.grasp == "grip"
             else None
         ),
     )

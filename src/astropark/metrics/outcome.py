@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from .failure import REST_SPEED_M_S, Failure, FailureKind
+from .failure import REST_SPEED_M_S, SQUARE_YAW_DEG, Failure, FailureKind
 from .quality import Check, quality_checks
 from .summary import RunSummary
 
@@ -124,6 +124,19 @@ def failure_hint(s: RunSummary) -> str:
     if f is None:
         return ""
     td, act = s.touchdown, s.actuation
+    turned = max(abs(s.final_pitch_deg), abs(s.final_roll_deg))
+    if turned >= SQUARE_YAW_DEG:  # the spatial robot turned out of the plane
+        grip = (
+            "the grip slipped at its bound mu_s (f_n + 2 G) R; a larger controller.grip_force_n or "
+            "scenario.rail_diameter_m gives more"
+            if s.grasp
+            else 'try controller.grasp = "grip"'
+        )
+        return (
+            f"the body turned {s.final_pitch_deg:+.1f} deg in pitch and {s.final_roll_deg:+.1f} deg in roll: the "
+            "hands' vertical friction acts ahead of the centre of mass, and two hands at one height on a flat wall "
+            f"have no lever against its moment; a grasp's torsion about the rail is that moment ({grip})"
+        )
     if f.kind in (FailureKind.BOUNCE, FailureKind.HAND_LEFT_WALL):
         landing = (
             td is not None

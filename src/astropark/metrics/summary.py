@@ -99,6 +99,9 @@ class RunSummary:
     v_x_m_s: float = math.nan
     robot_cleaned: Features | None = None
     allocation: str = "heuristic"
+    #: per hand, its grasp of the rail (gripped, largest squeeze and torsion, slip round the
+    #: rail), or None for open hands (:meth:`astropark.simulation.grasp.RailGrasp.summary`)
+    grasp: dict[str, dict[str, float | bool]] | None = None
 
     @property
     def beyond_lateral_bound(self) -> bool:
@@ -160,5 +163,6 @@ class RunSummary:
             "robot": robot,
             "robot_cleaned": None if self.robot_cleaned is None else self.robot_cleaned.to_json_dict(),
             "quality_bar": [c.to_json_dict() for c in checks],
+            "grasp": self.grasp,
             **outcome.to_json_dict(),
         }

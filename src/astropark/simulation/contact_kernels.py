@@ -150,7 +150,7 @@ LAW_FIELDS = (
 
 
 @_jit
-def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied):
+def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied, squeeze):
     """Set both hands' contact actuators for the step under way (after ``mj_step1``).
 
     ``length``, ``velocity``, ``ctrl``: the model's actuator arrays; ``bias``: its
@@ -159,7 +159,8 @@ def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, 
     :func:`friction_2d`); ``law``: the values of :data:`LAW_FIELDS` (a palm travel of 0: rigid
     hands); ``palm_state`` (2, 2): each hand's pad compression, m, and rate, m/s, advanced here;
     ``applied`` (2, 6): each hand's (explicit normal force, implicit normal damping, friction
-    offset and damping along the wall, the same vertically), set here.
+    offset and damping along the wall, the same vertically), set here; ``squeeze`` (2,): each
+    hand's grip on a rail, N (a spatial robot's: its friction acts on f_n + 2 squeeze).
 
     Returns a bit mask: bit 2i, hand i carries a force this step (its Jacobian is needed); bit
     2i + 1, hand i (its pad's surface, with a palm) is out of the wall by more than the clearance.
@@ -220,7 +221,7 @@ def implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, 
         else:
             z = acts[i, 2]
             wz = velocity[z]
-            f_y, f_z, d_y, d_z = friction_2d(w, wz, f, mu_s, mu_k, vs, vd)
+            f_y, f_z, d_y, d_z = friction_2d(w, wz, f + 2.0 * squeeze[i], mu_s, mu_k, vs, vd)
             off_y = f_y + d_y * w
             off_z = f_z + d_z * wz
             ctrl[t] = off_y

@@ -15,6 +15,7 @@ from ..constants import ARMS
 from ..control.palm import Palm
 from .contact import make_hand_force, make_palm_solver, tangential_force
 from .contact_kernels import LAW_FIELDS, implicit_contact_apply, implicit_contact_record, law_vector
+from .grasp import RailGrasp
 
 #: How far out of the wall a tip that had touched must be to have left it, m: the IMPACT law's
 #: damping depth d (0.1 mm), the scale below which the contact is still forming.
@@ -203,11 +204,15 @@ class ImplicitHandContact(_ContactRecords):
         actuator_ids: dict[str, int],
         params: ContactParams,
         palm: Palm | None = None,
+        grasp: RailGrasp | None = None,
     ) -> None:
         super().__init__()
         touched, lost = self.touched_at_s, self.lost_contact
         h = float(model.opt.timestep)
         compliant = palm is not None and palm.compliant
+        #: the hands' grips on a rail (a spatial robot with ``controller.grasp = "grip"``)
+        self.grasp = grasp
+        squeeze = grasp.squeeze_n if grasp is not None else np.zeros(2)
         pad = palm if palm is not None and compliant else Palm()  # travel 0: rigid hands
         law = law_vector(
             {
@@ -248,7 +253,9 @@ class ImplicitHandContact(_ContactRecords):
                     self.peak_total_normal_n = total
 
         def apply() -> None:
-            mask = kernel_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied)
+            if grasp is not None:
+                grasp.update(float(data.time), touched, fn2)
+            mask = kernel_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied, squeeze)
             if compliant:
                 (comp[left], comp_rate[left]), (comp[right], comp_rate[right]) = palm_state.tolist()
             if mask and touched:

@@ -25,6 +25,7 @@ from ..control.protocol import Controller
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, no_contact, torso_hit_wall
 from .delays import DelayLine, whole_ticks
+from .grasp import GripSettings
 from .hand_contact import HandContact, ImplicitHandContact
 from .log import TickLogger, Trajectory, TrajectoryLog
 from .robot import APPROACH_KEY, Robot
@@ -57,6 +58,7 @@ class Simulator:
         actuation_delay_s: float = 0.0,
         on_step: Callable[[mujoco.MjData], None] | None = None,
         pitch_hold: PitchHold | None = None,
+        grip: GripSettings | None = None,
     ) -> None:
         require_positive("control_period_s", control_period_s)
         if not (math.isfinite(actuation_delay_s) and actuation_delay_s >= 0.0):
@@ -74,6 +76,8 @@ class Simulator:
         self.on_step = on_step
         #: the spatial robot's shoulder-pitch drives (None: they give no torque)
         self.pitch_hold = pitch_hold
+        #: the spatial robot's grasp of the rail (None: open hands)
+        self.grip = grip
 
     def start_state(self) -> mujoco.MjData:
         """A fresh start state (the robot's ``approach`` or ``contact`` keyframe, as
@@ -136,8 +140,9 @@ class Simulator:
         model, ids = self.robot.model, self.robot.ids
         tips = (ids["hand_tip_left"], ids["hand_tip_right"])
         if ids.get("contact_normal_left", -1) >= 0:
+            grasp = self.grip.build(model, data, (ids["hand_left"], ids["hand_right"])) if self.grip else None
             return ImplicitHandContact(
-                model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact, self.robot.palm
+                model, data, ids | {"tip_left": tips[0], "tip_right": tips[1]}, self.contact, self.robot.palm, grasp
             )
         return HandContact(model, data, tips, self.robot.wall_x_m, self.contact, self.robot.palm)
 
@@ -322,6 +327,8 @@ class Simulator:
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         touched = {a: v - ep.t0 for a, v in hands.touched_at_s.items()}
         meta = self._meta(touched, ep.detected, ep.bounce, ep.act_ticks)
+        grasp = getattr(hands, "grasp", None)
+        meta["grasp"] = grasp.summary() if grasp is not None else None
         failure = ep.failure
         if self.approaching and not touched and failure is None and ep.done:
             failure = no_contact(float(data.time) - ep.t0)

@@ -1,0 +1,161 @@
+"""A bounded grasp of a horizontal handrail by the spatial robot's hands (``controller.grasp =
+"grip"``).
+
+The rail runs along the wall (world y) at the hands' height, its front where the wall's plane
+is: the hands' pads meet it there through the wall's contact law (IMPACT along x, isotropic
+ADAMS friction in y and z). Its curvature is not modelled; its radius R enters the torsion the
+grasp can hold (:class:`astropark.simulation.contact_spatial.GraspLimits`).
+
+Each hand closes as a reflex once it has landed: its squeeze G rises linearly from 0 to
+``controller.grip_force_n`` over ``controller.grip_close_s`` from its first contact. Closed,
+it gives:
+
+- friction on the load f_n + 2 G (the squeeze on two opposite sides; it does not push the body);
+- a torsion about the rail's axis (world y) on the hand, from a rotational spring and damper
+  to its orientation at the grasp, tau = -k (theta - theta_0) - c theta', held within
+  mu_s (f_n + 2 G) R. Asked for more, the grip slips: theta_0 follows the hand so that the
+  torsion stays at its bound, and the slip (the angle it turned on the rail) is recorded.
+
+There is no weld: every force is bounded by the grip. The pull a grip allows (G) is not used
+by a parking, which pushes, and is not modelled.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from ..constants import ARMS
+from ..errors import require_non_negative, require_positive
+
+
+@dataclass(frozen=True)
+class GripSettings:
+    """The grasp's constants (SI units; see the module docstring)."""
+
+    grip_force_n: float
+    close_s: float
+    stiffness_n_m_per_rad: float
+    damping_n_m_s_per_rad: float
+    mu_s: float
+    rail_radius_m: float
+
+    def __post_init__(self) -> None:
+        require_non_negative("grip_force_n", self.grip_force_n)
+        require_positive("close_s", self.close_s)
+        require_non_negative("stiffness_n_m_per_rad", self.stiffness_n_m_per_rad)
+        require_non_negative("damping_n_m_s_per_rad", self.damping_n_m_s_per_rad)
+        require_non_negative("mu_s", self.mu_s)
+        require_positive("rail_radius_m", self.rail_radius_m)
+
+    def build(self, model: mujoco.MjModel, data: mujoco.MjData, hand_body_ids: tuple[int, int]) -> RailGrasp:
+        """The grips of one run."""
+        return RailGrasp(
+            model,
+            data,
+            hand_body_ids,
+            grip_force_n=self.grip_force_n,
+            close_s=self.close_s,
+            stiffness_n_m_per_rad=self.stiffness_n_m_per_rad,
+            damping_n_m_s_per_rad=self.damping_n_m_s_per_rad,
+            mu_s=self.mu_s,
+            rail_radius_m=self.rail_radius_m,
+        )
+
+
+class RailGrasp:
+    """Both hands' grips on the rail for one ``MjData`` (call :meth:`update` once per physics
+    step, before the contact law is set).
+
+    Args:
+        model, data: the compiled spatial robot and its state.
+        hand_body_ids: the left and the right hand's body ids.
+        grip_force_n: the squeeze when closed, N.
+        close_s: the time from a hand's first contact to its full squeeze, s.
+        stiffness_n_m_per_rad, damping_n_m_s_per_rad: the grasp's rotational spring and damper
+            about the rail's axis.
+        mu_s: the static friction coefficient.
+        rail_radius_m: the rail's radius, m.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        hand_body_ids: tuple[int, int],
+        *,
+        grip_force_n: float,
+        close_s: float,
+        stiffness_n_m_per_rad: float,
+        damping_n_m_s_per_rad: float,
+        mu_s: float,
+        rail_radius_m: float,
+    ) -> None:
+        self._data = data
+        self._hands = hand_body_ids
+        self._h = float(model.opt.timestep)
+        self.grip_force_n = grip_force_n
+        self.close_s = close_s
+        self.k = stiffness_n_m_per_rad
+        self.c = damping_n_m_s_per_rad
+        self.mu_s = mu_s
+        self.radius_m = rail_radius_m
+        #: per hand, the squeeze this step, N (read by the contact law)
+        self.squeeze_n = np.zeros(2)
+        #: per hand, the torsion about the rail's axis applied this step, N m
+        self.torsion_n_m = np.zeros(2)
+        #: per hand, the largest squeeze and torsion reached, and the angle it slipped on the rail
+        self.max_squeeze_n = {a: 0.0 for a in ARMS}
+        self.max_torsion_n_m = {a: 0.0 for a in ARMS}
+        self.slip_rad = {a: 0.0 for a in ARMS}
+        self._theta0: dict[str, float] = {}
+        self._theta_prev: dict[str, float] = {}
+
+    def summary(self) -> dict[str, dict[str, float | bool]]:
+        """Per hand: whether it gripped, its largest squeeze (N) and torsion (N m), and the
+        angle it slipped round the rail (rad)."""
+        return {
+            a: {
+                "gripped": self.max_squeeze_n[a] > 0.0,
+                "max_grip_force_n": self.max_squeeze_n[a],
+                "max_torsion_n_m": self.max_torsion_n_m[a],
+                "torsion_slip_rad": self.slip_rad[a],
+            }
+            for a in ARMS
+        }
+
+    def _pitch_rad(self, body: int) -> float:
+        """The hand's rotation about world y: its x axis turned from (1, 0, 0) toward -z."""
+        m = self._data.xmat[body]
+        return math.atan2(-float(m[6]), float(m[0]))
+
+    def update(self, time_s: float, touched_at_s: dict[str, float], normal_force_n: np.ndarray) -> None:
+        """Set each hand's squeeze and torsion for the step starting at ``time_s``, from its first
+        contact time and its last normal force."""
+        xfrc = self._data.xfrc_applied
+        for i, (arm, body) in enumerate(zip(ARMS, self._hands, strict=True)):
+            t0 = touched_at_s.get(arm)
+            if t0 is None:
+                continue
+            squeeze = self.grip_force_n * min(1.0, max(0.0, (time_s - t0) / self.close_s))
+            theta = self._pitch_rad(body)
+            if arm not in self._theta0:  # the pose at the grasp
+                self._theta0[arm] = theta
+                self._theta_prev[arm] = theta
+            rate = (theta - self._theta_prev[arm]) / self._h
+            self._theta_prev[arm] = theta
+            cap = self.mu_s * (max(float(normal_force_n[i]), 0.0) + 2.0 * squeeze) * self.radius_m
+            tau = -self.k * (theta - self._theta0[arm]) - self.c * rate
+            if abs(tau) > cap:  # the grip slips: its reference follows the hand
+                tau = math.copysign(cap, tau)
+                new0 = theta + (tau + self.c * rate) / self.k if self.k > 0.0 else theta
+                self.slip_rad[arm] += abs(new0 - self._theta0[arm])
+                self._theta0[arm] = new0
+            self.squeeze_n[i] = squeeze
+            self.torsion_n_m[i] = tau
+            xfrc[body, 4] = tau  # a torque about world y on the hand (the rail is fixed)
+            self.max_squeeze_n[arm] = max(self.max_squeeze_n[arm], squeeze)
+            self.max_torsion_n_m[arm] = max(self.max_torsion_n_m[arm], abs(tau))
