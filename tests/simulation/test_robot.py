@@ -8,6 +8,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from robot_edits import long_forearms_heavy_hands
 
 from astropark.config import ParkingConfig, PhysicsConfig, RobotConfig, ScenarioConfig
 from astropark.constants import ARMS
@@ -311,12 +312,7 @@ def test_a_robot_edited_from_the_built_in_file_parks_b1_within_the_bar(tmp_path)
     from astropark.experiments.parking import run_parking
     from astropark.simulation.robot import mjcf_path
 
-    spec = mujoco.MjSpec.from_file(str(mjcf_path(RobotConfig())))
-    for side in ("left", "right"):
-        spec.body(f"hand_{side}").pos = [0.38, 0, 0]
-        spec.geom(f"forearm_{side}_geom").fromto = [0, 0, 0, 0.38, 0, 0]
-        spec.body(f"forearm_{side}").ipos = [0.19, 0, 0]
-        spec.body(f"hand_{side}").mass = 1.0
+    spec = long_forearms_heavy_hands(mujoco.MjSpec.from_file(str(mjcf_path(RobotConfig()))))
     src = tmp_path / "long_forearms.xml"
     src.write_text(spec.to_xml())
     res = run_parking(ParkingConfig().replace({"robot.mjcf": str(src)}))

@@ -8,6 +8,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from robot_edits import long_forearms_heavy_hands
 
 from astropark import ParkingConfig
 from astropark.errors import ParameterError
@@ -235,12 +236,7 @@ def test_a_spatial_robot_edited_from_the_built_in_file_parks_b1_within_the_bar(t
     of 1 kg) parks B.1 from free flight within the quality bar, with nothing tuned."""
     from astropark.experiments.parking import run_parking
 
-    spec = mujoco.MjSpec.from_file(str(SPATIAL_ASSET))
-    for side in ARMS:
-        spec.body(f"hand_{side}").pos = [0.38, 0, 0]
-        spec.geom(f"forearm_{side}_geom").fromto = [0, 0, 0, 0.38, 0, 0]
-        spec.body(f"forearm_{side}").ipos = [0.19, 0, 0]
-        spec.body(f"hand_{side}").mass = 1.0
+    spec = long_forearms_heavy_hands(mujoco.MjSpec.from_file(str(SPATIAL_ASSET)))
     src = tmp_path / "long_forearms_spatial.xml"
     src.write_text(spec.to_xml())
     res = run_parking(ParkingConfig().replace({**SPATIAL, "robot.mjcf": str(src)}))

@@ -53,17 +53,7 @@ class GripSettings:
 
     def build(self, model: mujoco.MjModel, data: mujoco.MjData, hand_body_ids: tuple[int, int]) -> RailGrasp:
         """The grips of one run."""
-        return RailGrasp(
-            model,
-            data,
-            hand_body_ids,
-            grip_force_n=self.grip_force_n,
-            close_s=self.close_s,
-            stiffness_n_m_per_rad=self.stiffness_n_m_per_rad,
-            damping_n_m_s_per_rad=self.damping_n_m_s_per_rad,
-            mu_s=self.mu_s,
-            rail_radius_m=self.rail_radius_m,
-        )
+        return RailGrasp(model, data, hand_body_ids, self)
 
 
 class RailGrasp:
@@ -73,36 +63,16 @@ class RailGrasp:
     Args:
         model, data: the compiled spatial robot and its state.
         hand_body_ids: the left and the right hand's body ids.
-        grip_force_n: the squeeze when closed, N.
-        close_s: the time from a hand's first contact to its full squeeze, s.
-        stiffness_n_m_per_rad, damping_n_m_s_per_rad: the grasp's rotational spring and damper
-            about the rail's axis.
-        mu_s: the static friction coefficient.
-        rail_radius_m: the rail's radius, m.
+        settings: the grip's constants.
     """
 
     def __init__(
-        self,
-        model: mujoco.MjModel,
-        data: mujoco.MjData,
-        hand_body_ids: tuple[int, int],
-        *,
-        grip_force_n: float,
-        close_s: float,
-        stiffness_n_m_per_rad: float,
-        damping_n_m_s_per_rad: float,
-        mu_s: float,
-        rail_radius_m: float,
+        self, model: mujoco.MjModel, data: mujoco.MjData, hand_body_ids: tuple[int, int], settings: GripSettings
     ) -> None:
         self._data = data
         self._hands = hand_body_ids
         self._h = float(model.opt.timestep)
-        self.grip_force_n = grip_force_n
-        self.close_s = close_s
-        self.k = stiffness_n_m_per_rad
-        self.c = damping_n_m_s_per_rad
-        self.mu_s = mu_s
-        self.radius_m = rail_radius_m
+        self.settings = settings
         #: per hand, the squeeze this step, N (read by the contact law)
         self.squeeze_n = np.zeros(2)
         #: per hand, the torsion about the rail's axis applied this step, N m
@@ -140,18 +110,20 @@ class RailGrasp:
             t0 = touched_at_s.get(arm)
             if t0 is None:
                 continue
-            squeeze = self.grip_force_n * min(1.0, max(0.0, (time_s - t0) / self.close_s))
+            g = self.settings
+            squeeze = g.grip_force_n * min(1.0, max(0.0, (time_s - t0) / g.close_s))
             theta = self._pitch_rad(body)
             if arm not in self._theta0:  # the pose at the grasp
                 self._theta0[arm] = theta
                 self._theta_prev[arm] = theta
             rate = (theta - self._theta_prev[arm]) / self._h
             self._theta_prev[arm] = theta
-            cap = self.mu_s * (max(float(normal_force_n[i]), 0.0) + 2.0 * squeeze) * self.radius_m
-            tau = -self.k * (theta - self._theta0[arm]) - self.c * rate
+            cap = g.mu_s * (max(float(normal_force_n[i]), 0.0) + 2.0 * squeeze) * g.rail_radius_m
+            k, c = g.stiffness_n_m_per_rad, g.damping_n_m_s_per_rad
+            tau = -k * (theta - self._theta0[arm]) - c * rate
             if abs(tau) > cap:  # the grip slips: its reference follows the hand
                 tau = math.copysign(cap, tau)
-                new0 = theta + (tau + self.c * rate) / self.k if self.k > 0.0 else theta
+                new0 = theta + (tau + c * rate) / k if k > 0.0 else theta
                 self.slip_rad[arm] += abs(new0 - self._theta0[arm])
                 self._theta0[arm] = new0
             self.squeeze_n[i] = squeeze
