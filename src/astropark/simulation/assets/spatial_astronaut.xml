@@ -12,7 +12,10 @@
     wrist_{arm}           passive hinge about z with a spring (the planar robot's wrist).
   The torso's free joint "torso_free" carries its position and orientation (a quaternion). With
   every shoulder_pitch at 0 and an arrival in the x-y plane the robot moves as the planar one.
-  Native contacts are disabled: contact is applied by astropark.simulation.contact_spatial.
+  Native contacts are disabled: the hand-wall contact is the paper's IMPACT law with isotropic
+  friction in the wall's plane, applied by astropark.simulation.hand_contact (a grasp of the
+  rail by astropark.simulation.grasp). The wall position and the start poses are set by
+  astropark.simulation.robot.
 -->
 <mujoco model="spatial_robot_astronaut">
   <compiler angle="radian" autolimits="true"/>
