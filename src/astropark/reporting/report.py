@@ -168,6 +168,63 @@ def _b4_figs(cr: CaseRun) -> dict[str, str]:
     }
 
 
+#: Human hand loads in intravehicular activity, for a sense of gentle (spec section 11):
+#: Newman, Amir & Beck, J. Spacecraft & Rockets 38(4), 2001 (Mir, 2806 events) and Klute
+#: (KC-135, 5 subjects).
+HUMAN_IVA_LOADS = (
+    "Human IVA loads: the largest of 2806 Mir events was 137 N, 96 % of peaks were under 60 N "
+    "(Newman, Amir & Beck 2001); a hand push-off peaked at 267 N, 151 N on average (Klute, KC-135)."
+)
+
+
+def spatial_rows(spatial: dict[str, ParkingResult]) -> list[dict[str, Any]]:
+    """One row per spatial run: its verdict, the end state out of the plane, each hand's peak
+    force and the grasp's largest torsion and slip."""
+    rows = []
+    for name, res in spatial.items():
+        s, t = res.summary, res.trajectory
+        grasp = s.grasp or {}
+        gripped = res.config.controller.grasp == "grip"
+        rows.append(
+            {
+                "case": name,
+                "grip_force_n": res.config.controller.grip_force_n if gripped else math.nan,
+                "rail_mm": 1000.0 * res.config.scenario.rail_diameter_m if gripped else math.nan,
+                "verdict": s.outcome.verdict(),
+                "parked": s.outcome.parked,
+                "f_max_n": s.robot.peak_force_n,
+                "peak_hand_n": max(float(t["fn_left_n"].max()), float(t["fn_right_n"].max())),
+                "pitch_deg": s.final_pitch_deg,
+                "roll_deg": s.final_roll_deg,
+                "yaw_deg": s.final_yaw_deg,
+                "vz_m_s": s.final_vz_m_s,
+                "torsion_n_m": max((float(g["max_torsion_n_m"]) for g in grasp.values()), default=math.nan),
+                "slip_rad": max((float(g["torsion_slip_rad"]) for g in grasp.values()), default=math.nan),
+            }
+        )
+    return rows
+
+
+def _spatial_figs(spatial: dict[str, ParkingResult]) -> dict[str, str]:
+    """The spatial runs' torso pitch and vertical speed against time since first contact."""
+    if not spatial:
+        return {}
+    out = {}
+    for col, ylabel, scale in (
+        ("torso_pitch_rad", "torso pitch (deg)", 180.0 / math.pi),
+        ("torso_vz_m_s", "torso v_z (m/s)", 1.0),
+    ):
+        fig, ax = subplots(figsize=(6.4, 3.6))
+        for name, res in spatial.items():
+            t = res.trajectory
+            t0 = float(res.simulation.meta.get("first_contact_time_s") or 0.0)
+            ax.plot(t["time_s"] - t0, scale * t[col], label=name)
+        ax.set(xlabel="time since first contact (s)", ylabel=ylabel, title=f"The spatial robot: {ylabel}")
+        ax.legend(fontsize=7)
+        out[col] = _png(fig)
+    return out
+
+
 def write_run_folder(result: ParkingResult, folder: Path) -> None:
     """A run folder as ``astropark run`` writes it: trajectory, summary and trial-format CSV."""
     from .run_folder import write_run
@@ -454,6 +511,9 @@ def build_report(
         "paper_notes": [(c, why.format(**facts)) for c, why in PAPER_NOTES],
         "stage_s": data.stage_s,
         "share_se": share_se,
+        "spatial_rows": spatial_rows(data.spatial),
+        "spatial_figs": _spatial_figs(data.spatial),
+        "human_iva_loads": HUMAN_IVA_LOADS,
     }
     path = out_p / "report.html"
     # the page states how long it took: everything above, and the rendering (a second more)

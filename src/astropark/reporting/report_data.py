@@ -83,8 +83,19 @@ class ReportData:
     compare: pd.DataFrame | None
     faults: pd.DataFrame | None
     b4: ParkingResult | None
+    #: the spatial robot's runs (:data:`SPATIAL_CASES`), by case name
+    spatial: dict[str, ParkingResult] = field(default_factory=dict)
     #: wall time of each stage, s
     stage_s: dict[str, float] = field(default_factory=dict)
+
+
+#: The spatial robot's runs the report shows: B.1, and B.1 with a vertical drift of 0.3 m/s with
+#: open hands and with a 200 N grip of the rail.
+SPATIAL_CASES: dict[str, dict[str, Any]] = {
+    "B.1 spatial": {"robot.model": "spatial"},
+    "v_z 0.3 m/s, open hands": {"robot.model": "spatial", "scenario.v_z_m_s": 0.3},
+    "v_z 0.3 m/s, grip": {"robot.model": "spatial", "scenario.v_z_m_s": 0.3, "controller.grasp": "grip"},
+}
 
 
 def is_current(record: dict[str, Any]) -> bool:
@@ -293,6 +304,13 @@ def collect(out: Path, plan: ReportPlan, *, reuse: bool = True, stages: Stages |
     b4 = None
     if plan.animations:
         b4 = run_parking(builtin_studies()["B.4"].cases[0].config("travel-limited"))
+    t0 = time.perf_counter()
+    st.stage("the spatial robot", len(SPATIAL_CASES))
+    spatial = {}
+    for name, changes in SPATIAL_CASES.items():
+        spatial[name] = run_parking(ParkingConfig().replace(changes))
+        st.advance()
+    timed("spatial robot", t0)
     return ReportData(
         plan=plan,
         b1=b1,
@@ -305,6 +323,7 @@ def collect(out: Path, plan: ReportPlan, *, reuse: bool = True, stages: Stages |
         compare=compare,
         faults=faults,
         b4=b4,
+        spatial=spatial,
         stage_s=times,
     )
 
