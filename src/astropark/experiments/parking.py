@@ -382,7 +382,7 @@ def build_simulator(
         on_step=on_step,
         pitch_hold=(
             PitchHold(cfg.controller.pitch_hold_kp_n_m_per_rad, cfg.controller.pitch_hold_kd_n_m_s_per_rad)
-            if robot.ids.get("shoulder_pitch_left_motor", -1) >= 0
+            if robot.spatial
             else None
         ),
         grip=(

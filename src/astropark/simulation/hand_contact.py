@@ -38,6 +38,8 @@ class _ContactRecords:
         self.palm_compression_m = {a: 0.0 for a in ARMS}
         #: per hand, the palm's compression rate over the last step, m/s
         self.palm_rate_m_s = {a: 0.0 for a in ARMS}
+        #: the hands' grips on a rail (a spatial robot with ``controller.grasp = "grip"``)
+        self.grasp: RailGrasp | None = None
 
     @property
     def normal_force_n(self) -> dict[str, float]:
@@ -210,7 +212,6 @@ class ImplicitHandContact(_ContactRecords):
         touched, lost = self.touched_at_s, self.lost_contact
         h = float(model.opt.timestep)
         compliant = palm is not None and palm.compliant
-        #: the hands' grips on a rail (a spatial robot with ``controller.grasp = "grip"``)
         self.grasp = grasp
         squeeze = grasp.squeeze_n if grasp is not None else np.zeros(2)
         pad = palm if palm is not None and compliant else Palm()  # travel 0: rigid hands

@@ -182,6 +182,11 @@ class Robot:
     braking_energy_j: float = math.inf
 
     @property
+    def spatial(self) -> bool:
+        """Whether the torso floats on a free joint (``robot.model = "spatial"``)."""
+        return self.ids.get("torso_quat_qpos", -1) >= 0
+
+    @property
     def total_mass_kg(self) -> float:
         return float(np.sum(self.model.body_mass[self.ids["torso"] :]))
 

@@ -327,8 +327,7 @@ class Simulator:
             raise PhysicsError(f"MuJoCo warning(s) during the run: {', '.join(names)}")
         touched = {a: v - ep.t0 for a, v in hands.touched_at_s.items()}
         meta = self._meta(touched, ep.detected, ep.bounce, ep.act_ticks)
-        grasp = getattr(hands, "grasp", None)
-        meta["grasp"] = grasp.summary() if grasp is not None else None
+        meta["grasp"] = hands.grasp.summary() if hands.grasp is not None else None
         failure = ep.failure
         if self.approaching and not touched and failure is None and ep.done:
             failure = no_contact(float(data.time) - ep.t0)
