@@ -183,7 +183,14 @@ def test_the_spatial_study_file_loads_with_its_cases():
 
     st = load_study(Path(__file__).resolve().parents[2] / "examples" / "studies" / "spatial.toml")
     configs = {c.name: c.config("travel-limited") for c in st.cases}
-    assert set(configs) == {"B.1-spatial", "vz0.3-no-grasp", "vz0.3-grip"}
+    assert set(configs) == {
+        "B.1-spatial",
+        "vz0.3-no-grasp",
+        "vz0.3-grip",
+        "vy0.3-vz0.3-turned-no-grasp",
+        "vy0.3-vz0.3-turned-grip",
+    }
+    assert configs["vy0.3-vz0.3-turned-grip"].scenario.pitch_rate_rad_s == 0.1
     assert configs["vz0.3-grip"].controller.grasp == "grip"
     assert all(cfg.robot.model == "spatial" for cfg in configs.values())
     assert configs["vz0.3-no-grasp"].scenario.v_z_m_s == 0.3

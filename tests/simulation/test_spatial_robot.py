@@ -202,12 +202,36 @@ def test_the_robot_kind_must_match_its_mjcf():
         build_robot_for(ParkingConfig().replace({"robot.mjcf": str(SPATIAL_ASSET)}))
 
 
-def test_the_spatial_robot_may_drift_vertically_but_starts_level():
-    ParkingConfig().replace({**SPATIAL, "scenario.v_z_m_s": 0.3})
-    with pytest.raises(ParameterError, match="scenario.roll_rad must be 0 .the spatial robot starts level"):
-        ParkingConfig().replace({**SPATIAL, "scenario.roll_rad": 0.05})
+def test_the_spatial_robot_may_arrive_turned_from_free_flight_but_is_caught_level():
+    ParkingConfig().replace({**SPATIAL, "scenario.v_z_m_s": 0.3, "scenario.roll_rad": 0.05})
+    with pytest.raises(ParameterError, match="scenario.roll_rad must be 0 for a catch"):
+        ParkingConfig().replace({**SPATIAL, "scenario.roll_rad": 0.05, "scenario.start": "catch"})
     with pytest.raises(ParameterError, match="scenario.v_z_m_s must be 0 for a planar robot"):
         ParkingConfig().replace({"scenario.v_z_m_s": 0.3})
+
+
+def test_a_turned_arrival_starts_with_its_attitude_and_the_whole_robot_at_its_velocity():
+    """Free flight turned about all three axes and turning about all three: the torso's Euler
+    angles are the scenario's, the centre of mass moves at (v_x, v_y, v_z) and the robot turns
+    rigidly at the scenario's rates (world frame)."""
+    from astropark.simulation.torso import roll_pitch_rad, torso_yaw_rad
+
+    turned = {"scenario.roll_rad": 0.05, "scenario.pitch_rad": -0.04, "scenario.yaw_rad": 0.03}
+    rates = {"scenario.roll_rate_rad_s": 0.1, "scenario.pitch_rate_rad_s": -0.1, "scenario.yaw_rate_rad_s": 0.05}
+    cfg = ParkingConfig().replace({**SPATIAL, **turned, **rates, "scenario.v_y_m_s": 0.1, "scenario.v_z_m_s": 0.3})
+    robot = build_robot_for(cfg)
+    m, ids = robot.model, robot.ids
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, ids["approach_key"])
+    mujoco.mj_forward(m, d)
+    assert torso_yaw_rad(d.qpos, ids) == pytest.approx(0.03, abs=1e-12)
+    assert roll_pitch_rad(d.qpos, ids) == pytest.approx((0.05, -0.04), abs=1e-12)
+    mujoco.mj_subtreeVel(m, d)
+    torso = m.body("torso").id
+    np.testing.assert_allclose(d.subtree_linvel[torso], (cfg.scenario.v_x_m_s, 0.1, 0.3), atol=1e-12)
+    world_rates = d.xmat[torso].reshape(3, 3) @ d.qvel[ids["torso_x_dof"] + 3 : ids["torso_x_dof"] + 6]
+    np.testing.assert_allclose(world_rates, (0.1, -0.1, 0.05), atol=1e-12)
+    assert not d.qvel[ids["torso_x_dof"] + 6 :].any()  # the arms move with the torso
 
 
 @pytest.mark.slow

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from astropark.simulation.torso import roll_pitch_rad, set_torso_yaw, torso_yaw_rad, yaw_from_quat
+from astropark.simulation.torso import attitude_quat, roll_pitch_rad, set_torso_yaw, torso_yaw_rad, yaw_from_quat
 
 IDS = {"torso_yaw_qpos": -1, "torso_quat_qpos": 3}
 
@@ -56,3 +56,7 @@ def test_a_planar_torso_has_its_yaw_in_qpos_and_no_roll_or_pitch():
     assert torso_yaw_rad(qpos, ids) == 0.3
     set_torso_yaw(qpos, ids, -0.1)
     assert qpos[2] == -0.1 and roll_pitch_rad(qpos, ids) == (0.0, 0.0)
+
+
+def test_attitude_quat_is_the_z_y_x_product():
+    np.testing.assert_allclose(attitude_quat(0.1, -0.3, 0.2), _quat(0.1, -0.3, 0.2), atol=1e-15)

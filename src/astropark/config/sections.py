@@ -146,11 +146,12 @@ class ScenarioConfig(_Section):
     def require_in_plane(self, robot_model: str = "planar") -> None:
         """Refuse an arrival out of the x-y plane: any of :data:`OUT_OF_PLANE_KEYS` that is not
         0 (:class:`ParameterError` naming the first). A planar robot cannot leave the plane; the
-        spatial robot may drift vertically (``v_z_m_s``), and starts level."""
+        spatial robot may arrive with any of them from free flight, and is caught level."""
         keys: tuple[str, ...] = OUT_OF_PLANE_KEYS
         why = "0 for a planar robot (it moves in x, y and yaw only)"
-        if robot_model == "spatial":  # it may drift vertically; it starts level and not turning
-            keys, why = OUT_OF_PLANE_KEYS[1:], "0 (the spatial robot starts level, not turning about x or y)"
+        if robot_model == "spatial":  # from free flight it may arrive turned; caught, it is level
+            keys = OUT_OF_PLANE_KEYS[1:] if self.start == "catch" else ()
+            why = "0 for a catch (the spatial robot is caught level, not turning about x or y)"
         for key in keys:
             if getattr(self, key) != 0.0:
                 self._fail(key, why)

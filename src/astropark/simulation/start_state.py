@@ -14,7 +14,7 @@ import numpy as np
 from ..config import RobotConfig, ScenarioConfig, TouchdownConfig
 from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
 from .arm_geometry import ArmGeometry, arm_ik, lateral_room_m, normal_reach
-from .torso import set_torso_yaw
+from .torso import attitude_quat, set_torso_yaw
 
 JOINTS = ARM_JOINTS
 
@@ -170,7 +170,12 @@ def approach_state(
         q = (q[0], q[1], float(model.qpos_spring[model.jnt_qposadr[wrist]]))
         for j, val in zip(JOINTS, q, strict=False):
             qpos[ids[f"{j}_{side}_qpos"]] = val
-    set_torso_yaw(qpos, ids, scenario.yaw_rad)
+    spatial = ids["torso_quat_qpos"] >= 0
+    if spatial:  # a free torso may start turned about x and y too
+        a = ids["torso_quat_qpos"]
+        qpos[a : a + 4] = attitude_quat(scenario.yaw_rad, scenario.pitch_rad, scenario.roll_rad)
+    else:
+        set_torso_yaw(qpos, ids, scenario.yaw_rad)
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
@@ -184,11 +189,19 @@ def approach_state(
     mujoco.mj_comPos(model, data)
     torso = model.body("torso").id
     lever = data.subtree_com[torso, :2] - data.xpos[torso, :2]
+    if spatial:
+        # in 3D: the torso moves at v_com - w x (com - torso), w the world-frame turn rates about
+        # x, y and z; a free joint takes its angular velocity in the torso's own frame
+        w = np.array([scenario.roll_rate_rad_s, scenario.pitch_rate_rad_s, omega])
+        lever3 = data.subtree_com[torso] - data.xpos[torso]
+        v = np.array([scenario.v_x_m_s, scenario.v_y_m_s, scenario.v_z_m_s]) - np.cross(w, lever3)
+        dof = ids["torso_x_dof"]
+        qvel[dof : dof + 3] = v
+        qvel[dof + 3 : dof + 6] = data.xmat[torso].reshape(3, 3).T @ w
+        return qpos, qvel
     qvel[ids["torso_x_dof"]] = scenario.v_x_m_s + omega * float(lever[1])
     qvel[ids["torso_y_dof"]] = scenario.v_y_m_s - omega * float(lever[0])
     qvel[ids["torso_yaw_dof"]] = omega
-    if "torso_z_dof" in ids:  # a spatial robot's vertical drift (the whole robot's)
-        qvel[ids["torso_z_dof"]] = scenario.v_z_m_s
     return qpos, qvel
 
 

@@ -85,3 +85,18 @@ def set_torso_yaw(qpos: np.ndarray, ids: dict[str, int], yaw_rad: float) -> None
     else:
         a = ids["torso_quat_qpos"]
         qpos[a : a + 4] = (math.cos(0.5 * yaw_rad), 0.0, 0.0, math.sin(0.5 * yaw_rad))
+
+
+def attitude_quat(yaw_rad: float, pitch_rad: float, roll_rad: float) -> np.ndarray:
+    """The unit quaternion (w, x, y, z) of z-y-x Euler angles: q_z(yaw) q_y(pitch) q_x(roll)."""
+    cy, sy = math.cos(0.5 * yaw_rad), math.sin(0.5 * yaw_rad)
+    cp, sp = math.cos(0.5 * pitch_rad), math.sin(0.5 * pitch_rad)
+    cr, sr = math.cos(0.5 * roll_rad), math.sin(0.5 * roll_rad)
+    return np.array(
+        [
+            cy * cp * cr + sy * sp * sr,
+            cy * cp * sr - sy * sp * cr,
+            cy * sp * cr + sy * cp * sr,
+            sy * cp * cr - cy * sp * sr,
+        ]
+    )
