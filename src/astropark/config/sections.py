@@ -391,7 +391,7 @@ class ControllerConfig(_Section):
     grip_force_n: float = 200.0
     grip_close_s: float = 0.05
     grip_stiffness_n_m_per_rad: float = 500.0
-    grip_damping_n_m_s_per_rad: float = 5.0
+    grip_damping_n_m_s_per_rad: float = 30.0
     velocity_feedback: str = "auto"
     kind: str = "humanoid"
     mass_error: float = 0.0
