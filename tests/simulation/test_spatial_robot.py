@@ -301,7 +301,7 @@ def test_a_grip_ramps_its_squeeze_and_holds_torsion_within_its_bound():
 
 @pytest.mark.slow
 def test_a_grip_holds_a_vertical_drift_better_but_its_torsion_bound_decides():
-    """With a 200 N grip on a 34 mm rail the same vertical drift pitches the robot 29 deg, not
+    """With a 200 N grip on a 34 mm rail the same vertical drift pitches the robot 30 deg, not
     62: the grip holds at its torsion bound and slips, and a hand still comes off."""
     from astropark.experiments.parking import run_parking
 
