@@ -17,6 +17,15 @@ import math
 from dataclasses import dataclass
 
 
+def available_torque_n_m(wish_n_m: float, qd_rad_s: float, peak_n_m: float, no_load_rad_s: float) -> float:
+    """The torque magnitude a drive of peak torque ``peak_n_m`` and no-load speed
+    ``no_load_rad_s`` gives in the direction of ``wish_n_m`` at joint rate ``qd_rad_s``: the
+    peak when it brakes, falling linearly to zero at the no-load speed when it drives."""
+    if wish_n_m * qd_rad_s <= 0.0 or not math.isfinite(no_load_rad_s):
+        return peak_n_m
+    return peak_n_m * max(0.0, 1.0 - abs(qd_rad_s) / no_load_rad_s)
+
+
 @dataclass(frozen=True)
 class JointLimits:
     """One arm's (shoulder, elbow) peak torques, N m, and no-load speeds, rad/s (inf: none)."""
@@ -26,11 +35,7 @@ class JointLimits:
 
     def available_n_m(self, wish_n_m: float, joint: int, qd_rad_s: float) -> float:
         """The torque magnitude joint ``joint`` can give in the direction of ``wish_n_m``."""
-        peak = self.torque_n_m[joint]
-        top = self.speed_rad_s[joint]
-        if wish_n_m * qd_rad_s <= 0.0 or not math.isfinite(top):
-            return peak
-        return peak * max(0.0, 1.0 - abs(qd_rad_s) / top)
+        return available_torque_n_m(wish_n_m, qd_rad_s, self.torque_n_m[joint], self.speed_rad_s[joint])
 
     def bounds(self, joint: int, qd_rad_s: float) -> tuple[float, float]:
         """The torques joint ``joint`` can give at rate ``qd_rad_s``: (lowest, highest), N m."""

@@ -29,7 +29,7 @@ class _ContactRecords:
         #: per hand (left, right), the last step's normal and tangential forces, N
         self._fn = np.zeros(2)
         self._ft = np.zeros(2)
-        #: per hand, the last step's vertical friction (a spatial robot's hands), N
+        #: per hand, the last step's vertical friction (a spatial robot's hands; not logged), N
         self._fz = np.zeros(2)
         self.peak_total_normal_n = 0.0
         self.touched_at_s: dict[str, float] = {}
@@ -50,11 +50,6 @@ class _ContactRecords:
     def tangential_force_n(self) -> dict[str, float]:
         """Per hand, the last step's friction on it along +y, N."""
         return dict(zip(ARMS, self._ft.tolist(), strict=True))
-
-    @property
-    def vertical_force_n(self) -> dict[str, float]:
-        """Per hand, the last step's friction on it along +z, N (0 but on a spatial robot)."""
-        return dict(zip(ARMS, self._fz.tolist(), strict=True))
 
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n` and :attr:`lost_contact`."""
@@ -234,7 +229,8 @@ class ImplicitHandContact(_ContactRecords):
         length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
         fn2, ft2, fz2 = self._fn, self._ft, self._fz
         # per hand, the law as set for the step under way: (explicit normal force, normal implicit
-        # damping, friction offset, friction damping); its applied value is known at the step's end
+        # damping, friction offset and damping along the wall, the same vertically); its applied
+        # value is known at the step's end
         applied = np.zeros((2, 6))
         palm_state = np.zeros((2, 2))  # per hand: the pad's compression, m, and its rate, m/s
         comp, comp_rate = self.palm_compression_m, self.palm_rate_m_s

@@ -22,6 +22,7 @@ from ..constants import ACTUATED_JOINTS, ARMS, CONTROL_PERIOD_S, RK4_REFUSAL
 from ..control.controller import ControlOutput, SensorReadings
 from ..control.pitch_hold import PitchHold
 from ..control.protocol import Controller
+from ..control.torque_limits import available_torque_n_m
 from ..errors import ParameterError, PhysicsError, require_positive, require_whole_multiple
 from ..metrics.failure import Failure, no_contact, torso_hit_wall
 from .delays import DelayLine, whole_ticks
@@ -424,8 +425,7 @@ class _Drives:
         given = []
         for (motor, dof, peak, top), tau in zip(self._slots, wish, strict=True):
             if math.isfinite(peak):
-                qd = self._qvel[dof]
-                cap = peak if tau * qd <= 0.0 or not math.isfinite(top) else peak * max(0.0, 1.0 - abs(qd) / top)
+                cap = available_torque_n_m(tau, self._qvel[dof], peak, top)
                 tau = max(-cap, min(cap, tau))
             self._ctrl[motor] = tau
             given.append(tau)
@@ -433,7 +433,7 @@ class _Drives:
             qd = self._qvel[dof]
             tau = self._hold.torque_n_m(self._qpos[qpos], qd)  # type: ignore[union-attr]
             if math.isfinite(peak):
-                cap = peak if tau * qd <= 0.0 or not math.isfinite(top) else peak * max(0.0, 1.0 - abs(qd) / top)
+                cap = available_torque_n_m(tau, qd, peak, top)
                 tau = max(-cap, min(cap, tau))
             self._ctrl[motor] = tau
         return tuple(given)
