@@ -115,3 +115,21 @@ def test_a_hand_sheds_the_bodys_speed_along_the_wall_before_it_lands():
     assert pd.desired_tip(at_coast, (1.0, 0.2), (1.0, 0.2))[1] == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="lateral_match_share"):
         TouchdownConfig(lateral_match_share=1.5)
+
+
+def test_a_hand_landing_after_the_first_is_never_driven_faster_than_the_body():
+    """Once one hand is on the wall the first has begun to brake the body: the other's desired
+    speed toward the wall stays at most the body's at its wrist, where it would otherwise follow
+    the plan's profile from wherever it is (``trailing_reach_out``)."""
+    plan = plan_approach(1.0716, TouchdownConfig(hand_speed_m_s=0.9))
+    g_c = plan.hand_speed_m_s * plan.coast_s
+    braked = (0.7, 0.0)  # the body's speed at this wrist, the first hand on the wall
+    for reach_out, expected in ((False, 0.7), (True, math.sqrt(0.9**2 + 2 * plan.decel_m_s2 * 0.03))):
+        td = TouchdownControl(INERTIA, plan, trailing_reach_out=reach_out)
+        td.reset()
+        assert td.desired_tip(g_c + 0.03, braked, braked)[0] == pytest.approx(0.7)  # alone: with the body
+        td.detect(0.05, {"left": 20.0, "right": 0.0})
+        assert td.desired_tip(g_c + 0.03, braked, braked)[0] == pytest.approx(expected)
+    assert expected > 0.7
+    with pytest.raises(ValueError, match="trailing_reach_out"):
+        TouchdownConfig(trailing_reach_out="yes")  # type: ignore[arg-type]

@@ -50,3 +50,24 @@ def test_a_stiffer_hold_along_the_wall_keeps_sideways_hands_within_5_mm(v_x, v_y
     default = run_parking(cfg.replace({"controller.hold_d_tangential_n_s_per_m": 60.0})).summary
     assert default.failure is None
     assert default.hand_slip_m > 5e-3
+
+
+@pytest.mark.slow
+def test_a_hand_landing_after_the_first_meets_the_wall_no_faster_than_the_body():
+    """1.03 m/s, yawed -0.09 rad, turning at -0.12 rad/s and drifting at -0.24 m/s: the right
+    hand lands some 45 ms after the left. Driven on to the plan's touchdown speed while the
+    left hand braked the body (``touchdown.trailing_reach_out``), its arm extended into the
+    wall, its pad bottomed out at about 250 N and it bounced off; moving with the body it lands
+    on a load like the first hand's and the arrival parks."""
+    cfg = ParkingConfig().replace(
+        {"scenario.v_x_m_s": 1.03, "scenario.v_y_m_s": -0.24, "scenario.yaw_rad": -0.09, "scenario.yaw_rate_rad_s": -0.12}
+    )
+    result = run_parking(cfg)
+    s = result.summary
+    assert s.failure is None, s.failure
+    assert not s.touchdown.bounced
+    peak = {a: result.simulation.column(f"fn_{a}_n").max() for a in ("left", "right")}
+    assert peak["right"] < 1.2 * peak["left"]
+    pushed = run_parking(cfg.replace({"touchdown.trailing_reach_out": True}))
+    assert pushed.summary.touchdown.bounced
+    assert pushed.simulation.column("fn_right_n").max() > 1.2 * pushed.simulation.column("fn_left_n").max()

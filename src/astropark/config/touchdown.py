@@ -69,6 +69,11 @@ class TouchdownConfig(_Section):
             ``controller.attitude_latency_s`` of loop latency the share is scaled down as the
             attitude's damping is (on the fault study's 40 draws at 10 ms of delay: 37 park
             with the full share, 40 with half, 38 with none).
+        trailing_reach_out: once one hand has landed, the other follows the plan's speed profile
+            toward the wall even where it is faster than the body's speed at its wrist (the arm
+            extends to bring it in sooner). False (default): every hand's approach speed is
+            capped at the body's at its wrist, so that a hand landing after the first, on a body
+            the first has begun to brake, meets the wall no faster than the body does.
         aim_at_rail: a spatial robot's reach-out pose turns each arm about its shoulder-pitch
             axis so that, carried by the arrival's motion (the whole robot moving rigidly at its
             velocity and turn rates), its hand tip meets the rail at the height of its axis;
@@ -94,6 +99,7 @@ class TouchdownConfig(_Section):
     drive_share: float = 0.5
     lateral_lead_share: float = 1.0
     lateral_match_share: float = 1.0
+    trailing_reach_out: bool = False
     aim_at_rail: bool = True
 
     def __post_init__(self) -> None:
@@ -114,6 +120,7 @@ class TouchdownConfig(_Section):
         if self.drive_share > 1.0:
             self._fail("drive_share", "<= 1")
         self._flag("aim_at_rail")
+        self._flag("trailing_reach_out")
         for name in ("lateral_lead_share", "lateral_match_share"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 self._fail(name, "in [0, 1]")

@@ -46,8 +46,12 @@ is 1200 1/s); with 2 ms of delay the rate is 240 1/s.
 **Contact**: a hand is in contact once its force pad reads more than ``contact_force_n``
 while its range sensor puts the tip within ``contact_gap_m`` of the wall (latched): the pad
 alone, with 1 N of noise, would detect a contact in free flight. The expected model starts at
-the first detected contact; once one hand is on the wall the other reaches out on the same
-schedule (no longer capped at the body's speed). A landed hand's servo fades out over
+the first detected contact. The other hand keeps its own approach, never faster toward the wall
+than the body at its wrist: reaching it out on the plan's schedule once the first had landed
+(``trailing_reach_out``) drove it at the plan's touchdown speed while the first hand braked the
+body, and the arm, extending into the wall, bottomed its pad out and bounced off (an arrival at
+1.03 m/s, yawed -0.09 rad and turning at -0.12 rad/s with v_y -0.24 m/s: the trailing hand
+landed 47 ms after the first at 1.0 m/s, with 264 N against the 35 N asked). A landed hand's servo fades out over
 ``handover_s`` (holding the hand at rest on the wall), and each hand pushes at least
 ``press_force_n`` until the model's force peak.
 """
@@ -165,6 +169,9 @@ class TouchdownControl:
     lateral_match_share: float = _DEFAULTS.lateral_match_share
     #: the gap over which a hand sheds its speed along the wall, m (the configured match distance)
     lateral_match_m: float = _DEFAULTS.match_distance_m
+    #: once a hand has landed, the other follows the plan's speed profile uncapped by the body's
+    #: speed at its wrist (``TouchdownConfig.trailing_reach_out``)
+    trailing_reach_out: bool = _DEFAULTS.trailing_reach_out
     #: per arm, the time its contact was detected, s (absent: not yet)
     contact_time_s: dict[str, float] = field(default_factory=dict, init=False)
 
@@ -212,7 +219,8 @@ class TouchdownControl:
             # along the wall: from the body's speed at g_c + g to (1 - share) of it at g_c
             ramp = min(max(1.0 - (gap_m - g_c) / self.lateral_match_m, 0.0), 1.0)
             vy *= 1.0 - self.lateral_match_share * ramp
-        landed = bool(self.contact_time_s)  # the other hand is on the wall: reach out, uncapped
+        # the other hand is on the wall: with ``trailing_reach_out``, reach out, uncapped
+        landed = self.trailing_reach_out and bool(self.contact_time_s)
         if gap_m is None or a <= 0.0 or (not landed and (gap_m >= g_c + p.match_distance_m or v <= u)):
             return v, vy, 0.0, 0.0
         if gap_m <= g_c:
@@ -277,4 +285,5 @@ def build_touchdown(
         handover_s=s.handover_s,
         lateral_match_share=match,
         lateral_match_m=s.match_distance_m,
+        trailing_reach_out=s.trailing_reach_out,
     )
