@@ -384,6 +384,11 @@ def test_with_a_grip_a_turned_lateral_and_vertical_arrival_parks_level(signs):
         assert not g["missed_rail"] and not g["slid_off_rail"]
     t = res.trajectory
     assert (t["gap_left_m"].iloc[-1] < 1e-3) and (t["gap_right_m"].iloc[-1] < 1e-3)  # both on the rail
+    # at rest the hands do not squeeze each other along the rail: the attitude's lever there is
+    # a push-pull across them (held to a share of a small push, the QP wound the squeeze up to
+    # +-224 N at the friction limit, and the robot slid along the rail)
+    rest = t["time_s"] >= t["time_s"].iloc[-1] - 0.5
+    assert max(t.loc[rest, "ft_left_n"].abs().max(), t.loc[rest, "ft_right_n"].abs().max()) < 10.0
 
 
 def test_a_gripped_records_length_follows_the_torsion_bound():

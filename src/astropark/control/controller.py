@@ -619,9 +619,13 @@ class ParkingController:
             rows.append((tip_x - xy[0], tip_y - xy[1], j11, j12, j21, j22, handover + hx, hy, lo1, hi1, lo2, hi2, f_z))
         # the attitude task as a yaw moment on the torso (the split's difference across 2 d_y)
         moment = -2.0 * d_y * (self.attitude.k_n_n_per_rad * yaw + self.attitude.k_d_n_s_per_rad * omega)
-        # no hand is unloaded for the attitude: each keeps a share of the load (and the press)
-        # (a pull asked for, closed hands at rest, is held within each hand's grip)
-        pull = total < 0.0 and press_n <= 0.0
+        # no open hand is unloaded for the attitude: each keeps a share of the load (and the
+        # press). A closed hand may pull, within its grip, once the press is over: at rest, with
+        # a small total either way, the push-pull pair across the hands is the attitude's lever.
+        # (Held to a share of a small push, the QP turned to the hands' squeeze along the rail,
+        # whose lever is the few millimetres between their reaches: a gripped turned arrival
+        # wound it up to +-224 N, the drives to their 120 N m, and slid along the rail.)
+        pull = grip_n > 0.0 and press_n <= 0.0
         floor = -grip_n if pull else max(press_n, self.qp_min_share * total)
         sol = self._qp.solve(
             np.array(rows),
