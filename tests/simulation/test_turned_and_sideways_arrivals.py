@@ -59,9 +59,8 @@ def test_a_hand_landing_after_the_first_meets_the_wall_no_faster_than_the_body()
     left hand braked the body (``touchdown.trailing_reach_out``), its arm extended into the
     wall, its pad bottomed out at about 250 N and it bounced off; moving with the body it lands
     on a load like the first hand's and the arrival parks."""
-    cfg = ParkingConfig().replace(
-        {"scenario.v_x_m_s": 1.03, "scenario.v_y_m_s": -0.24, "scenario.yaw_rad": -0.09, "scenario.yaw_rate_rad_s": -0.12}
-    )
+    arrival = {"scenario.v_x_m_s": 1.03, "scenario.v_y_m_s": -0.24, "scenario.yaw_rad": -0.09}
+    cfg = ParkingConfig().replace({**arrival, "scenario.yaw_rate_rad_s": -0.12})
     result = run_parking(cfg)
     s = result.summary
     assert s.failure is None, s.failure
