@@ -52,8 +52,8 @@ than the body at its wrist: reaching it out on the plan's schedule once the firs
 body, and the arm, extending into the wall, bottomed its pad out and bounced off (an arrival at
 1.025 m/s, yawed -0.092 rad and turning at -0.122 rad/s with v_y -0.242 m/s, 80.8 kg: the
 trailing hand landed 47 ms after the first at 1.0 m/s, with 264 N against the 35 N asked). A
-landed hand's servo fades out over ``handover_s`` (holding the hand at rest on the wall), and each hand pushes at least
-``press_force_n`` until the model's force peak.
+landed hand's servo fades out over ``handover_s`` (holding the hand at rest on the wall), and
+each hand pushes at least ``press_force_n`` until the model's force peak.
 """
 
 from __future__ import annotations
