@@ -626,7 +626,7 @@ class ParkingController:
         # whose lever is the few millimetres between their reaches: a gripped turned arrival
         # wound it up to +-224 N, the drives to their 120 N m, and slid along the rail.)
         pull = grip_n > 0.0 and press_n <= 0.0
-        floor = -grip_n if pull else max(press_n, self.qp_min_share * total, 0.0)
+        floor = -grip_n if pull else max(press_n, self.qp_min_share * total)  # the QP holds it >= -grip_n
         sol = self._qp.solve(
             np.array(rows),
             total_normal_n=total,
