@@ -133,3 +133,25 @@ def test_a_hand_landing_after_the_first_is_never_driven_faster_than_the_body():
     assert expected > 0.7
     with pytest.raises(ValueError, match="trailing_reach_out"):
         TouchdownConfig(trailing_reach_out="yes")  # type: ignore[arg-type]
+
+
+def test_the_servo_scales_a_relative_error_by_the_relative_mass_and_the_plan_s_by_the_absolute():
+    """Tracking the body's velocity at the wrist, the servo's error is a velocity relative to
+    the torso, which the arm's torques change through the lighter relative mass; on the plan's
+    profile (the match zone and the coast) its target is absolute, and it keeps the absolute
+    mass. The force is the mass times K times the error."""
+    plan = plan_approach(1.0716, CFG)
+    g_c = plan.hand_speed_m_s * plan.coast_s
+    relative = {a: ((3.0, 0.5), (0.5, 1.0)) for a in ("left", "right")}
+    td = TouchdownControl(INERTIA, plan, relative_tip_inertia_kg=relative)
+    td.reset()
+    k = td.servo_rate_per_s
+    body, tip = (1.0716, 0.0), (1.0, 0.0)  # the hand 0.0716 m/s slower than the body
+    far = td.force("left", g_c + plan.match_distance_m + 0.1, body, tip)
+    assert far == pytest.approx((3.0 * k * 0.0716, 0.5 * k * 0.0716))
+    near = td.force("left", g_c + 0.5 * plan.match_distance_m, body, tip)
+    vx, _, ax, _ = td.desired_tip(g_c + 0.5 * plan.match_distance_m, body, tip)
+    assert near == pytest.approx((4.0 * (ax + k * (vx - 1.0)), 0.0))
+    # without a relative model, the absolute mass throughout
+    plain = _td(plan)
+    assert plain.force("left", g_c + plan.match_distance_m + 0.1, body, tip) == pytest.approx((4.0 * k * 0.0716, 0.0))

@@ -70,3 +70,21 @@ def test_a_hand_landing_after_the_first_meets_the_wall_no_faster_than_the_body()
     pushed = run_parking(cfg.replace({"touchdown.trailing_reach_out": True}))
     assert pushed.summary.touchdown.bounced
     assert pushed.simulation.column("fn_right_n").max() > 1.2 * pushed.simulation.column("fn_left_n").max()
+
+
+@pytest.mark.slow
+def test_the_approach_servo_holds_a_turned_turning_sideways_arrival_without_chattering():
+    """The same arrival before contact: the servo tracks the body's velocity at each wrist, a
+    target that moves with the torso's reaction to the servo's own force. Scaled by the wrist's
+    apparent mass for an external force (1.4-1.7 times the relative one here), the right
+    shoulder's torque alternated between its +-120 N m limits, 97 sign changes before contact;
+    with the relative mass it stays within about 25 N m and changes sign a few times."""
+    arrival = {"scenario.v_x_m_s": 1.03, "scenario.v_y_m_s": -0.24, "scenario.yaw_rad": -0.09}
+    result = run_parking(ParkingConfig().replace({**arrival, "scenario.yaw_rate_rad_s": -0.12}))
+    sim = result.simulation
+    touching = np.flatnonzero((sim.column("fn_left_n") + sim.column("fn_right_n")) > 0.0)
+    before = slice(0, int(touching[0]))
+    for arm in ("left", "right"):
+        tau = sim.column(f"tau_shoulder_{arm}_n_m")[before]
+        assert np.abs(tau).max() < 50.0, arm
+        assert int(np.sum(np.sign(tau[1:]) * np.sign(tau[:-1]) < 0)) <= 5, arm

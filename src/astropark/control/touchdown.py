@@ -156,10 +156,14 @@ class TouchdownControl:
             in :class:`~astropark.config.TouchdownConfig` (the rate after the latency cap,
             the match share after its latency scaling).
         latency_s: the loop's delay the servo predicts the gap over, s.
+        relative_tip_inertia_kg: per arm, the apparent mass at the wrist point for its motion
+            relative to the torso under the arm's joint torques, kg (None: ``tip_inertia_kg``):
+            the servo's mass while its target is the body's velocity at the wrist.
     """
 
     tip_inertia_kg: dict[str, tuple[tuple[float, float], tuple[float, float]]]
     plan: ApproachPlan
+    relative_tip_inertia_kg: dict[str, tuple[tuple[float, float], tuple[float, float]]] | None = None
     servo_rate_per_s: float = _DEFAULTS.servo_rate_per_s
     contact_force_n: float = _DEFAULTS.contact_force_n
     contact_gap_m: float = _DEFAULTS.contact_gap_m
@@ -211,37 +215,50 @@ class TouchdownControl:
     ) -> tuple[float, float, float, float]:
         """(v_x, v_y, a_x, a_y) the hand should have, world frame, SI (along the wall: the body's
         at the wrist, less the share it sheds before it lands)."""
+        return self._target(gap_m, body_v, tip_v)[:4]
+
+    def _target(
+        self, gap_m: float | None, body_v: tuple[float, float], tip_v: tuple[float, float]
+    ) -> tuple[float, float, float, float, bool]:
+        """:meth:`desired_tip`, and whether it is the body's velocity at the wrist (the hand
+        held still relative to the torso) rather than the plan's profile."""
         v, vy = body_v
         p = self.plan
         u, a = p.hand_speed_m_s, p.decel_m_s2
         g_c = u * p.coast_s
+        shed = False
         if gap_m is not None and self.lateral_match_share > 0.0:
             # along the wall: from the body's speed at g_c + g to (1 - share) of it at g_c
             ramp = min(max(1.0 - (gap_m - g_c) / self.lateral_match_m, 0.0), 1.0)
             vy *= 1.0 - self.lateral_match_share * ramp
+            shed = ramp > 0.0
         # the other hand is on the wall: with ``trailing_reach_out``, reach out, uncapped
         landed = self.trailing_reach_out and bool(self.contact_time_s)
         if gap_m is None or a <= 0.0 or (not landed and (gap_m >= g_c + p.match_distance_m or v <= u)):
-            return v, vy, 0.0, 0.0
+            return v, vy, 0.0, 0.0, not shed
         if gap_m <= g_c:
             # coast: at least u, and fast enough to close the gap within T
-            return (max(u, gap_m / p.coast_s) if p.coast_s > 0 else u), vy, 0.0, 0.0
+            return (max(u, gap_m / p.coast_s) if p.coast_s > 0 else u), vy, 0.0, 0.0, False
         vd = math.sqrt(u * u + 2.0 * a * (gap_m - g_c))
         if not landed:
             vd = min(v, vd)
-        return vd, vy, -a * max(tip_v[0], 0.0) / vd, 0.0
+        return vd, vy, -a * max(tip_v[0], 0.0) / vd, 0.0, False
 
     def force(
         self, arm: str, gap_m: float | None, body_v: tuple[float, float], tip_v: tuple[float, float]
     ) -> tuple[float, float]:
-        """The force the arm should apply at its wrist point (world x, y), N."""
+        """The force the arm should apply at its wrist point (world x, y), N: the apparent mass
+        times the servo's acceleration. While the hand tracks the body's velocity at its wrist,
+        the error is a velocity relative to the torso, which the arm's torques change through
+        the relative mass (``relative_tip_inertia_kg``); on the plan's profile, an absolute one."""
         if gap_m is not None and self.latency_s > 0.0:
             gap_m -= tip_v[0] * self.latency_s  # where the hand is now, not where it was read
-        vx, vy, ax, ay = self.desired_tip(gap_m, body_v, tip_v)
+        vx, vy, ax, ay, tracking_body = self._target(gap_m, body_v, tip_v)
         k = self.servo_rate_per_s
         cx = ax + k * (vx - tip_v[0])
         cy = ay + k * (vy - tip_v[1])
-        (m11, m12), (m21, m22) = self.tip_inertia_kg[arm]
+        masses = self.relative_tip_inertia_kg if tracking_body and self.relative_tip_inertia_kg else self.tip_inertia_kg
+        (m11, m12), (m21, m22) = masses[arm]
         return m11 * cx + m12 * cy, m21 * cx + m22 * cy
 
 
@@ -263,6 +280,7 @@ def build_touchdown(
     tip_inertia_kg: dict[str, tuple[tuple[float, float], tuple[float, float]]],
     plan: ApproachPlan,
     *,
+    relative_tip_inertia_kg: dict[str, tuple[tuple[float, float], tuple[float, float]]] | None = None,
     latency_s: float = 0.0,
     control_period_s: float = CONTROL_PERIOD_S,
     match_latency_s: float = math.inf,
@@ -277,6 +295,7 @@ def build_touchdown(
     return TouchdownControl(
         tip_inertia_kg,
         plan,
+        relative_tip_inertia_kg=relative_tip_inertia_kg,
         servo_rate_per_s=servo_rate_per_s(s, latency_s, control_period_s),
         latency_s=latency_s,
         contact_force_n=s.contact_force_n,

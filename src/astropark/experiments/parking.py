@@ -449,13 +449,17 @@ def _touchdown_for(cfg: ParkingConfig, robot: Robot) -> TouchdownControl | None:
     if cfg.scenario.start != "approach":
         return None
     scale = 1.0 + cfg.controller.mass_error  # the controller's belief of the arms' apparent masses
-    inertia = {a: tuple(tuple(scale * float(x) for x in row) for row in robot.tip_inertia_kg[a]) for a in ARMS}
+
+    def believed(masses: dict[str, np.ndarray]) -> dict[str, tuple[tuple[float, ...], ...]]:
+        return {a: tuple(tuple(scale * float(x) for x in row) for row in masses[a]) for a in ARMS}
+
     assert robot.approach_plan is not None
     c = cfg.controller
     return build_touchdown(
         cfg.touchdown,
-        inertia,  # type: ignore[arg-type]
+        believed(robot.tip_inertia_kg),  # type: ignore[arg-type]
         robot.approach_plan,
+        relative_tip_inertia_kg=believed(robot.relative_tip_inertia_kg) if robot.relative_tip_inertia_kg else None,  # type: ignore[arg-type]
         latency_s=loop_latency_s(cfg) if c.latency_s is None else c.latency_s,
         control_period_s=c.control_period_s,
         match_latency_s=c.attitude_latency_s,

@@ -78,6 +78,7 @@ from .start_state import (
     lead_room_m,
     push_capacity_n,
     reach_room_m,
+    relative_tip_inertia_kg,
     tip_impact_mass_kg,
     tip_inertia_kg,
 )
@@ -165,6 +166,9 @@ class Robot:
     #: The arms' apparent mass at each hand tip in the contact pose, world (x, y), kg: the
     #: controller's model for the touchdown servo (free-floating torso, both arms passive).
     tip_inertia_kg: dict[str, np.ndarray] = field(default_factory=dict)
+    #: The same for the wrist point's motion relative to the torso under the arm's own joint
+    #: torques, kg: the servo's model while it tracks the body's velocity at the wrist.
+    relative_tip_inertia_kg: dict[str, np.ndarray] = field(default_factory=dict)
     #: The mass the wall stops at each hand tip at touchdown (all joints passive), kg.
     tip_impact_mass_kg: dict[str, float] = field(default_factory=dict)
     #: How far the reach-out pose holds the hand tips ahead of the contact pose, m.
@@ -526,6 +530,7 @@ def build_robot(
         ids,
         start_key=start,
         tip_inertia_kg=inertia,
+        relative_tip_inertia_kg=relative_tip_inertia_kg(model, qpos0, ids),
         tip_impact_mass_kg=impact_kg,
         reach_out_m=reach,
         approach_plan=plan,

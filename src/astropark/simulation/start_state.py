@@ -253,6 +253,29 @@ def tip_inertia_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int])
     return out
 
 
+def relative_tip_inertia_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int]) -> dict[str, np.ndarray]:
+    """Each arm's apparent mass at its wrist point for its motion relative to the torso under
+    its own joint torques at ``qpos``, world (x, y), kg: (J_a (M^-1)_aa J_a^T)^-1, J_a the wrist
+    point's Jacobian over the arm's shoulder and elbow.
+
+    The torques tau = J_a^T F act between the arm and the torso, so they move the wrist point
+    relative to the torso by J_a (M^-1)_aa J_a^T F, the torso's reaction included: the mass for
+    a servo that tracks the body's velocity at the wrist. It is lighter than
+    :func:`tip_inertia_kg` (about 0.7 of it along the normal and 0.6 along the wall in the
+    built-in contact pose).
+    """
+    data, m_inv = _inverse_mass(model, qpos)
+    jac = np.zeros((3, model.nv))
+    out = {}
+    for side in ARMS:
+        body = ids[f"hand_{side}"]
+        mujoco.mj_jac(model, data, jac, None, data.xpos[body], body)
+        cols = [ids[f"{joint}_{side}_dof"] for joint in ("shoulder", "elbow")]
+        j_a = jac[:2][:, cols]
+        out[side] = np.linalg.inv(j_a @ m_inv[np.ix_(cols, cols)] @ j_a.T)
+    return out
+
+
 def push_capacity_n(
     model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int], torque_limits_n_m: dict[str, float]
 ) -> float:
