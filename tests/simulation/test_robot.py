@@ -51,6 +51,18 @@ def test_mass_scaling_and_link_lengths_through_mjspec():
         assert d.site_xpos[r.ids[f"hand_tip_{a}"], 0] == pytest.approx(r.wall_x_m, abs=1e-9)
 
 
+def test_the_wrist_s_spring_and_damper_are_set_through_mjspec():
+    built_in = _robot()
+    r = _robot(robot={"wrist_stiffness_n_m_per_rad": 80.0, "wrist_damping_n_m_s_per_rad": 4.0})
+    for a in ARMS:
+        j = built_in.model.joint(f"wrist_{a}")
+        assert (built_in.model.jnt_stiffness[j.id], built_in.model.dof_damping[j.dofadr[0]]) == (150.0, 0.5)
+        j = r.model.joint(f"wrist_{a}")
+        assert (r.model.jnt_stiffness[j.id], r.model.dof_damping[j.dofadr[0]]) == (80.0, 4.0)
+    with pytest.raises(ParameterError, match="robot.wrist_damping_n_m_s_per_rad"):
+        ParkingConfig().replace({"robot.wrist_damping_n_m_s_per_rad": -1.0})
+
+
 def test_contact_state_is_a_named_keyframe():
     r = _robot({"v_y_m_s": 0.1, "yaw_rad": 0.05})
     key = r.model.key("contact")

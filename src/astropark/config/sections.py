@@ -195,6 +195,7 @@ class RobotConfig(_Section):
             set length rewrites that link as a uniform rod of its mass.
         elbow_limit_rad: elbow flexion limit, rad; unset: the MJCF's joint range.
         wrist_stiffness_n_m_per_rad: passive wrist spring, N m/rad; unset: the MJCF's.
+        wrist_damping_n_m_s_per_rad: passive wrist damper, N m s/rad; unset: the MJCF's.
         palm_stiffness_n_per_m, palm_damping_n_s_per_m2, palm_travel_m: the compliant palm on
             each hand tip (:mod:`astropark.control.palm`): its stiffness at first touch, its
             Hunt-Crossley damping and its travel; unset: the MJCF's custom numerics of the same
@@ -212,6 +213,7 @@ class RobotConfig(_Section):
     hand_m: float | None = None
     elbow_limit_rad: float | None = None
     wrist_stiffness_n_m_per_rad: float | None = None
+    wrist_damping_n_m_s_per_rad: float | None = None
     palm_stiffness_n_per_m: float | None = None
     palm_damping_n_s_per_m2: float | None = None
     palm_travel_m: float | None = None
@@ -224,8 +226,9 @@ class RobotConfig(_Section):
             self._fail("mjcf", f"'{BUILTIN_ROBOT}' or the path of an MJCF file")
         self._choice("model", ROBOT_MODELS)
         self._optional_positive("upper_arm_m", "forearm_m", "hand_m", "elbow_limit_rad")
-        if self.wrist_stiffness_n_m_per_rad is not None:
-            self._non_negative("wrist_stiffness_n_m_per_rad")
+        for name in ("wrist_stiffness_n_m_per_rad", "wrist_damping_n_m_s_per_rad"):
+            if getattr(self, name) is not None:
+                self._non_negative(name)
         self._non_negative("hand_offset_m")
         self._flag("catch_tangential")
         self._finite("initial_elbow_flexion_rad")

@@ -274,6 +274,7 @@ _UNSET_NOTE = {
     "robot.hand_m": "as in the MJCF",
     "robot.elbow_limit_rad": "the MJCF's elbow joint range",
     "robot.wrist_stiffness_n_m_per_rad": "the MJCF's wrist stiffness",
+    "robot.wrist_damping_n_m_s_per_rad": "the MJCF's wrist damping",
     "expected.human_mass_kg": "the trial file's mass_kg",
 }
 

@@ -336,6 +336,8 @@ def _apply_overrides(spec: mujoco.MjSpec, model: mujoco.MjModel, robot: RobotCon
                 geom.size = [length / 2, geom.size[1], geom.size[2]]
         if robot.wrist_stiffness_n_m_per_rad is not None:
             spec.joint(f"wrist_{side}").stiffness = [robot.wrist_stiffness_n_m_per_rad, 0.0, 0.0]
+        if robot.wrist_damping_n_m_s_per_rad is not None:
+            spec.joint(f"wrist_{side}").damping = [robot.wrist_damping_n_m_s_per_rad, 0.0, 0.0]
         if robot.elbow_limit_rad is not None:
             lim = robot.elbow_limit_rad
             spec.joint(f"elbow_{side}").range = [-lim, 0] if side == "left" else [0, lim]
