@@ -234,6 +234,21 @@ def tip_impact_mass_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, i
     return out
 
 
+def _wrist_jacobians(
+    model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int]
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The inverse mass matrix at ``qpos`` and each arm's wrist-point Jacobian over world
+    (x, y), (2, nv)."""
+    data, m_inv = _inverse_mass(model, qpos)
+    jacobians = {}
+    for side in ARMS:
+        jac = np.zeros((3, model.nv))
+        body = ids[f"hand_{side}"]
+        mujoco.mj_jac(model, data, jac, None, data.xpos[body], body)
+        jacobians[side] = jac[:2]
+    return m_inv, jacobians
+
+
 def tip_inertia_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int]) -> dict[str, np.ndarray]:
     """Each arm's apparent mass at its wrist (the hand's joint) at ``qpos``, world (x, y), kg.
 
@@ -242,15 +257,8 @@ def tip_inertia_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int])
     point by J_w M^-1 J_w^T F with the torso free and the other arm passive. The hand, on its
     passive spring, follows: along the wall normal the tip moves with the wrist point.
     """
-    data, m_inv = _inverse_mass(model, qpos)
-    jac = np.zeros((3, model.nv))
-    out = {}
-    for side in ARMS:
-        body = ids[f"hand_{side}"]
-        mujoco.mj_jac(model, data, jac, None, data.xpos[body], body)
-        j2 = jac[:2]
-        out[side] = np.linalg.inv(j2 @ m_inv @ j2.T)
-    return out
+    m_inv, jacobians = _wrist_jacobians(model, qpos, ids)
+    return {side: np.linalg.inv(j @ m_inv @ j.T) for side, j in jacobians.items()}
 
 
 def relative_tip_inertia_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[str, int]) -> dict[str, np.ndarray]:
@@ -264,14 +272,11 @@ def relative_tip_inertia_kg(model: mujoco.MjModel, qpos: np.ndarray, ids: dict[s
     :func:`tip_inertia_kg` (about 0.7 of it along the normal and 0.6 along the wall in the
     built-in contact pose).
     """
-    data, m_inv = _inverse_mass(model, qpos)
-    jac = np.zeros((3, model.nv))
+    m_inv, jacobians = _wrist_jacobians(model, qpos, ids)
     out = {}
-    for side in ARMS:
-        body = ids[f"hand_{side}"]
-        mujoco.mj_jac(model, data, jac, None, data.xpos[body], body)
+    for side, j in jacobians.items():
         cols = [ids[f"{joint}_{side}_dof"] for joint in ("shoulder", "elbow")]
-        j_a = jac[:2][:, cols]
+        j_a = j[:, cols]
         out[side] = np.linalg.inv(j_a @ m_inv[np.ix_(cols, cols)] @ j_a.T)
     return out
 
