@@ -24,8 +24,9 @@ pose, so that the hands land in the contact pose. Two limits shape the plan:
 velocity and the arm's encoders): the desired tip speed toward the wall is v far from the wall,
 sqrt(u^2 + 2 a (gap - g_c)) in the match zone and max(u, gap / T) in the last g_c = u T; a
 force F = Lambda (a_d + K (v_d - v)) at the wrist point, the end of the actuated chain (Lambda
-its apparent mass, the controller's model from the robot; K = ``servo_rate_per_s``),
-tau = J^T F. Along the wall each hand sheds ``lateral_match_share`` of the body's speed at its
+its apparent mass, the controller's model from the robot: for its motion relative to the torso
+while v_d is the body's velocity, for a force at the wrist on the plan's profile; K =
+``servo_rate_per_s``), tau = J^T F. Along the wall each hand sheds ``lateral_match_share`` of the body's speed at its
 wrist over the same match distance (whatever the draw-back along the normal), so that it lands
 at rest along the wall, as a human's hand meets a rail. A hand that lands moving sideways is
 stopped by friction in the first milliseconds, with the arm's momentum behind it: arriving at
