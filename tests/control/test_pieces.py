@@ -62,3 +62,18 @@ def test_velocity_mapping_defaults_are_the_papers_and_start_resets():
     assert vm.update(0.96, 1.0) == pytest.approx(1.0 + 20 * 0.01 + 0.01 * 0.01)
     vm.start(0.95, 1.0)
     assert vm.update(0.02, 0.0) == pytest.approx(1.0 + 20 * 0.02 + 0.01 * 0.02)  # lagging at the end: brake
+
+
+def test_the_hand_hold_s_landing_damper_fades_out_over_its_time():
+    from astropark.control.hand_hold import HandHold
+    from astropark.errors import ParameterError
+
+    hold = HandHold(d_tangential_n_s_per_m=60.0, d_tangential_landing_n_s_per_m=440.0, landing_fade_s=0.3)
+    assert hold.d_tangential_at(None) == 60.0  # no landing from free flight: no extra damper
+    assert hold.d_tangential_at(0.0) == pytest.approx(500.0)
+    assert hold.d_tangential_at(0.15) == pytest.approx(280.0)
+    assert hold.d_tangential_at(0.3) == pytest.approx(60.0)
+    assert hold.d_tangential_at(2.0) == pytest.approx(60.0)
+    assert HandHold().d_tangential_at(0.0) == HandHold().d_tangential_n_s_per_m  # off by default
+    with pytest.raises(ParameterError, match="landing_fade_s"):
+        HandHold(landing_fade_s=0.0)

@@ -322,6 +322,13 @@ class ControllerConfig(_Section):
             against 3.4 mm, and sideways arrivals at 0.35 v_x up to B.1's speed slip under 5 mm;
             but rigid hands caught yawed bounce, and B.1 at 2 ms of delay and gripped turned
             spatial arrivals fail, even with the damper scaled down beyond 2 ms of loop lag.
+        hold_d_tangential_landing_n_s_per_m, hold_landing_fade_s: an extra damper along the
+            wall on each hand as it lands from free flight, N s/m, fading linearly to nothing
+            over ``hold_landing_fade_s`` after its contact (0: none, the default). At 440 over
+            0.3 s the sideways arrivals at 0.35 v_x slip 1.9 mm at 0.5 m/s and 4.6 mm at B.1's
+            speed (7.9 and 7.5 without), and the envelope's median slip falls from 3.4 to 2.6
+            mm with as many parked; but 41 of its 200 draws meet the bar against 47 (the peak
+            force), and nothing changes at 2 m/s, where the slip comes after the push.
         hold_anchor: where the hold's normal spring is anchored: ``first-contact`` (the point
             of first contact, for the whole run; a link-length error e drifts it by about e
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
@@ -434,6 +441,8 @@ class ControllerConfig(_Section):
     hold_d_n_s_per_m: float = 60.0
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
+    hold_d_tangential_landing_n_s_per_m: float = 0.0
+    hold_landing_fade_s: float = 0.3
     hold_anchor: str = "pad"
     allocation: str = "qp"
     friction_margin: float = 0.8
@@ -488,6 +497,7 @@ class ControllerConfig(_Section):
             "rest_ramp_s",
             "attitude_latency_s",
             "grip_attitude_latency_s",
+            "hold_landing_fade_s",
         )
         self._non_negative(
             "velocity_kp_s_per_m",
@@ -501,6 +511,7 @@ class ControllerConfig(_Section):
             "hold_d_n_s_per_m",
             "hold_k_tangential_n_per_m",
             "hold_d_tangential_n_s_per_m",
+            "hold_d_tangential_landing_n_s_per_m",
             "rest_damping_n_s_per_m",
             "rest_joint_damping_n_m_s_per_rad",
             "attitude_min_force_n",

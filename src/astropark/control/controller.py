@@ -530,7 +530,8 @@ class ParkingController:
         ax += e
         # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
         hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * (vx - e_rate)
-        hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_n_s_per_m * vy
+        landed_s = s.time_s - td.contact_time_s[arm] if td is not None and arm in td.contact_time_s else None
+        hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_at(landed_s) * vy
         return hand_x, hx, hy
 
     def _pad_hold_n(self, arm: str, force_n: float) -> float:
@@ -734,7 +735,14 @@ def build_controller(
             lambda_min=s.lambda_min,
             lambda_max=s.lambda_max,
         ),
-        hold=HandHold(s.hold_k_n_per_m, s.hold_d_n_s_per_m, s.hold_k_tangential_n_per_m, s.hold_d_tangential_n_s_per_m),
+        hold=HandHold(
+            s.hold_k_n_per_m,
+            s.hold_d_n_s_per_m,
+            s.hold_k_tangential_n_per_m,
+            s.hold_d_tangential_n_s_per_m,
+            s.hold_d_tangential_landing_n_s_per_m,
+            s.hold_landing_fade_s,
+        ),
         v_stop_m_s=s.v_stop_m_s,
         rest_ramp_s=s.rest_ramp_s,
         rest_damping_n_s_per_m=s.rest_damping_n_s_per_m,

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import ControllerConfig
-from ..errors import require_non_negative
+from ..errors import require_non_negative, require_positive
 
 _DEFAULTS = ControllerConfig()
 
@@ -27,10 +27,29 @@ class HandHold:
     d_n_s_per_m: float = _DEFAULTS.hold_d_n_s_per_m
     k_tangential_n_per_m: float = _DEFAULTS.hold_k_tangential_n_per_m
     d_tangential_n_s_per_m: float = _DEFAULTS.hold_d_tangential_n_s_per_m
+    #: an extra damper along the wall as a hand lands, N s/m, fading to nothing over
+    #: ``landing_fade_s`` after its contact
+    d_tangential_landing_n_s_per_m: float = _DEFAULTS.hold_d_tangential_landing_n_s_per_m
+    landing_fade_s: float = _DEFAULTS.hold_landing_fade_s
 
     def __post_init__(self) -> None:
-        for name in ("k_n_per_m", "d_n_s_per_m", "k_tangential_n_per_m", "d_tangential_n_s_per_m"):
+        for name in (
+            "k_n_per_m",
+            "d_n_s_per_m",
+            "k_tangential_n_per_m",
+            "d_tangential_n_s_per_m",
+            "d_tangential_landing_n_s_per_m",
+        ):
             require_non_negative(name, getattr(self, name))
+        require_positive("landing_fade_s", self.landing_fade_s)
+
+    def d_tangential_at(self, since_landing_s: float | None) -> float:
+        """The damper along the wall ``since_landing_s`` after the hand's contact, N s/m (None:
+        a hand that did not land from free flight, without the landing's extra damper)."""
+        if since_landing_s is None or self.d_tangential_landing_n_s_per_m <= 0.0:
+            return self.d_tangential_n_s_per_m
+        fade = max(0.0, 1.0 - max(since_landing_s, 0.0) / self.landing_fade_s)
+        return self.d_tangential_n_s_per_m + self.d_tangential_landing_n_s_per_m * fade
 
     def force(self, tip: np.ndarray, tip_velocity: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         """Hold force on the wall (x normal, y tangential), N.
