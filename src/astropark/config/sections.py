@@ -328,7 +328,9 @@ class ControllerConfig(_Section):
             0.3 s the sideways arrivals at 0.35 v_x slip 1.9 mm at 0.5 m/s and 4.6 mm at B.1's
             speed (7.9 and 7.5 without), and the envelope's median slip falls from 3.4 to 2.6
             mm with as many parked; but 41 of its 200 draws meet the bar against 47 (the peak
-            force), and nothing changes at 2 m/s, where the slip comes after the push.
+            force), a slow loop cannot carry it (10 ms of delay parks 18 of the fault study's
+            40 draws, against 40), and nothing changes at 2 m/s, where the slip comes after
+            the push.
         hold_anchor: where the hold's normal spring is anchored: ``first-contact`` (the point
             of first contact, for the whole run; a link-length error e drifts it by about e
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
