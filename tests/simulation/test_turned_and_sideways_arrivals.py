@@ -30,24 +30,24 @@ def test_a_fast_yawed_arrival_keeps_its_leading_shoulder_off_its_stop_and_its_ha
 
 @pytest.mark.slow
 @pytest.mark.parametrize("v_x, v_y", [(0.5, 0.175), (1.0716, 0.3)])
-def test_a_stiffer_hold_along_the_wall_keeps_sideways_hands_within_5_mm(v_x, v_y):
+@pytest.mark.parametrize(
+    "damper",
+    [{"controller.hold_d_tangential_n_s_per_m": 300.0}, {"controller.hold_d_tangential_landing_n_s_per_m": 440.0}],
+    ids=["held-at-300", "landing-440"],
+)
+def test_a_stiffer_hold_along_the_wall_keeps_sideways_hands_within_5_mm(v_x, v_y, damper):
     """|v_y| = 0.35 v_x at 0.5 m/s, and B.1 with v_y 0.3 m/s: with the hold's damper along the
-    wall at 300 N s/m each landed hand stays within 5 mm of where it touched; the default 60
-    lets them slide 7.9 and 7.5 mm (the README gives what 300 costs elsewhere)."""
-    cfg = ParkingConfig().replace(
-        {
-            **TRAVEL_LIMITED,
-            "scenario.v_x_m_s": v_x,
-            "scenario.v_y_m_s": v_y,
-            "controller.hold_d_tangential_n_s_per_m": 300.0,
-        }
-    )
-    s = run_parking(cfg).summary
+    wall at 300 N s/m, or 440 N s/m more only as each hand lands (fading out over 0.3 s after
+    its contact; the first hand slides within 15 ms of its landing), each landed hand stays
+    within 5 mm of where it touched; the default 60 lets them slide 7.9 and 7.5 mm (the README
+    gives what each costs elsewhere)."""
+    arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
+    s = run_parking(ParkingConfig().replace({**arrival, **damper})).summary
     assert s.failure is None, s.failure
     assert s.hand_slip_m < 5e-3
     assert abs(s.final_yaw_deg) < 2.0
     assert not s.touchdown.bounced
-    default = run_parking(cfg.replace({"controller.hold_d_tangential_n_s_per_m": 60.0})).summary
+    default = run_parking(ParkingConfig().replace(arrival)).summary
     assert default.failure is None
     assert default.hand_slip_m > 5e-3
 
@@ -88,28 +88,3 @@ def test_the_approach_servo_holds_a_turned_turning_sideways_arrival_without_chat
         tau = sim.column(f"tau_shoulder_{arm}_n_m")[before]
         assert np.abs(tau).max() < 50.0, arm
         assert int(np.sum(np.sign(tau[1:]) * np.sign(tau[:-1]) < 0)) <= 5, arm
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("v_x, v_y", [(0.5, 0.175), (1.0716, 0.3)])
-def test_a_damper_along_the_wall_at_landing_keeps_sideways_hands_within_5_mm(v_x, v_y):
-    """|v_y| = 0.35 v_x at 0.5 m/s, and B.1 with v_y 0.3 m/s: the first hand slides within
-    15 ms of its landing. An extra 440 N s/m on the hold's damper along the wall, fading out
-    over 0.3 s after each hand's contact, holds both within 5 mm (1.9 and 4.6 mm; 7.9 and
-    7.5 without)."""
-    cfg = ParkingConfig().replace(
-        {
-            **TRAVEL_LIMITED,
-            "scenario.v_x_m_s": v_x,
-            "scenario.v_y_m_s": v_y,
-            "controller.hold_d_tangential_landing_n_s_per_m": 440.0,
-        }
-    )
-    s = run_parking(cfg).summary
-    assert s.failure is None, s.failure
-    assert s.hand_slip_m < 5e-3
-    assert abs(s.final_yaw_deg) < 2.0
-    assert not s.touchdown.bounced
-    default = run_parking(cfg.replace({"controller.hold_d_tangential_landing_n_s_per_m": 0.0})).summary
-    assert default.failure is None
-    assert default.hand_slip_m > 5e-3
