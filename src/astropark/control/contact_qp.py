@@ -28,9 +28,9 @@ vertical force f_z (what its shoulder-pitch drive asks of the wall, known before
 it takes its share of the friction first, a face of the friction pyramid, and in the plane
 (f_z = 0) the pyramid is the line's cone.
 
-Solved with DAQP (dual active set, MIT licence), a few microseconds for four variables; the
-matrices are assembled in compiled code (:mod:`.contact_qp_kernels`) into a workspace kept
-between ticks (:class:`ContactQP`). A 3D
+Solved with DAQP (dual active set, MIT licence), a few microseconds for four variables,
+called through its C interface (:mod:`.daqp_c`); the matrices are assembled in compiled code
+(:mod:`.contact_qp_kernels`) into buffers kept between ticks (:class:`ContactQP`). A 3D
 contact is a new constraint set here (a friction pyramid per hand, and a grasp's torsion bound),
 not a new controller.
 """
@@ -41,11 +41,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import daqp
 import numpy as np
 
 from ..errors import ParameterError, require_non_negative, require_positive, show
 from .contact_qp_kernels import assemble
+from .daqp_c import QpBuffers, workspace
 
 
 @dataclass(frozen=True)
@@ -124,29 +124,106 @@ class ContactSolution:
 
 class ContactQP:
     """The QP's workspace for up to two hands, kept between ticks: its matrices are assembled in
-    place by compiled code (:func:`.contact_qp_kernels.assemble`), so a tick costs DAQP's solve
-    and little else. :func:`allocate_contact` is the same solve from :class:`HandState` objects.
+    place by compiled code (:func:`.contact_qp_kernels.assemble`) and solved by DAQP's C
+    interface on those same buffers (:mod:`.daqp_c`), so a tick costs DAQP's solve and little
+    else. :func:`allocate_contact` is the same solve from :class:`HandState` objects.
 
     Args:
         weights: the weights and margins (default: :class:`ContactWeights`).
+        c_interface: solve through DAQP's C interface (True) or its Python one (False);
+            default: the C one where the installed DAQP's structures are known
+            (:func:`.daqp_c.c_interface_available`).
     """
 
-    def __init__(self, weights: ContactWeights | None = None) -> None:
+    def __init__(self, weights: ContactWeights | None = None, *, c_interface: bool | None = None) -> None:
         self.weights = weights or ContactWeights()
-        self._work: dict[int, tuple[np.ndarray, ...]] = {}
+        self._c_interface = c_interface
+        self._work: dict[int, QpBuffers] = {}
+        self._rows: dict[int, np.ndarray] = {}
 
-    def _arrays(self, n: int) -> tuple[np.ndarray, ...]:
-        if n not in self._work:
-            nv = 2 * n
-            self._work[n] = (
-                np.zeros((nv, nv)),
-                np.zeros(nv),
-                np.zeros((4 * n, nv)),
-                np.zeros(6 * n),
-                np.zeros(6 * n),
-                np.zeros(6 * n, dtype=np.int32),
-            )
-        return self._work[n]
+    def _workspace(self, n: int) -> QpBuffers:
+        work = self._work.get(n)
+        if work is None:
+            # per hand: (f_n, f_t) with simple bounds, and four rows (the cone's two, the torques' two)
+            work = self._work[n] = workspace(2 * n, 2 * n, 4 * n, c_interface=self._c_interface)
+        return work
+
+    def hand_rows(self, n: int) -> np.ndarray:
+        """The (n, 13) array of hand rows kept for ``n`` landed hands, for a caller to fill in
+        place and pass to :meth:`forces` (a row as in :meth:`solve`)."""
+        rows = self._rows.get(n)
+        if rows is None:
+            rows = self._rows[n] = np.zeros((n, 13))
+        return rows
+
+    def forces(
+        self,
+        hands: np.ndarray,
+        total_normal_n: float,
+        tangential_n: float,
+        moment_n_m: float,
+        mu_s: float,
+        min_normal_n: float | None = None,
+        grip_n: float = 0.0,
+    ) -> tuple[list[float], float, int]:
+        """:meth:`solve`'s forces as (x, moment, status): x the forces per hand,
+        (f_n, f_t, f_n, f_t, ...) in N, the yaw moment they give, N m, and DAQP's exit flag
+        (the controller's every-tick call; :meth:`solve` says the same as a
+        :class:`ContactSolution`)."""
+        w = self.weights
+        if not grip_n >= 0.0:
+            require_non_negative("grip_n", grip_n)
+        if not mu_s >= 0.0:
+            require_non_negative("mu_s", mu_s)
+        n = hands.shape[0]
+        if n == 0:
+            raise ParameterError("allocate_contact needs at least one landed hand")
+        floor = w.min_normal_n if min_normal_n is None else max(float(min_normal_n), -float(grip_n))
+        mu = w.friction_margin * mu_s
+        work = self._workspace(n)
+        assemble(
+            hands,
+            float(total_normal_n),
+            float(tangential_n),
+            float(moment_n_m),
+            w.normal,
+            w.moment,
+            w.tangential,
+            w.regularisation,
+            mu,
+            floor,
+            2.0 * mu * float(grip_n),
+            work.hess,
+            work.grad,
+            work.rows,
+            work.upper,
+            work.lower,
+        )
+        status = work.solve()
+        if status < 1:
+            # the floor on f_n and the torque bounds conflict (drives at their limits): keep the
+            # cone and the torques, and let the floor give
+            work.sense[0 : 2 * n : 2] = 8
+            status = work.solve()
+            work.sense[:] = 0
+        xs: list[float] = work.x.tolist()
+        if status < 1:
+            # infeasible even with the floor relaxed (the torque box cannot hold the extra force):
+            # fall back on the even split inside the cone, and say the moment was out of reach
+            even_n = max(max(total_normal_n, 0.0) / n, floor)
+            xs = [even_n, tangential_n / n] * n
+            for i in range(n):
+                cone = max(mu * (xs[2 * i] + 2.0 * grip_n) - abs(float(hands[i, 12])), 0.0)
+                xs[2 * i + 1] = max(-cone, min(cone, xs[2 * i + 1]))
+        moment = 0.0
+        for i, (r_x, r_y) in enumerate(hands[:, :2].tolist()):
+            moment += r_y * xs[2 * i] - r_x * xs[2 * i + 1]
+        return xs, moment, status
+
+    @staticmethod
+    def moment_limited(moment_n_m: float, asked_n_m: float) -> bool:
+        """Whether the moment given, ``moment_n_m``, misses the one asked for by more than 5 %."""
+        return abs(moment_n_m - asked_n_m) > 0.05 * abs(asked_n_m) + 1e-6
 
     def solve(
         self,
@@ -163,64 +240,14 @@ class ContactQP:
         lever (r_x, r_y), Jacobian (j11, j12, j21, j22), extra force (e_x, e_y), torque
         bounds (lo1, hi1, lo2, hi2) and vertical force f_z, as in :class:`HandState`; the rest
         as :func:`allocate_contact`."""
-        w = self.weights
-        if not grip_n >= 0.0:
-            require_non_negative("grip_n", grip_n)
-        floor = w.min_normal_n if min_normal_n is None else max(float(min_normal_n), -float(grip_n))
-        n = hands.shape[0]
-        if n == 0:
-            raise ParameterError("allocate_contact needs at least one landed hand")
-        if not mu_s >= 0.0:
-            require_non_negative("mu_s", mu_s)
-        mu = w.friction_margin * mu_s
-        hess, grad, rows, upper, lower, sense = self._arrays(n)
-        assemble(
-            hands,
-            float(total_normal_n),
-            float(tangential_n),
-            float(moment_n_m),
-            w.normal,
-            w.moment,
-            w.tangential,
-            w.regularisation,
-            mu,
-            floor,
-            2.0 * mu * float(grip_n),
-            hess,
-            grad,
-            rows,
-            upper,
-            lower,
-        )
-        x, _, status, info = daqp.solve(hess, grad, rows, upper, lower, sense)
-        if status < 1:
-            # the floor on f_n and the torque bounds conflict (drives at their limits): keep the
-            # cone and the torques, and let the floor give
-            soft = sense.copy()
-            soft[0 : 2 * n : 2] = 8
-            x, _, status, info = daqp.solve(hess, grad, rows, upper, lower, soft)
-        if status < 1:
-            # infeasible even with the floor relaxed (the torque box cannot hold the extra force):
-            # fall back on the even split inside the cone, and say the moment was out of reach
-            even_n = max(max(total_normal_n, 0.0) / n, floor)
-            x = [even_n, tangential_n / n] * n
-            for i in range(n):
-                cone = max(mu * (x[2 * i] + 2.0 * grip_n) - abs(float(hands[i, 12])), 0.0)
-                x[2 * i + 1] = max(-cone, min(cone, x[2 * i + 1]))
-        xs = x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
-        normal, tangential = tuple(xs[0::2]), tuple(xs[1::2])
-        levers = hands[:, :2].tolist()
-        moment = 0.0
-        for (r_x, r_y), f_n, f_t in zip(levers, normal, tangential, strict=True):
-            moment += r_y * f_n - r_x * f_t
-        limited = abs(moment - moment_n_m) > 0.05 * abs(moment_n_m) + 1e-6
+        xs, moment, status = self.forces(hands, total_normal_n, tangential_n, moment_n_m, mu_s, min_normal_n, grip_n)
         return ContactSolution(
-            normal_n=normal,
-            tangential_n=tangential,
-            moment_n_m=float(moment),
-            moment_limited=bool(limited),
-            status=int(status),
-            solve_time_s=float(info.get("solve_time", math.nan)) if isinstance(info, dict) else math.nan,
+            normal_n=tuple(xs[0::2]),
+            tangential_n=tuple(xs[1::2]),
+            moment_n_m=moment,
+            moment_limited=self.moment_limited(moment, moment_n_m),
+            status=status,
+            solve_time_s=self._workspace(hands.shape[0]).solve_time_s,
         )
 
 

@@ -51,8 +51,6 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
-import numpy as np
-
 from ..config import ControllerConfig, TouchdownConfig
 from ..constants import ARMS, FRICTION_MU_S
 from ..expected.model import ExpectedModelParams
@@ -608,16 +606,17 @@ class ParkingController:
         hands' squeeze on a rail, N (a pull asked for, total < 0, is shared within it);
         ``vertical``: an open spatial hand's vertical force, N (:meth:`_vertical_force_n`)."""
         arms = [a for a in ARMS if a in extra]
-        rows = []
-        for arm in arms:
+        rows = self._qp.hand_rows(len(arms))
+        limits = self.limits
+        for i, arm in enumerate(arms):
             tip_x, tip_y, _, _, j11, j12, j21, j22 = states[arm]
             (lo1, hi1), (lo2, hi2) = (-math.inf, math.inf), (-math.inf, math.inf)
-            if self.limits is not None:
-                lim = self.limits[arm]
-                (lo1, hi1), (lo2, hi2) = lim.bounds(0, qd[arm][0]), lim.bounds(1, qd[arm][1])
+            if limits is not None:
+                lim, (qd1, qd2) = limits[arm], qd[arm][:2]
+                (lo1, hi1), (lo2, hi2) = lim.bounds(0, qd1), lim.bounds(1, qd2)
             handover, hx, hy = extra[arm]
             f_z = vertical.get(arm, 0.0) if vertical else 0.0
-            rows.append((tip_x - xy[0], tip_y - xy[1], j11, j12, j21, j22, handover + hx, hy, lo1, hi1, lo2, hi2, f_z))
+            rows[i] = (tip_x - xy[0], tip_y - xy[1], j11, j12, j21, j22, handover + hx, hy, lo1, hi1, lo2, hi2, f_z)
         # the attitude task as a yaw moment on the torso (the split's difference across 2 d_y)
         moment = -2.0 * d_y * (self.attitude.k_n_n_per_rad * yaw + self.attitude.k_d_n_s_per_rad * omega)
         # no open hand is unloaded for the attitude: each keeps a share of the load (and the
@@ -628,19 +627,14 @@ class ParkingController:
         # wound it up to +-224 N, the drives to their 120 N m, and slid along the rail.)
         pull = grip_n > 0.0 and press_n <= 0.0
         floor = -grip_n if pull else max(press_n, self.qp_min_share * total)  # the QP holds it >= -grip_n
-        sol = self._qp.solve(
-            np.array(rows),
-            total_normal_n=total,
-            tangential_n=self.tangential.force_y(total, v_x, v_y) + self._grip_lateral_n(grip_n, v_y),
-            moment_n_m=moment,
-            mu_s=self.mu_s,
-            min_normal_n=floor,
-            grip_n=grip_n,
-        )
+        tangential = self.tangential.force_y(total, v_x, v_y)
+        if grip_n > 0.0:
+            tangential += self._grip_lateral_n(grip_n, v_y)
+        xs, given, _ = self._qp.forces(rows, total, tangential, moment, self.mu_s, floor, grip_n)
         out = {a: (0.0, 0.0) for a in ARMS}
         for i, arm in enumerate(arms):
-            out[arm] = (sol.normal_n[i], sol.tangential_n[i])
-        return out, sol.moment_limited
+            out[arm] = (xs[2 * i], xs[2 * i + 1])
+        return out, self._qp.moment_limited(given, moment)
 
     def _grip_lateral_n(self, grip_n: float, v_y: float) -> float:
         """The closed hands' push along the wall against the drift ``v_y``, N: the grip's

@@ -35,7 +35,7 @@ class TangentialControl:
         """Signed ratio f_y / f_x (positive pushes the wall along +y); ``budget``: its cap
         either way, or its (lowest, highest) values (hands led toward the drift cancel more
         moment one way than the other)."""
-        lo, hi = (-budget, budget) if isinstance(budget, float | int) else budget
+        lo, hi = budget if isinstance(budget, tuple) else (-budget, budget)
         lo, hi = max(lo, -self.k_f_max), min(hi, self.k_f_max)
         ratio = v_y_m_s / max(v_x_m_s, self.v_min_m_s)
         if lo > hi:  # no room either way: no tangential push
