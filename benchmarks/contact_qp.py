@@ -3,7 +3,13 @@
 inputs, every tick of one parking (B.1 from free flight, or KEY=VALUE changes), measured in
 this run.
 
-The last line is one JSON object: ticks, qp_median_us, qp_p99_us, heuristic_median_us, ratio.
+Two QP times: the whole allocation (the controller's ``_qp_wall_forces``: the hands' rows
+from the arms' state and torque bounds, the solve, the forces handed back) and the solve
+within it (``ContactQP.forces``: the compiled assembly, DAQP, the moment given).
+
+The last line is one JSON object: ticks, qp_median_us, qp_p99_us (the whole allocation),
+solve_median_us, solve_p99_us, heuristic_median_us, ratio (the whole allocation's median
+over the heuristic's).
 """
 
 from __future__ import annotations
@@ -24,9 +30,16 @@ def main() -> None:
     run = prepare_parking(cfg)
     sim = run.simulator
     ctrl = sim.controller
-    qp_call, heuristic_call = ctrl._qp_wall_forces, ctrl._heuristic_wall_forces
+    qp_call, heuristic_call, solve_call = ctrl._qp_wall_forces, ctrl._heuristic_wall_forces, ctrl._qp.forces
     qp_s: list[float] = []
     heuristic_s: list[float] = []
+    solve_s: list[float] = []
+
+    def timed_solve(*args):  # type: ignore[no-untyped-def]
+        t0 = time.perf_counter()
+        out = solve_call(*args)
+        solve_s.append(time.perf_counter() - t0)
+        return out
 
     def timed_qp(states, extra, total, v_x, v_y, yaw, omega, d_y, press_n, xy, qd, *grasp):  # type: ignore[no-untyped-def]
         t0 = time.perf_counter()
@@ -41,8 +54,9 @@ def main() -> None:
         return out
 
     ctrl._qp_wall_forces = timed_qp  # type: ignore[method-assign]
+    ctrl._qp.forces = timed_solve  # type: ignore[method-assign]
     sim.run(run.duration_s)
-    qp, heur = np.array(qp_s) * 1e6, np.array(heuristic_s) * 1e6
+    qp, heur, solve = np.array(qp_s) * 1e6, np.array(heuristic_s) * 1e6, np.array(solve_s) * 1e6
     print(
         json.dumps(
             {
@@ -50,6 +64,8 @@ def main() -> None:
                 "ticks": int(qp.size),
                 "qp_median_us": float(np.median(qp)),
                 "qp_p99_us": float(np.percentile(qp, 99)),
+                "solve_median_us": float(np.median(solve)),
+                "solve_p99_us": float(np.percentile(solve, 99)),
                 "heuristic_median_us": float(np.median(heur)),
                 "ratio": float(np.median(qp) / np.median(heur)),
             }

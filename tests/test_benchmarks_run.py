@@ -26,3 +26,4 @@ def test_the_contact_qp_benchmark_runs(changes):
     assert done.returncode == 0, done.stderr[-2000:]
     report = json.loads(done.stdout.strip().splitlines()[-1])
     assert report["ticks"] > 1000 and report["qp_median_us"] > 0.0 and report["heuristic_median_us"] > 0.0
+    assert 0.0 < report["solve_median_us"] < report["qp_median_us"]

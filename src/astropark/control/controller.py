@@ -501,7 +501,6 @@ class ParkingController:
     ) -> tuple[float, float, float]:
         """A landed hand's extra push besides its wall force, N: the touchdown's handover along
         the wall normal, and the hand hold at its contact point (x, y)."""
-        hold = self.hold
         tip_x, tip_y, vx, vy = state[:4]
         hand_x = td.handover_force_n(arm, s.time_s, self._wrist_vx(arm, s)) if td is not None else 0.0
         # the pad's compression: the tip sits that far past the wall (the range sensor's
@@ -526,10 +525,10 @@ class ParkingController:
         ax, ay = self._anchors[arm]
         # the hold acts on the pad's surface, so it pulls only on a hand that lifts
         ax += e
-        # the hand hold (:class:`HandHold`): a PD to the contact point, the tangential part a damper
-        hx = -hold.k_n_per_m * (tip_x - ax) - hold.d_n_s_per_m * (vx - e_rate)
+        # the hand hold: a PD to the contact point, the tangential part a damper (with the
+        # landing's extra damper for a hand that landed from free flight)
         landed_s = s.time_s - td.contact_time_s[arm] if td is not None and arm in td.contact_time_s else None
-        hy = -hold.k_tangential_n_per_m * (tip_y - ay) - hold.d_tangential_at(landed_s) * vy
+        hx, hy = self.hold.force_n((tip_x - ax, tip_y - ay), (vx - e_rate, vy), landed_s)
         return hand_x, hx, hy
 
     def _pad_hold_n(self, arm: str, force_n: float) -> float:

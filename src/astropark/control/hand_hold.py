@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..config import ControllerConfig
 from ..errors import require_non_negative, require_positive
 
@@ -51,17 +49,21 @@ class HandHold:
         fade = max(0.0, 1.0 - max(since_landing_s, 0.0) / self.landing_fade_s)
         return self.d_tangential_n_s_per_m + self.d_tangential_landing_n_s_per_m * fade
 
-    def force(self, tip: np.ndarray, tip_velocity: np.ndarray, anchor: np.ndarray) -> np.ndarray:
-        """Hold force on the wall (x normal, y tangential), N.
+    def force_n(
+        self,
+        error_m: tuple[float, float],
+        velocity_m_s: tuple[float, float],
+        since_landing_s: float | None = None,
+    ) -> tuple[float, float]:
+        """The hold's force at a hand, (x normal, y along the wall), N, for the tip's
+        ``error_m`` from its contact point and its ``velocity_m_s``: -K e - D v per axis, with
+        the damper along the wall of :meth:`d_tangential_at` ``since_landing_s``.
 
         Along the wall the hold is a damper by default: a spring to the first contact point
         would, once friction has let the hand creep a few mm, push the wall the wrong way and
         undo the tangential braking (B.4: v_y left at 0.22 m/s with a 4000 N/m spring).
         """
-        e = tip - anchor
-        return np.array(
-            [
-                -self.k_n_per_m * e[0] - self.d_n_s_per_m * tip_velocity[0],
-                -self.k_tangential_n_per_m * e[1] - self.d_tangential_n_s_per_m * tip_velocity[1],
-            ]
+        return (
+            -self.k_n_per_m * error_m[0] - self.d_n_s_per_m * velocity_m_s[0],
+            -self.k_tangential_n_per_m * error_m[1] - self.d_tangential_at(since_landing_s) * velocity_m_s[1],
         )
