@@ -443,8 +443,9 @@ class ControllerConfig(_Section):
     hold_d_n_s_per_m: float = 60.0
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
-    hold_d_tangential_landing_n_s_per_m: float = 0.0
+    hold_d_tangential_landing_n_s_per_m: float = 440.0
     hold_landing_fade_s: float = 0.3
+    hold_landing_latency_s: float = 0.002
     hold_anchor: str = "pad"
     allocation: str = "qp"
     friction_margin: float = 0.8
@@ -500,6 +501,7 @@ class ControllerConfig(_Section):
             "attitude_latency_s",
             "grip_attitude_latency_s",
             "hold_landing_fade_s",
+            "hold_landing_latency_s",
         )
         self._non_negative(
             "velocity_kp_s_per_m",

@@ -460,10 +460,12 @@ class ParkingController:
             gx, gy = fx + hx, fy + hy
             qd = s.qd_rad_s[arm]
             if brake > 0.0 and self.grip_n <= 0.0:
-                # at rest the hold gives way to a brake on the arms' joints: with the push gone,
-                # nothing else stops the torso turning one way while the arms swing the other
-                # (closed hands keep their push along the rail: their grips' lateral damping)
-                gy = (1.0 - resting) * gy
+                # at rest the push along the wall gives way to a brake on the arms' joints: with
+                # the push gone, nothing else stops the torso turning one way while the arms
+                # swing the other (closed hands keep their push along the rail: their grips'
+                # lateral damping). The hand hold stays: without it an unloaded hand drifted
+                # along the wall as the arms folded (2 m/s drifting at 0.3 m/s: 5.3 mm, 4.3 with)
+                gy = (1.0 - resting) * fy + hy
             b1, b2 = self._swing_brake_n_m(arm, brake, s.q_rad[arm], qd) if brake > 0.0 else (0.0, 0.0)
             if self.limits is None:
                 torques[arm] = (j11 * gx + j21 * gy + b1, j12 * gx + j22 * gy + b2)  # tau = J^T F
@@ -733,7 +735,9 @@ def build_controller(
             s.hold_d_n_s_per_m,
             s.hold_k_tangential_n_per_m,
             s.hold_d_tangential_n_s_per_m,
-            s.hold_d_tangential_landing_n_s_per_m,
+            # the landing's damper acts on tip rates the loop's lag has aged: beyond
+            # hold_landing_latency_s it scales down as that over the lag
+            s.hold_d_tangential_landing_n_s_per_m * min(1.0, s.hold_landing_latency_s / lag),
             s.hold_landing_fade_s,
         ),
         v_stop_m_s=s.v_stop_m_s,
