@@ -29,27 +29,24 @@ def test_a_fast_yawed_arrival_keeps_its_leading_shoulder_off_its_stop_and_its_ha
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("v_x, v_y", [(0.5, 0.175), (1.0716, 0.3)])
-@pytest.mark.parametrize(
-    "damper",
-    [{"controller.hold_d_tangential_n_s_per_m": 300.0}, {"controller.hold_d_tangential_landing_n_s_per_m": 440.0}],
-    ids=["held-at-300", "landing-440"],
-)
-def test_a_stiffer_hold_along_the_wall_keeps_sideways_hands_within_5_mm(v_x, v_y, damper):
-    """|v_y| = 0.35 v_x at 0.5 m/s, and B.1 with v_y 0.3 m/s: with the hold's damper along the
-    wall at 300 N s/m, or 440 N s/m more only as each hand lands (fading out over 0.3 s after
-    its contact; the first hand slides within 15 ms of its landing), each landed hand stays
-    within 5 mm of where it touched; the default 60 lets them slide 7.9 and 7.5 mm (the README
-    gives what each costs elsewhere)."""
+@pytest.mark.parametrize("v_x, v_y", [(0.5, -0.175), (1.0716, 0.3), (2.0, 0.3)])
+def test_sideways_arrivals_keep_their_hands_within_5_mm_of_where_they_landed(v_x, v_y):
+    """|v_y| = 0.35 v_x at 0.5 m/s, and 0.3 m/s (the lateral bound) at B.1's speed and at
+    2 m/s: each landed hand stays within 5 mm of where it touched, parks with no bounce and
+    ends within 2 deg of yaw. The first hand slides within 15 ms of its landing: without the
+    hold's extra damper along the wall as each hand lands (440 N s/m, fading out over 0.3 s
+    after its contact) the slower two slide 7.9 and 7.5 mm; and at 2 m/s an unloaded hand
+    drifted along the wall as the arms folded at rest while the hold gave way (5.3 mm)."""
     arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
-    s = run_parking(ParkingConfig().replace({**arrival, **damper})).summary
+    s = run_parking(ParkingConfig().replace(arrival)).summary
     assert s.failure is None, s.failure
     assert s.hand_slip_m < 5e-3
     assert abs(s.final_yaw_deg) < 2.0
     assert not s.touchdown.bounced
-    default = run_parking(ParkingConfig().replace(arrival)).summary
-    assert default.failure is None
-    assert default.hand_slip_m > 5e-3
+    if v_x < 2.0:
+        without = run_parking(ParkingConfig().replace({**arrival, "controller.hold_d_tangential_landing_n_s_per_m": 0.0}))
+        assert without.summary.failure is None
+        assert without.summary.hand_slip_m > 5e-3
 
 
 @pytest.mark.slow

@@ -324,13 +324,15 @@ class ControllerConfig(_Section):
             spatial arrivals fail, even with the damper scaled down beyond 2 ms of loop lag.
         hold_d_tangential_landing_n_s_per_m, hold_landing_fade_s: an extra damper along the
             wall on each hand as it lands from free flight, N s/m, fading linearly to nothing
-            over ``hold_landing_fade_s`` after its contact (0: none, the default). At 440 over
-            0.3 s the sideways arrivals at 0.35 v_x slip 1.9 mm at 0.5 m/s and 4.6 mm at B.1's
-            speed (7.9 and 7.5 without), and the envelope's median slip falls from 3.4 to 2.6
-            mm with as many parked; but 41 of its 200 draws meet the bar against 47 (the peak
-            force), a slow loop cannot carry it (10 ms of delay parks 18 of the fault study's
-            40 draws, against 40), and nothing changes at 2 m/s, where the slip comes after
-            the push.
+            over ``hold_landing_fade_s`` after its contact (engineering choice, 440 over 0.3
+            s; 0: none). The first hand of a sideways arrival slides within 15 ms of its
+            landing: without it the arrivals at 0.35 v_x slip 7.9 mm at 0.5 m/s and 7.5 mm at
+            B.1's speed, with it 1.9 and 3.8 mm. It costs the peak force a little (see the
+            README's envelope table), and it is scaled down beyond ``hold_landing_latency_s``.
+        hold_landing_latency_s: the loop latency (delays plus half the control period) up to
+            which the landing's damper is held whole, s; beyond it scales down as this over the
+            latency (held whole, 5 and 10 ms of sensing delay parked 35 and 18 of the fault
+            study's 40 draws, against 40 without the damper).
         hold_anchor: where the hold's normal spring is anchored: ``first-contact`` (the point
             of first contact, for the whole run; a link-length error e drifts it by about e
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
