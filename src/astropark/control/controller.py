@@ -736,8 +736,9 @@ def build_controller(
             s.hold_k_tangential_n_per_m,
             s.hold_d_tangential_n_s_per_m,
             # the landing's damper acts on tip rates the loop's lag has aged: beyond
-            # hold_landing_latency_s it scales down as that over the lag
-            s.hold_d_tangential_landing_n_s_per_m * min(1.0, s.hold_landing_latency_s / lag),
+            # hold_landing_latency_s it scales down as the square of that over the lag (scaled
+            # as that over the lag, 10 ms of delay parked 34 of the fault study's 40 draws)
+            s.hold_d_tangential_landing_n_s_per_m * min(1.0, s.hold_landing_latency_s / lag) ** 2,
             s.hold_landing_fade_s,
         ),
         v_stop_m_s=s.v_stop_m_s,
