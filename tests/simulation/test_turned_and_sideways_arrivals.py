@@ -44,7 +44,8 @@ def test_sideways_arrivals_keep_their_hands_within_5_mm_of_where_they_landed(v_x
     assert abs(s.final_yaw_deg) < 2.0
     assert not s.touchdown.bounced
     if v_x < 2.0:
-        without = run_parking(ParkingConfig().replace({**arrival, "controller.hold_d_tangential_landing_n_s_per_m": 0.0}))
+        no_landing_damper = {**arrival, "controller.hold_d_tangential_landing_n_s_per_m": 0.0}
+        without = run_parking(ParkingConfig().replace(no_landing_damper))
         assert without.summary.failure is None
         assert without.summary.hand_slip_m > 5e-3
 
