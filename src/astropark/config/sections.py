@@ -327,12 +327,14 @@ class ControllerConfig(_Section):
             over ``hold_landing_fade_s`` after its contact (engineering choice, 440 over 0.3
             s; 0: none). The first hand of a sideways arrival slides within 15 ms of its
             landing: without it the arrivals at 0.35 v_x slip 7.9 mm at 0.5 m/s and 7.5 mm at
-            B.1's speed, with it 1.9 and 3.8 mm. It costs the peak force a little (see the
-            README's envelope table), and it is scaled down beyond ``hold_landing_latency_s``.
+            B.1's speed, with it 1.9 and 3.8 mm. It costs the peak force a few per cent (B.4
+            from free flight: +9.7 % of the model's, which misses its bar; the README's envelope
+            table has more), and it is scaled down beyond ``hold_landing_latency_s``.
         hold_landing_latency_s: the loop latency (delays plus half the control period) up to
-            which the landing's damper is held whole, s; beyond it scales down as this over the
-            latency (held whole, 5 and 10 ms of sensing delay parked 35 and 18 of the fault
-            study's 40 draws, against 40 without the damper).
+            which the landing's damper is held whole, s; beyond it scales down as the square of
+            this over the latency (held whole, 5 and 10 ms of sensing delay parked 35 and 18 of
+            the fault study's 40 draws, against 40 without the damper; scaled as this over the
+            latency, 39 and 34).
         hold_anchor: where the hold's normal spring is anchored: ``first-contact`` (the point
             of first contact, for the whole run; a link-length error e drifts it by about e
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
