@@ -81,6 +81,25 @@ def test_the_attitude_damping_is_scaled_down_for_a_slow_loop():
     assert slow.attitude.k_n_n_per_rad == cfg.attitude_kn_n_per_rad
 
 
+def test_the_hold_s_landing_damper_and_its_hold_at_rest_give_way_to_a_slow_loop():
+    """Whole up to ``hold_latency_s`` of loop latency (delays plus half the control period),
+    nothing from twice that on, linear in between."""
+    from astropark.config import ControllerConfig
+    from astropark.control.controller import build_controller
+    from astropark.control.kinematics import ArmKinematics
+    from astropark.expected.model import ExpectedModelParams
+
+    params = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
+    kin = ArmKinematics(0.34, 0.33, 0.08, 0.2)
+    cfg = ControllerConfig()
+    assert cfg.hold_latency_s == 0.002 and cfg.control_period_s == 0.001
+    for latency_s, share in ((0.0, 1.0), (0.0015, 1.0), (0.002, 0.75), (0.003, 0.25), (0.005, 0.0), (0.01, 0.0)):
+        ctl = build_controller(cfg, params, kin, latency_s=latency_s)
+        assert ctl.rest_hold_share == pytest.approx(share), latency_s
+        assert ctl.hold.d_tangential_landing_n_s_per_m == pytest.approx(share * cfg.hold_d_tangential_landing_n_s_per_m)
+        assert ctl.hold.d_tangential_n_s_per_m == cfg.hold_d_tangential_n_s_per_m  # the held damper is not scaled
+
+
 def test_a_pad_is_not_released_faster_than_it_springs_back():
     """A padded hand drawn back faster than half the speed its pad can spring back at (its
     spring against its damper) would leave the pad's surface behind, off the wall: the hold

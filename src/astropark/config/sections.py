@@ -329,12 +329,13 @@ class ControllerConfig(_Section):
             landing: without it the arrivals at 0.35 v_x slip 7.9 mm at 0.5 m/s and 7.5 mm at
             B.1's speed, with it 1.9 and 3.8 mm. It costs the peak force a few per cent (B.4
             from free flight: +9.7 % of the model's, which misses its bar; the README's envelope
-            table has more), and it is scaled down beyond ``hold_landing_latency_s``.
-        hold_landing_latency_s: the loop latency (delays plus half the control period) up to
-            which the landing's damper is held whole, s; beyond it scales down as the square of
-            this over the latency (held whole, 5 and 10 ms of sensing delay parked 35 and 18 of
-            the fault study's 40 draws, against 40 without the damper; scaled as this over the
-            latency, 39 and 34).
+            table has more), and it is scaled down beyond ``hold_latency_s``.
+        hold_latency_s: the loop latency (delays plus half the control period) up to which the
+            landing's damper and the hold along the wall at rest are held whole, s; from twice
+            it on neither acts (the hold gives way at rest as the push along the wall does),
+            and in between both scale down linearly. With the damper held whole, 5 and 10 ms
+            of sensing delay parked 35 and 18 of the fault study's 40 draws (40 without it);
+            with both scaled as this over the latency, squared or not, 39 and 34.
         hold_anchor: where the hold's normal spring is anchored: ``first-contact`` (the point
             of first contact, for the whole run; a link-length error e drifts it by about e
             times the arm's fold, and the spring then pushes or pulls steadily) or ``pad`` (the
@@ -449,7 +450,7 @@ class ControllerConfig(_Section):
     hold_d_tangential_n_s_per_m: float = 60.0
     hold_d_tangential_landing_n_s_per_m: float = 440.0
     hold_landing_fade_s: float = 0.3
-    hold_landing_latency_s: float = 0.002
+    hold_latency_s: float = 0.002
     hold_anchor: str = "pad"
     allocation: str = "qp"
     friction_margin: float = 0.8
@@ -505,7 +506,7 @@ class ControllerConfig(_Section):
             "attitude_latency_s",
             "grip_attitude_latency_s",
             "hold_landing_fade_s",
-            "hold_landing_latency_s",
+            "hold_latency_s",
         )
         self._non_negative(
             "velocity_kp_s_per_m",

@@ -202,6 +202,9 @@ class ParkingController:
     qp_min_share: float = _DEFAULTS.qp_min_share
     #: the joint brake once at rest, N m s/rad (:class:`~astropark.config.ControllerConfig`)
     rest_joint_damping_n_m_s_per_rad: float = _DEFAULTS.rest_joint_damping_n_m_s_per_rad
+    #: the share of a landed open hand's hold along the wall kept at rest, in [0, 1] (the rest
+    #: of it gives way to the joint brake, as the push along the wall does)
+    rest_hold_share: float = 1.0
     #: the squeeze each hand closes on a rail with once landed, N (0: open hands), reached
     #: ``grip_close_s`` after its contact: the ``qp`` allocation's grasp constraints
     grip_n: float = 0.0
@@ -463,9 +466,10 @@ class ParkingController:
                 # at rest the push along the wall gives way to a brake on the arms' joints: with
                 # the push gone, nothing else stops the torso turning one way while the arms
                 # swing the other (closed hands keep their push along the rail: their grips'
-                # lateral damping). The hand hold stays: without it an unloaded hand drifted
-                # along the wall as the arms folded (2 m/s drifting at 0.3 m/s: 5.3 mm, 4.3 with)
-                gy = (1.0 - resting) * fy + hy
+                # lateral damping). The hand hold stays, as much as the loop's lag allows
+                # (rest_hold_share): without it an unloaded hand drifted along the wall as the
+                # arms folded (2 m/s drifting at 0.3 m/s: 5.3 mm, 4.3 with)
+                gy = (1.0 - resting) * fy + (1.0 - resting * (1.0 - self.rest_hold_share)) * hy
             b1, b2 = self._swing_brake_n_m(arm, brake, s.q_rad[arm], qd) if brake > 0.0 else (0.0, 0.0)
             if self.limits is None:
                 torques[arm] = (j11 * gx + j21 * gy + b1, j12 * gx + j22 * gy + b2)  # tau = J^T F
@@ -714,6 +718,11 @@ def build_controller(
     # normal-force difference's reach, and the delayed damping rang)
     gripped = s.grasp == "grip"
     k_d = s.attitude_kd_n_s_per_rad * (min(1.0, s.grip_attitude_latency_s / lag) if gripped else slow)
+    # the hand hold's landing damper and its hold at rest act on tip rates the lag has aged:
+    # whole up to hold_latency_s, nothing from twice that on, linear in between. (Scaled as
+    # hold_latency_s over the lag, squared or not, they left 6 of the fault study's 40 draws
+    # unparked at 10 ms of delay and 1 at 5 ms; a 16 N s/m landing damper still bounced two.)
+    hold_share = min(1.0, max(0.0, 2.0 - lag / s.hold_latency_s))
     return ParkingController(
         NormalForceMap(expected, damping_law=s.damping_law),
         kinematics,
@@ -735,10 +744,7 @@ def build_controller(
             s.hold_d_n_s_per_m,
             s.hold_k_tangential_n_per_m,
             s.hold_d_tangential_n_s_per_m,
-            # the landing's damper acts on tip rates the loop's lag has aged: beyond
-            # hold_landing_latency_s it scales down as the square of that over the lag (scaled
-            # as that over the lag, 10 ms of delay parked 34 of the fault study's 40 draws)
-            s.hold_d_tangential_landing_n_s_per_m * min(1.0, s.hold_landing_latency_s / lag) ** 2,
+            s.hold_d_tangential_landing_n_s_per_m * hold_share,
             s.hold_landing_fade_s,
         ),
         v_stop_m_s=s.v_stop_m_s,
@@ -760,6 +766,7 @@ def build_controller(
         contact_weights=ContactWeights(friction_margin=s.friction_margin),
         qp_min_share=s.qp_min_share,
         rest_joint_damping_n_m_s_per_rad=s.rest_joint_damping_n_m_s_per_rad * slow,
+        rest_hold_share=hold_share,
         grip_n=s.grip_force_n if s.grasp == "grip" else 0.0,
         grip_close_s=s.grip_close_s,
         grip_lateral_damping_n_s_per_m=s.grip_lateral_damping_n_s_per_m * slow,
