@@ -91,7 +91,7 @@ def test_the_hold_s_landing_damper_and_its_hold_at_rest_give_way_to_a_slow_loop(
 
     params = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
     kin = ArmKinematics(0.34, 0.33, 0.08, 0.2)
-    cfg = ControllerConfig()
+    cfg = ControllerConfig(hold_d_tangential_landing_n_s_per_m=440.0)
     assert cfg.hold_latency_s == 0.002 and cfg.control_period_s == 0.001
     for latency_s, share in ((0.0, 1.0), (0.0015, 1.0), (0.002, 0.75), (0.003, 0.25), (0.005, 0.0), (0.01, 0.0)):
         ctl = build_controller(cfg, params, kin, latency_s=latency_s)

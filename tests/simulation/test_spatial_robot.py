@@ -195,9 +195,7 @@ def test_the_spatial_robot_parks_b1_as_the_planar_robot(b1_both):
     a, b = planar.trajectory, spatial.trajectory
     assert len(a) == len(b)
     np.testing.assert_allclose(b["torso_x_m"], a["torso_x_m"], rtol=0, atol=1e-5)
-    # of a 246 N peak: the landing's damper along the wall (440 N s/m on the tip's speed along
-    # it) turns the secant's difference in that speed into up to 0.75 N on the load
-    np.testing.assert_allclose(b["fn_left_n"], a["fn_left_n"], rtol=0, atol=1.0)
+    np.testing.assert_allclose(b["fn_left_n"], a["fn_left_n"], rtol=0, atol=0.5)  # of a 246 N peak
 
 
 def test_the_robot_kind_must_match_its_mjcf():

@@ -29,25 +29,36 @@ def test_a_fast_yawed_arrival_keeps_its_leading_shoulder_off_its_stop_and_its_ha
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("v_x, v_y", [(0.5, -0.175), (1.0716, 0.3), (2.0, 0.3)])
-def test_sideways_arrivals_keep_their_hands_within_5_mm_of_where_they_landed(v_x, v_y):
-    """|v_y| = 0.35 v_x at 0.5 m/s, and 0.3 m/s (the lateral bound) at B.1's speed and at
-    2 m/s: each landed hand stays within 5 mm of where it touched, parks with no bounce and
-    ends within 2 deg of yaw. The first hand slides within 15 ms of its landing: without the
-    hold's extra damper along the wall as each hand lands (440 N s/m, fading out over 0.3 s
-    after its contact) the slower two slide 7.9 and 7.5 mm; and at 2 m/s an unloaded hand
-    drifted along the wall as the arms folded at rest while the hold gave way (5.3 mm)."""
+@pytest.mark.parametrize("v_x, v_y", [(0.5, -0.175), (1.0716, 0.3)])
+def test_the_landing_damper_keeps_sideways_hands_within_5_mm_of_where_they_landed(v_x, v_y):
+    """|v_y| = 0.35 v_x at 0.5 m/s, and 0.3 m/s (the lateral bound) at B.1's speed: the first
+    hand slides within 15 ms of its landing. With the hold's extra damper along the wall as
+    each hand lands (440 N s/m, fading out over 0.3 s after its contact) each landed hand
+    stays within 5 mm of where it touched, parks with no bounce and ends within 2 deg of yaw;
+    without it (the default: the README says what it costs) they slide 7.9 and 6.7 mm."""
     arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
+    damped = {**arrival, "controller.hold_d_tangential_landing_n_s_per_m": 440.0}
+    s = run_parking(ParkingConfig().replace(damped)).summary
+    assert s.failure is None, s.failure
+    assert s.hand_slip_m < 5e-3
+    assert abs(s.final_yaw_deg) < 2.0
+    assert not s.touchdown.bounced
+    default = run_parking(ParkingConfig().replace(arrival)).summary
+    assert default.failure is None
+    assert default.hand_slip_m > 5e-3
+
+
+@pytest.mark.slow
+def test_a_fast_sideways_arrival_s_unloaded_hand_is_held_through_the_rest():
+    """2 m/s drifting at 0.3 m/s: after the push an unloaded hand drifted along the wall as the
+    arms folded while the hold gave way at rest (5.3 mm). Held through the rest, it stays
+    within 5 mm of where it landed."""
+    arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": 2.0, "scenario.v_y_m_s": 0.3}
     s = run_parking(ParkingConfig().replace(arrival)).summary
     assert s.failure is None, s.failure
     assert s.hand_slip_m < 5e-3
     assert abs(s.final_yaw_deg) < 2.0
     assert not s.touchdown.bounced
-    if v_x < 2.0:
-        no_landing_damper = {**arrival, "controller.hold_d_tangential_landing_n_s_per_m": 0.0}
-        without = run_parking(ParkingConfig().replace(no_landing_damper))
-        assert without.summary.failure is None
-        assert without.summary.hand_slip_m > 5e-3
 
 
 @pytest.mark.slow

@@ -324,12 +324,14 @@ class ControllerConfig(_Section):
             spatial arrivals fail, even with the damper scaled down beyond 2 ms of loop lag.
         hold_d_tangential_landing_n_s_per_m, hold_landing_fade_s: an extra damper along the
             wall on each hand as it lands from free flight, N s/m, fading linearly to nothing
-            over ``hold_landing_fade_s`` after its contact (engineering choice, 440 over 0.3
-            s; 0: none). The first hand of a sideways arrival slides within 15 ms of its
-            landing: without it the arrivals at 0.35 v_x slip 7.9 mm at 0.5 m/s and 7.5 mm at
-            B.1's speed, with it 1.9 and 3.8 mm. It costs the peak force a few per cent (B.4
-            from free flight: +9.7 % of the model's, which misses its bar; the README's envelope
-            table has more), and it is scaled down beyond ``hold_latency_s``.
+            over ``hold_landing_fade_s`` after its contact (0: none, the default). The first
+            hand of a sideways arrival slides within 15 ms of its landing: at 440 over 0.3 s
+            the arrivals at 0.35 v_x slip 1.9 mm at 0.5 m/s and 3.8 mm at B.1's speed (7.9
+            and 6.7 without). It is not the default: it costs the peak force a few per cent
+            (B.4 from free flight +9.7 % of the model's, which misses its bar), and B.4's
+            and B.2's results at 0.8 m/s no longer converge with the physics step (B.4's peak
+            -1.0 % at 1e-4 s against a converged reference, +2.8 % at 2e-4 s). It is scaled
+            down beyond ``hold_latency_s``.
         hold_latency_s: the loop latency (delays plus half the control period) up to which the
             landing's damper and the hold along the wall at rest are held whole, s; from twice
             it on neither acts (the hold gives way at rest as the push along the wall does),
@@ -448,7 +450,7 @@ class ControllerConfig(_Section):
     hold_d_n_s_per_m: float = 60.0
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
-    hold_d_tangential_landing_n_s_per_m: float = 440.0
+    hold_d_tangential_landing_n_s_per_m: float = 0.0
     hold_landing_fade_s: float = 0.3
     hold_latency_s: float = 0.002
     hold_anchor: str = "pad"
