@@ -102,25 +102,20 @@ def c_interface_available() -> bool:
     if installed_version() not in LAYOUT_VERSIONS:
         return False
     try:
-        lib = _library()
-    except OSError:
+        _library()
+    except (OSError, AttributeError):  # no such library, or not those functions
         return False
-    return hasattr(lib, "daqp_quadprog") and hasattr(lib, "daqp_default_settings")
+    return True
 
 
-_LIB: ctypes.CDLL | None = None
-
-
+@functools.cache
 def _library() -> ctypes.CDLL:
-    global _LIB
-    if _LIB is None:
-        lib = ctypes.CDLL(daqp.__file__)
-        lib.daqp_quadprog.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
-        lib.daqp_quadprog.restype = None
-        lib.daqp_default_settings.argtypes = [ctypes.c_void_p]
-        lib.daqp_default_settings.restype = None
-        _LIB = lib
-    return _LIB
+    lib = ctypes.CDLL(daqp.__file__)
+    lib.daqp_quadprog.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    lib.daqp_quadprog.restype = None
+    lib.daqp_default_settings.argtypes = [ctypes.c_void_p]
+    lib.daqp_default_settings.restype = None
+    return lib
 
 
 class QpBuffers:
