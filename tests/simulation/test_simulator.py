@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 import pandas as pd
 import pytest
@@ -58,6 +59,19 @@ def test_divergence_raises_physics_error():
 def test_same_inputs_bit_identical():
     a = _sim().run(0.05).data
     b = _sim().run(0.05).data
+    assert np.array_equal(a, b)
+
+
+def test_sensors_computed_once_per_period_change_nothing():
+    """MuJoCo computes the sensors only in a period's last step (they are read once per
+    period); a probe on every step has them computed in every step: the runs are the same to
+    the bit, so the skipped computations fed nothing, and the flag is restored after a period."""
+    plain = _sim()
+    a = plain.run(0.05).data
+    assert not plain.robot.model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    probed = _sim()
+    probed.on_step = lambda data: None
+    b = probed.run(0.05).data
     assert np.array_equal(a, b)
 
 

@@ -31,6 +31,9 @@ from .log import TickLogger, Trajectory, TrajectoryLog
 from .robot import APPROACH_KEY, Robot, rail_depth_m
 from .sensing import SensorReader
 
+#: MuJoCo's flag that skips its sensor computations (set for all but a period's last step)
+_SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+
 
 class Simulator:
     """Runs one parking of ``robot`` under ``controller``.
@@ -115,11 +118,23 @@ class Simulator:
         before = data.time
         probe = self.on_step
         if probe is None:
-            for _ in range(self.substeps):
-                step1(model, data)
-                apply()
-                step2(model, data)
-                after()
+            # the sensors are read once per period, after it: MuJoCo computes them only in its
+            # last step (their values feed nothing in the dynamics, so the state is the same to
+            # the bit; the accelerometer's pass alone costs a few microseconds per step)
+            flags = model.opt.disableflags
+            model.opt.disableflags = flags | _SENSORS_OFF
+            try:
+                for _ in range(self.substeps - 1):
+                    step1(model, data)
+                    apply()
+                    step2(model, data)
+                    after()
+            finally:
+                model.opt.disableflags = flags
+            step1(model, data)
+            apply()
+            step2(model, data)
+            after()
         else:
             for _ in range(self.substeps):
                 step1(model, data)
