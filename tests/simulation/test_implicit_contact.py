@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from astropark.config import ContactParams, ParkingConfig, PhysicsConfig
+from astropark.constants import ARMS
 from astropark.errors import ParameterError
 from astropark.simulation import build_robot_for
 from astropark.simulation.hand_contact import HandContact, ImplicitHandContact
@@ -214,3 +215,35 @@ def test_the_implicit_split_is_the_reference_law_at_every_state():
         assert friction == pytest.approx(tangential_force(w, f_law, p), rel=1e-9, abs=1e-9)
         checked += 1
     assert checked > 150  # the rest pull out of the wall faster than the spring pushes: no force
+
+
+def test_the_record_with_the_next_apply_is_the_record_after_the_step():
+    """Each step's forces as recorded from the moment rows saved at its start, after the next
+    ``mj_step1`` (:meth:`record_and_apply`), are the ones read right after ``mj_step2`` from
+    MuJoCo's own rows (:func:`implicit_contact_record`), to the bit, while the hands press."""
+    from astropark.simulation.contact_kernels import implicit_contact_record
+
+    robot = build_robot_for(ParkingConfig())
+    m, d = robot.model, mujoco.MjData(robot.model)
+    mujoco.mj_resetDataKeyframe(m, d, robot.ids["contact_key"])
+    mujoco.mj_forward(m, d)
+    tips = {"tip_left": robot.ids["hand_tip_left"], "tip_right": robot.ids["hand_tip_right"]}
+    hands = ImplicitHandContact(m, d, robot.ids | tips, ContactParams())
+    acts = np.array([[robot.ids[f"contact_{axis}_{a}"] for axis in ("normal", "tangential")] for a in ARMS])
+    for arm, sign in (("left", 1.0), ("right", -1.0)):
+        d.ctrl[robot.ids[f"shoulder_{arm}_motor"]] = 3.0 * sign
+        d.ctrl[robot.ids[f"elbow_{arm}_motor"]] = 8.0 * sign
+    mujoco.mj_step1(m, d)
+    hands.apply()
+    pressed = 0
+    for _ in range(300):
+        mujoco.mj_step2(m, d)
+        fn, ft, fz = np.zeros(2), np.zeros(2), np.zeros(2)
+        rows = (d.actuator_moment, d.moment_rowadr, d.moment_rownnz, d.moment_colind)
+        live = implicit_contact_record(d.qvel, *rows, acts, hands.step_law, fn, ft, fz)
+        mujoco.mj_step1(m, d)
+        hands.record_and_apply()
+        got = hands.normal_force_n, hands.tangential_force_n
+        assert [got[0][a] for a in ARMS] == fn.tolist() and [got[1][a] for a in ARMS] == ft.tolist()
+        pressed += live > 0.0
+    assert pressed == 300

@@ -337,6 +337,116 @@ def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied,
     return total
 
 
+@_jit
+def _views(buf, ibuf):
+    """:class:`StepBuffers`' arrays as views of its two buffers (the layout is its)."""
+    n_law, n_axes, nv = ibuf[0], ibuf[1], ibuf[2]
+    o = n_law
+    law = buf[0:o]
+    palm_state = buf[o : o + 4].reshape((2, 2))
+    applied = buf[o + 4 : o + 16].reshape((2, 6))
+    squeeze = buf[o + 16 : o + 18]
+    on_rail = buf[o + 18 : o + 20]
+    fn = buf[o + 20 : o + 22]
+    ft = buf[o + 22 : o + 24]
+    fz = buf[o + 24 : o + 26]
+    rows = buf[o + 26 : o + 26 + 6 * nv].reshape((2, 3, nv))
+    acts = ibuf[3 : 3 + 2 * n_axes].reshape((2, n_axes))
+    counts = ibuf[9:15].reshape((2, 3))
+    cols = ibuf[15 : 15 + 6 * nv].reshape((2, 3, nv))
+    return law, palm_state, applied, squeeze, on_rail, fn, ft, fz, rows, acts, counts, cols
+
+
+@_jit
+def _row_rate(qvel, rows, counts, cols, i, axis):
+    """Hand ``i``'s actuator ``axis``'s velocity: its saved moment row times ``qvel``."""
+    r = 0.0
+    for j in range(counts[i, axis]):
+        r += rows[i, axis, j] * qvel[cols[i, axis, j]]
+    return r
+
+
+@_jit
+def _record_from_rows(qvel, acts, applied, fn, ft, fz, rows, counts, cols):
+    """:func:`implicit_contact_record` with the step's moment rows as saved at its start."""
+    total = 0.0
+    for i in range(2):
+        if applied[i, 1] == 0.0 and applied[i, 0] == 0.0:
+            fn[i] = 0.0
+            ft[i] = 0.0
+            fz[i] = 0.0
+            continue
+        f = applied[i, 0] + applied[i, 1] * _row_rate(qvel, rows, counts, cols, i, 0)
+        fn[i] = f if f > 0.0 else 0.0
+        ft[i] = applied[i, 2] - applied[i, 3] * _row_rate(qvel, rows, counts, cols, i, 1)
+        if acts.shape[1] == 3:
+            fz[i] = applied[i, 4] - applied[i, 5] * _row_rate(qvel, rows, counts, cols, i, 2)
+        total += fn[i]
+    return total
+
+
+@_jit
+def contact_record(qvel, buf, ibuf):
+    """The forces the last step applied, into :class:`StepBuffers`' ``fn``, ``ft``, ``fz``
+    (after ``mj_step2``, or after the next ``mj_step1``: the moment rows are those saved at
+    the step's start, the velocity ``qvel`` its end's). Returns the total normal force, N."""
+    _, _, applied, _, _, fn, ft, fz, rows, acts, counts, cols = _views(buf, ibuf)
+    return _record_from_rows(qvel, acts, applied, fn, ft, fz, rows, counts, cols)
+
+
+@_jit
+def contact_step(qvel, moment, rowadr, rownnz, colind, length, velocity, ctrl, bias, buf, ibuf, record):
+    """One call per physics step, after ``mj_step1``: with ``record``, first the forces the
+    previous step applied (:func:`contact_record`; ``mj_step1`` leaves ``qvel`` as that step
+    ended), then this step's actuators (:func:`implicit_contact_apply`), and the hands' moment
+    rows saved for this step's record. Returns the apply's bit mask plus, with ``record`` and a
+    force in the previous step, 16 (the total is then in ``buf``'s last entry, N)."""
+    law, palm_state, applied, squeeze, on_rail, fn, ft, fz, rows, acts, counts, cols = _views(buf, ibuf)
+    flag = 0
+    if record:
+        total = _record_from_rows(qvel, acts, applied, fn, ft, fz, rows, counts, cols)
+        buf[buf.shape[0] - 1] = total
+        if total > 0.0:
+            flag = 16
+    mask = implicit_contact_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied, squeeze, on_rail)
+    for i in range(2):
+        if mask & (1 << (2 * i)):
+            for axis in range(acts.shape[1]):
+                a = acts[i, axis]
+                start = rowadr[a]
+                n = rownnz[a]
+                counts[i, axis] = n
+                for j in range(n):
+                    rows[i, axis, j] = moment[start + j]
+                    cols[i, axis, j] = colind[start + j]
+    return mask | flag
+
+
+class StepBuffers:
+    """The state :func:`contact_step` and :func:`contact_record` work on, in two buffers (one
+    float, one integer), so that a call passes two of them rather than ten arrays (the call's
+    overhead, not its arithmetic, was most of the contact law's cost per step); the attributes
+    are views of them, written in place by the kernels.
+
+    Args:
+        law: :func:`law_vector`'s values.
+        acts: (2, 2) or (2, 3) per hand, the contact actuators' ids (normal, tangential[,
+            vertical]).
+        nv: the model's degrees of freedom (the longest moment row).
+    """
+
+    def __init__(self, law: np.ndarray, acts: np.ndarray, nv: int) -> None:
+        n_law, n_axes = len(law), acts.shape[1]
+        self.buf = np.zeros(n_law + 26 + 6 * nv + 1)
+        self.ibuf = np.zeros(15 + 6 * nv, dtype=np.int64)
+        self.ibuf[:3] = (n_law, n_axes, nv)
+        self.ibuf[3 : 3 + acts.size] = acts.ravel()
+        views = _views(self.buf, self.ibuf)
+        self.law, self.palm_state, self.applied, self.squeeze, self.on_rail, self.fn, self.ft, self.fz = views[:8]
+        self.acts = views[9]
+        self.law[:] = law
+
+
 def law_vector(values: dict[str, float]) -> np.ndarray:
     """:func:`implicit_contact_apply`'s ``law`` from named values (all of :data:`LAW_FIELDS`)."""
     return np.array([float(values[name]) for name in LAW_FIELDS])

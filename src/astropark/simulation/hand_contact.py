@@ -14,7 +14,7 @@ from ..config import ContactParams
 from ..constants import ARMS
 from ..control.palm import Palm
 from .contact import make_hand_force, make_palm_solver, tangential_force
-from .contact_kernels import LAW_FIELDS, implicit_contact_apply, implicit_contact_record, law_vector
+from .contact_kernels import LAW_FIELDS, StepBuffers, contact_record, contact_step, law_vector
 from .contact_spatial import Rail
 from .grasp import RailGrasp
 
@@ -150,6 +150,8 @@ class HandContact(_ContactRecords):
         self.apply = apply
         #: Nothing to record after the step: the forces above are the ones applied.
         self.after_step = lambda: None
+        #: :meth:`after_step` then :meth:`apply`: here the apply alone.
+        self.record_and_apply = apply
 
     def _palm_hand_force(self, params: ContactParams, palm: Palm, h: float):
         """The law through each hand's compliant palm: (delta, rate, slip, arm) -> (f_n, f_t);
@@ -221,7 +223,6 @@ class ImplicitHandContact(_ContactRecords):
         h = float(model.opt.timestep)
         compliant = palm is not None and palm.compliant
         self.grasp = grasp
-        squeeze = grasp.squeeze_n if grasp is not None else np.zeros(2)
         pad = palm if palm is not None and compliant else Palm()  # travel 0: rigid hands
         law = law_vector(
             {
@@ -246,46 +247,70 @@ class ImplicitHandContact(_ContactRecords):
                 "rail_depth_m": bulkhead_depth_m if rail else 0.0,
             }
         )
-        #: per hand (left, right), 1.0 while its tip is on the rail (set every step)
-        self.on_rail = on_rail = np.zeros(2)
         # a spatial robot's hands also carry a vertical friction actuator (isotropic friction)
         axes = ["normal", "tangential"] + (["vertical"] if actuator_ids.get("contact_vertical_left", -1) >= 0 else [])
         acts = np.array([[actuator_ids[f"contact_{axis}_{a}"] for axis in axes] for a in ARMS], dtype=np.int64)
-        length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
-        fn2, ft2, fz2 = self._fn, self._ft, self._fz
-        # per hand, the law as set for the step under way: (explicit normal force, normal implicit
-        # damping, friction offset and damping along the wall, the same vertically); its applied
-        # value is known at the step's end
-        applied = np.zeros((2, 6))
+        # the kernels' state, in two buffers of which these are views (the pad's compression, m,
+        # and its rate, m/s, per hand: read by the properties above)
+        buffers = StepBuffers(law, acts, model.nv)
+        buf, ibuf = buffers.buf, buffers.ibuf
+        self._fn, self._ft, self._fz = buffers.fn, buffers.ft, buffers.fz
+        self._palm_state = buffers.palm_state
+        #: per hand (left, right), 1.0 while its tip is on the rail (set every step)
+        self.on_rail = buffers.on_rail
+        #: per hand, the law as set for the step under way (2, 6): explicit normal force, N, normal
+        #: implicit damping, N s/m, friction offset, N, and damping, N s/m, along the wall, the
+        #: same vertically
+        self.step_law = buffers.applied
+        fn2 = buffers.fn
         if grasp is not None:
-            grasp.applied = applied
-            grasp.on_rail = on_rail
-        # per hand: the pad's compression, m, and its rate, m/s (read by the properties below)
-        palm_state = self._palm_state = np.zeros((2, 2))
-        kernel_apply, kernel_record = implicit_contact_apply, implicit_contact_record
+            buffers.squeeze[:] = grasp.squeeze_n
+            grasp.squeeze_n = buffers.squeeze  # the grasp sets its squeeze where the law reads it
+            grasp.applied = buffers.applied
+            grasp.on_rail = buffers.on_rail
+        length, velocity, ctrl, bias = data.actuator_length, data.actuator_velocity, data.ctrl, model.actuator_biasprm
         qvel, moment = data.qvel, data.actuator_moment
         rowadr, rownnz, colind = data.moment_rowadr, data.moment_rownnz, data.moment_colind
+        step = contact_step
+
+        def recorded(total: float) -> None:
+            """A step's record, its Python side (``total`` > 0): first touches and the peak."""
+            if len(touched) < 2:
+                for arm, f in zip(ARMS, fn2.tolist(), strict=True):
+                    if f > 0.0 and arm not in touched:
+                        touched[arm] = float(data.time) - h  # the step's start
+            if total > self.peak_total_normal_n:
+                self.peak_total_normal_n = total
+
+        def left_wall(mask: int) -> None:
+            """A step's apply, its Python side (``mask`` with a hand off the wall)."""
+            for i, arm in enumerate(ARMS):
+                if mask & (2 << 2 * i) and arm in touched:
+                    lost[arm] = True  # the tip (its palm's surface) is out of the wall
 
         def after_step() -> None:
-            total = kernel_record(qvel, moment, rowadr, rownnz, colind, acts, applied, fn2, ft2, fz2)
+            total = contact_record(qvel, buf, ibuf)
             if total > 0.0:
-                if len(touched) < 2:
-                    for arm, f in zip(ARMS, fn2.tolist(), strict=True):
-                        if f > 0.0 and arm not in touched:
-                            touched[arm] = float(data.time) - h  # the step's start
-                if total > self.peak_total_normal_n:
-                    self.peak_total_normal_n = total
+                recorded(total)
 
         def apply() -> None:
             if grasp is not None:
                 grasp.update(float(data.time), touched, fn2)
-            mask = kernel_apply(length, velocity, ctrl, bias, acts, law, palm_state, applied, squeeze, on_rail)
-            if mask and touched:
-                for i, arm in enumerate(ARMS):
-                    if mask & (2 << 2 * i) and arm in touched:
-                        lost[arm] = True  # the tip (its palm's surface) is out of the wall
+            mask = step(qvel, moment, rowadr, rownnz, colind, length, velocity, ctrl, bias, buf, ibuf, False)
+            if mask & 0b1010 and touched:
+                left_wall(mask)
+
+        def record_and_apply() -> None:
+            mask = step(qvel, moment, rowadr, rownnz, colind, length, velocity, ctrl, bias, buf, ibuf, True)
+            if mask & 16:
+                recorded(buf[-1])
+            if mask & 0b1010 and touched:
+                left_wall(mask)
 
         #: Set the actuators from the current kinematics (call after ``mj_step1``).
         self.apply = apply
         #: Record the forces the step applied (call after ``mj_step2``).
         self.after_step = after_step
+        #: :meth:`after_step` for the last step, then :meth:`apply` for this one, in one call
+        #: (call after ``mj_step1``, which leaves the velocities as the last step ended them)
+        self.record_and_apply = record_and_apply if grasp is None else (lambda: (after_step(), apply()))

@@ -121,18 +121,27 @@ class Simulator:
             # the sensors are read once per period, after it: MuJoCo computes them only in its
             # last step (their values feed nothing in the dynamics, so the state is the same to
             # the bit; the accelerometer's pass alone costs a few microseconds per step)
-            flags = model.opt.disableflags
-            model.opt.disableflags = flags | _SENSORS_OFF
-            try:
-                for _ in range(self.substeps - 1):
+            # Each step's record is taken with the next step's apply, in one call (the same
+            # numbers: the call's overhead was most of the contact law's cost)
+            record_and_apply, n = hands.record_and_apply, self.substeps
+            if n > 1:
+                flags = model.opt.disableflags
+                model.opt.disableflags = flags | _SENSORS_OFF
+                try:
                     step1(model, data)
                     apply()
                     step2(model, data)
-                    after()
-            finally:
-                model.opt.disableflags = flags
-            step1(model, data)
-            apply()
+                    for _ in range(n - 2):
+                        step1(model, data)
+                        record_and_apply()
+                        step2(model, data)
+                finally:
+                    model.opt.disableflags = flags
+                step1(model, data)
+                record_and_apply()
+            else:
+                step1(model, data)
+                apply()
             step2(model, data)
             after()
         else:
