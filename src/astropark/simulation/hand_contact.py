@@ -48,6 +48,12 @@ class _ContactRecords:
         """Per hand, the last step's friction on it along +y, N."""
         return dict(zip(ARMS, self._ft.tolist(), strict=True))
 
+    @property
+    def forces_n(self) -> tuple[float, float, float, float]:
+        """The last step's (normal left, normal right, tangential left, tangential right), N."""
+        fn, ft = self._fn, self._ft
+        return float(fn[0]), float(fn[1]), float(ft[0]), float(ft[1])
+
     def reset_peak(self) -> None:
         """Start a new window for :attr:`peak_total_normal_n` and :attr:`lost_contact`."""
         self.peak_total_normal_n = 0.0

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import numpy.typing as npt
 import pandas as pd
 
 from ..constants import ACTUATED_JOINTS, ARM_JOINTS, ARMS
@@ -71,34 +69,13 @@ LOG_COLUMNS: tuple[str, ...] = (
 
 
 class TrajectoryLog:
-    """A preallocated table; rows are filled by column name (or by a named group of columns)."""
+    """A preallocated table of :data:`LOG_COLUMNS`, one row per control tick (filled by
+    :meth:`TickLogger.fill`)."""
 
     def __init__(self, n_rows: int, columns: tuple[str, ...] = LOG_COLUMNS) -> None:
         self.columns = columns
         self.data = np.zeros((n_rows, len(columns)))
         self._index = {c: i for i, c in enumerate(columns)}
-
-    def group(self, names: Iterable[str]) -> np.ndarray:
-        """Column indices of ``names``, for :meth:`put` (unknown names raise ``KeyError``)."""
-        return np.array([self._index[n] for n in names], dtype=int)
-
-    def put(self, row: int, group: np.ndarray, values: npt.ArrayLike) -> None:
-        """Write ``values`` into the columns of ``group`` in ``row``."""
-        self.data[row, group] = values
-
-    def set(self, row: int, name: str, value: float) -> None:
-        """Write one value by column name."""
-        self.data[row, self._index[name]] = value
-
-    def row_writer(self, names: Iterable[str]) -> Callable[[int, npt.ArrayLike], None]:
-        """A writer of ``names``' values into a row in one assignment (for per-tick logging)."""
-        group = self.group(names)
-        data = self.data
-
-        def write(row: int, values: npt.ArrayLike) -> None:
-            data[row, group] = values
-
-        return write
 
 
 _JOINTS = ARM_JOINTS
@@ -113,37 +90,29 @@ _STATE_COLUMNS = (
     *(f"qd_{j}_{a}_rad_s" for a in ARMS for j in _JOINTS),
 )
 _TORQUE_COLUMNS = tuple(f"tau_{j}_{a}_n_m" for a in ARMS for j in ACTUATED_JOINTS)
-_CONTACT_COLUMNS = (
-    "time_s",
-    "fn_left_n",
-    "ft_left_n",
-    "fn_right_n",
-    "ft_right_n",
-    "gap_left_m",
-    "tip_y_left_m",
-    "gap_right_m",
-    "tip_y_right_m",
-    "fn_max_in_period_n",
-    "expected_force_n",
-    "expected_velocity_m_s",
-    "lambda",
-)
 
 
 class TickLogger:
     """Writes one control tick of a run into a :class:`TrajectoryLog`, by column name.
 
+    Each tick keeps what the row needs as it was (the MuJoCo state's arrays by slice copy,
+    the controller's and the contact's values as one tuple); :meth:`fill` computes the rows'
+    columns from them, all ticks at once (the per-tick work was a tenth of the loop's).
+
     Args:
         log: the table to fill.
         ids: the robot's ids by name (qpos and dof addresses, hand-tip sites).
         wall_x_m: the wall's position, m (the gaps are measured from it).
+        nq, nv: the model's position and velocity sizes.
     """
 
-    def __init__(self, log: TrajectoryLog, ids: dict[str, int], wall_x_m: float) -> None:
-        # one assignment per tick: the values in this order, into these columns
-        self._row = log.row_writer(
-            (*_STATE_COLUMNS, *_TORQUE_COLUMNS, *_CONTROL_COLUMNS, *_CONTACT_COLUMNS, *_SPATIAL_COLUMNS)
-        )
+    def __init__(self, log: TrajectoryLog, ids: dict[str, int], wall_x_m: float, nq: int, nv: int) -> None:
+        self._log = log
+        n = log.data.shape[0]
+        self._qpos, self._qvel = np.zeros((n, nq)), np.zeros((n, nv))
+        #: per tick, the values of _TICK_VALUES
+        self._ticks = np.zeros((n, len(_TICK_VALUES)))
+        self._filled = 0
         self._motor_dofs = [ids[f"{j}_{a}_dof"] for a in ARMS for j in ACTUATED_JOINTS]
         self._torso = ids["torso"]
         # a free torso has no yaw entry in qpos: its yaw is read from its orientation
@@ -164,60 +133,99 @@ class TickLogger:
     def write(self, row: int, time_s: float, data, out, hands, applied, readings) -> None:
         """Log ``data`` (MuJoCo state), ``out`` (the controller's output), ``hands`` (the contact),
         ``applied`` (the four motor torques the drives give, N m) and ``readings`` (the sensors)."""
-        q, v = data.qpos[self._q].tolist(), data.qvel[self._v].tolist()
-        spatial: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        if self._free:
-            q[2] = torso_yaw_rad(data.qpos, self._ids)
-            ids = self._ids
-            roll, pitch = roll_pitch_rad(data.qpos, ids)
-            arms = [float(data.qpos[k]) if k >= 0 else 0.0 for k in self._pitch_q]
-            spatial = (float(data.qpos[ids["torso_z_qpos"]]), float(data.qvel[ids["torso_z_dof"]]), roll, pitch, *arms)
-        qd = data.qvel[self._motor_dofs].tolist()
-        rng = readings.hand_range_m
-        fn, ft, xpos, wall = hands.normal_force_n, hands.tangential_force_n, data.site_xpos, self._wall
-        tl, tr = self._tips
-        self._row(
-            row,
-            (
-                # state
-                *q[:3],
-                *v[:3],
-                *q[3:],
-                *v[3:],
-                # torques
-                *applied,
-                # touchdown, drives, centre of mass
-                rng["left"] if rng["left"] is not None else np.nan,
-                rng["right"] if rng["right"] is not None else np.nan,
-                float(out.contact["left"]),
-                float(out.contact["right"]),
-                float(out.limited),
-                *(t * w for t, w in zip(applied, qd, strict=True)),
-                # the whole robot's centre of mass (the torso is the root of its tree), as of the
-                # last step's kinematics
-                data.subtree_com[self._torso, 0],
-                data.subtree_linvel[self._torso, 0],
-                # the torso's velocity toward the wall as the controller had it (read or estimated)
-                readings.torso_velocity_m_s[0],
-                float(out.attitude_limited),
-                # contact
-                time_s,
-                fn["left"],
-                ft["left"],
-                fn["right"],
-                ft["right"],
-                wall - xpos[tl, 0],
-                xpos[tl, 1],
-                wall - xpos[tr, 0],
-                xpos[tr, 1],
-                hands.peak_total_normal_n,
-                out.expected_force_n,
-                out.expected_velocity_m_s,
-                out.lam,
-                # out of the plane
-                *spatial,
-            ),
+        self._qpos[row] = data.qpos
+        self._qvel[row] = data.qvel
+        rng, xpos, (tl, tr) = readings.hand_range_m, data.site_xpos, self._tips
+        range_l, range_r = rng["left"], rng["right"]
+        self._ticks[row] = (
+            time_s,
+            *applied,
+            range_l if range_l is not None else np.nan,
+            range_r if range_r is not None else np.nan,
+            out.contact["left"],
+            out.contact["right"],
+            out.limited,
+            # the whole robot's centre of mass (the torso is the root of its tree), as of the
+            # last step's kinematics
+            data.subtree_com[self._torso, 0],
+            data.subtree_linvel[self._torso, 0],
+            # the torso's velocity toward the wall as the controller had it (read or estimated)
+            readings.torso_velocity_m_s[0],
+            out.attitude_limited,
+            *hands.forces_n,
+            xpos[tl, 0],
+            xpos[tl, 1],
+            xpos[tr, 0],
+            xpos[tr, 1],
+            hands.peak_total_normal_n,
+            out.expected_force_n,
+            out.expected_velocity_m_s,
+            out.lam,
         )
+
+    def fill(self, rows: int) -> None:
+        """Compute the log's columns of the ticks written before ``rows`` (those not yet done)."""
+        a, log = self._filled, self._log
+        if rows <= a:
+            return
+        qpos, qvel, ticks = self._qpos[a:rows], self._qvel[a:rows], self._ticks[a:rows]
+        tick = {name: ticks[:, i] for i, name in enumerate(_TICK_VALUES)}
+        q, v = qpos[:, self._q], qvel[:, self._v]
+        if self._free:
+            ids = self._ids
+            q[:, 2] = [torso_yaw_rad(row, ids) for row in qpos]
+            roll_pitch = np.array([roll_pitch_rad(row, ids) for row in qpos]).reshape(-1, 2)
+            z, vz = qpos[:, ids["torso_z_qpos"]], qvel[:, ids["torso_z_dof"]]
+            arms = [qpos[:, k] if k >= 0 else np.zeros(len(qpos)) for k in self._pitch_q]
+            spatial = np.column_stack([z, vz, roll_pitch, *arms])
+        else:
+            spatial = np.zeros((len(qpos), len(_SPATIAL_COLUMNS)))
+        applied = np.column_stack([tick[f"applied_{i}"] for i in range(4)])
+        power = applied * qvel[:, self._motor_dofs]
+        columns = {
+            **dict(zip(_STATE_COLUMNS, [*q[:, :3].T, *v[:, :3].T, *q[:, 3:].T, *v[:, 3:].T], strict=True)),
+            **dict(zip(_TORQUE_COLUMNS, applied.T, strict=True)),
+            **dict(zip(_POWER_COLUMNS, power.T, strict=True)),
+            **dict(zip(_SPATIAL_COLUMNS, spatial.T, strict=True)),
+            "gap_left_m": self._wall - tick["tip_x_left_m"],
+            "gap_right_m": self._wall - tick["tip_x_right_m"],
+            **{name: tick[name] for name in _TICK_VALUES if name in log._index},
+        }
+        if len(columns) != len(log.columns):  # every column has its values (none left at 0)
+            missing = sorted(set(log.columns) - set(columns))
+            raise RuntimeError(f"the tick log has no values for {', '.join(missing)}")
+        for name, values in columns.items():
+            log.data[a:rows, log._index[name]] = values
+        self._filled = rows
+
+
+#: The values :class:`TickLogger` keeps per tick besides the state (log columns by their names).
+_TICK_VALUES = (
+    "time_s",
+    *(f"applied_{i}" for i in range(4)),
+    "range_left_m",
+    "range_right_m",
+    "contact_left",
+    "contact_right",
+    "torque_limited",
+    "com_x_m",
+    "com_vx_m_s",
+    "sensed_vx_m_s",
+    "attitude_limited",
+    "fn_left_n",
+    "fn_right_n",
+    "ft_left_n",
+    "ft_right_n",
+    "tip_x_left_m",
+    "tip_y_left_m",
+    "tip_x_right_m",
+    "tip_y_right_m",
+    "fn_max_in_period_n",
+    "expected_force_n",
+    "expected_velocity_m_s",
+    "lambda",
+)
+_POWER_COLUMNS = tuple(f"power_{j}_{a}_w" for a in ARMS for j in ACTUATED_JOINTS)
 
 
 @dataclass(frozen=True, eq=False)

@@ -253,7 +253,7 @@ class Simulator:
             act_ticks=act_ticks,
             n_max=n_max,
             log=log,
-            logger=TickLogger(log, robot.ids, robot.wall_x_m),
+            logger=TickLogger(log, robot.ids, robot.wall_x_m, robot.model.nq, robot.model.nv),
             drives=_Drives(robot, data),
             t0=float(data.time),
             warn0=int(sum(w.number for w in data.warning)),
@@ -363,6 +363,7 @@ class Simulator:
     def last_row(self) -> dict[str, float]:
         """The log's row of the last control tick, by column name (SI units in the names)."""
         ep = self._episode
+        ep.logger.fill(ep.rows)
         return dict(zip(ep.log.columns, ep.log.data[max(ep.rows - 1, 0)].tolist(), strict=True))
 
     def trajectory(self) -> Trajectory:
@@ -382,6 +383,7 @@ class Simulator:
         failure = ep.failure
         if self.approaching and not touched and failure is None and ep.done:
             failure = no_contact(float(data.time) - ep.t0)
+        ep.logger.fill(ep.rows)
         return Trajectory(
             data=ep.log.data[: ep.rows].copy(),
             mass_kg=self.robot.total_mass_kg,
