@@ -64,8 +64,8 @@ def allocate(
     """(torques, limited): s ``normal`` + alpha ``tangential``, s then alpha as large as the
     envelope allows in [0, 1], the normal part first (module docstring)."""
     wish = (normal[0] + tangential[0], normal[1] + tangential[1])
-    box = [limits.bounds(i, qd[i]) for i in (0, 1)]
-    if all(lo <= w <= hi for w, (lo, hi) in zip(wish, box, strict=True)):
+    box = [limits.bounds(0, qd[0]), limits.bounds(1, qd[1])]
+    if box[0][0] <= wish[0] <= box[0][1] and box[1][0] <= wish[1] <= box[1][1]:  # within both
         return wish, False
     s_n = _largest_share((0.0, 0.0), normal, box)
     base = (s_n * normal[0], s_n * normal[1])

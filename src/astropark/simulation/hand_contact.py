@@ -41,12 +41,14 @@ class _ContactRecords:
     @property
     def normal_force_n(self) -> dict[str, float]:
         """Per hand, the last step's normal force on it, N (>= 0; it pushes away from the wall)."""
-        return dict(zip(ARMS, self._fn.tolist(), strict=True))
+        left, right = self._fn.tolist()
+        return {"left": left, "right": right}
 
     @property
     def tangential_force_n(self) -> dict[str, float]:
         """Per hand, the last step's friction on it along +y, N."""
-        return dict(zip(ARMS, self._ft.tolist(), strict=True))
+        left, right = self._ft.tolist()
+        return {"left": left, "right": right}
 
     @property
     def forces_n(self) -> tuple[float, float, float, float]:

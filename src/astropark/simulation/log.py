@@ -129,13 +129,18 @@ class TickLogger:
         ]
         self._tips = (ids["hand_tip_left"], ids["hand_tip_right"])
         self._wall = wall_x_m
+        self._views: tuple | None = None
 
     def write(self, row: int, time_s: float, data, out, hands, applied, readings) -> None:
         """Log ``data`` (MuJoCo state), ``out`` (the controller's output), ``hands`` (the contact),
         ``applied`` (the four motor torques the drives give, N m) and ``readings`` (the sensors)."""
-        self._qpos[row] = data.qpos
-        self._qvel[row] = data.qvel
-        rng, xpos, (tl, tr) = readings.hand_range_m, data.site_xpos, self._tips
+        views = self._views
+        if views is None or views[0] is not data:  # MuJoCo's arrays as views, made once per state
+            views = self._views = (data, data.qpos, data.qvel, data.site_xpos, data.subtree_com, data.subtree_linvel)
+        _, qpos, qvel, xpos, com, com_v = views
+        self._qpos[row] = qpos
+        self._qvel[row] = qvel
+        rng, (tl, tr) = readings.hand_range_m, self._tips
         range_l, range_r = rng["left"], rng["right"]
         self._ticks[row] = (
             time_s,
@@ -147,8 +152,8 @@ class TickLogger:
             out.limited,
             # the whole robot's centre of mass (the torso is the root of its tree), as of the
             # last step's kinematics
-            data.subtree_com[self._torso, 0],
-            data.subtree_linvel[self._torso, 0],
+            com[self._torso, 0],
+            com_v[self._torso, 0],
             # the torso's velocity toward the wall as the controller had it (read or estimated)
             readings.torso_velocity_m_s[0],
             out.attitude_limited,

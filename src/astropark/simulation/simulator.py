@@ -16,6 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import mujoco
+import numpy as np
 
 from ..config import ContactParams, SensingConfig
 from ..constants import ACTUATED_JOINTS, ARMS, CONTROL_PERIOD_S, RK4_REFUSAL
@@ -33,6 +34,7 @@ from .sensing import SensorReader
 
 #: MuJoCo's flag that skips its sensor computations (set for all but a period's last step)
 _SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+_BAD_QACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
 
 
 class Simulator:
@@ -76,6 +78,8 @@ class Simulator:
         self.sensing = sensing
         self.actuation_delay_s = actuation_delay_s
         self.on_step = on_step
+        #: the MuJoCo state the period's checks last read, and its (qpos, qvel, warning counts)
+        self._state_views: tuple | None = None
         #: the hands' range sensors' sites (left, right)
         self._range_sites = tuple(
             mujoco.mj_name2id(robot.model, mujoco.mjtObj.mjOBJ_SITE, f"hand_range_{a}") for a in ARMS
@@ -153,11 +157,14 @@ class Simulator:
                 probe(data)
         if not data.time > before:
             raise PhysicsError(f"simulation time did not advance at t = {before:.6f} s")
-        qpos, qvel = data.qpos, data.qvel
+        views = self._state_views
+        if views is None or views[0] is not data:  # MuJoCo's arrays as views, made once per state
+            views = self._state_views = (data, data.qpos, data.qvel, data.warning.number)
+        _, qpos, qvel, warnings = views
         # a non-finite entry (or one beyond 1e154, far past any parking) makes the sum of squares non-finite
         if not math.isfinite(qpos.dot(qpos) + qvel.dot(qvel)):
             raise PhysicsError(f"non-finite state at t = {data.time:.6f} s (diverged)")
-        if data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)].number:
+        if warnings[_BAD_QACC]:
             raise PhysicsError(f"MuJoCo warning mjWARN_BADQACC (unstable accelerations) at t = {data.time:.6f} s")
 
     def _hands(self, data: mujoco.MjData) -> HandContact | ImplicitHandContact:
@@ -262,6 +269,8 @@ class Simulator:
             x_dof=robot.ids["torso_x_dof"],
             front_site=robot.ids["torso_front"],
             v_stop_m_s=self.controller.declaration.v_stop_m_s,
+            sensordata=data.sensordata,
+            site_xpos=data.site_xpos,
         )
         self._episode = ep
         self.controller.reset(in_contact=not self.approaching)
@@ -271,7 +280,7 @@ class Simulator:
     def _read(self, ep: _Episode) -> SensorReadings:
         """The controller's readings at the current state (delayed as the sensing says)."""
         t = float(ep.data.time) - ep.t0
-        readings = ep.sensors.read(ep.data.sensordata, t, ep.hands.normal_force_n, self._closed_hand_ranges(ep))
+        readings = ep.sensors.read(ep.sensordata, t, ep.hands.normal_force_n, self._closed_hand_ranges(ep))
         if ep.sensed.ticks:
             readings = replace(ep.sensed(readings), time_s=t)
         return readings
@@ -344,7 +353,7 @@ class Simulator:
         ep.t = t
         if ep.k == ep.n_max or (ep.t_end is not None and t >= ep.t_end - 1e-9):
             ep.done = True
-        elif data.site_xpos[ep.front_site, 0] >= self.robot.wall_x_m:
+        elif ep.site_xpos[ep.front_site, 0] >= self.robot.wall_x_m:
             ep.failure = torso_hit_wall(t)
             ep.done = True
         else:
@@ -425,6 +434,9 @@ class _Episode:
     x_dof: int
     front_site: int
     v_stop_m_s: float
+    #: MuJoCo's sensor readings and site positions (views of the state, made once per run)
+    sensordata: np.ndarray
+    site_xpos: np.ndarray
     readings: SensorReadings | None = None
     k: int = 0
     rows: int = 0
