@@ -1,7 +1,7 @@
 """Speed of one parking: our full loop (default physics, controller, contact law, logging; B.1
 from free flight, SIM_S after the first contact) against bare ``mujoco.mj_step`` of the same
 robot at the 1e-5 s reference step, both over the same simulated time, measured in this run
-(best of three each).
+(best of five each).
 
 Arguments KEY=VALUE change the run (dotted configuration keys), e.g.
 ``python benchmarks/parking_speed.py controller.allocation=qp``.
@@ -27,7 +27,7 @@ from astropark.experiments.parking import build_simulator
 from astropark.simulation import Simulator, build_robot_for
 
 SIM_S = 1.2
-REPEATS = 3  # best of three for both timings (the usual timeit practice on a shared machine)
+REPEATS = 5  # best of five for both timings (timeit practice; three still varied by +-5 % on a shared machine)
 
 
 def main() -> None:
