@@ -319,6 +319,11 @@ class ImplicitHandContact(_ContactRecords):
         self.apply = apply
         #: Record the forces the step applied (call after ``mj_step2``).
         self.after_step = after_step
+
+        def record_then_apply() -> None:  # a grasp updates between the two (in Python)
+            after_step()
+            apply()
+
         #: :meth:`after_step` for the last step, then :meth:`apply` for this one, in one call
         #: (call after ``mj_step1``, which leaves the velocities as the last step ended them)
-        self.record_and_apply = record_and_apply if grasp is None else (lambda: (after_step(), apply()))
+        self.record_and_apply = record_and_apply if grasp is None else record_then_apply
