@@ -15,19 +15,13 @@ from ..trials.trial import Trial
 from .torso import roll_pitch_rad, torso_yaw_rad
 
 _J = ARM_JOINTS
-#: The touchdown, drive and centre-of-mass columns (written as one group per tick).
-_CONTROL_COLUMNS = (
-    "range_left_m",
-    "range_right_m",
-    "contact_left",
-    "contact_right",
-    "torque_limited",
-    *(f"power_{j}_{a}_w" for a in ARMS for j in ACTUATED_JOINTS),
-    "com_x_m",
-    "com_vx_m_s",
-    "sensed_vx_m_s",
-    "attitude_limited",
-)
+#: The touchdown's and the drives' columns kept as the tick gave them.
+_TOUCHDOWN_COLUMNS = ("range_left_m", "range_right_m", "contact_left", "contact_right", "torque_limited")
+_POWER_COLUMNS = tuple(f"power_{j}_{a}_w" for a in ARMS for j in ACTUATED_JOINTS)
+#: The centre of mass's, the sensed velocity's and the attitude's columns.
+_COM_COLUMNS = ("com_x_m", "com_vx_m_s", "sensed_vx_m_s", "attitude_limited")
+#: The touchdown, drive and centre-of-mass columns.
+_CONTROL_COLUMNS = (*_TOUCHDOWN_COLUMNS, *_POWER_COLUMNS, *_COM_COLUMNS)
 #: The motion out of the x-y plane (0 on a planar robot): the torso's height, vertical speed,
 #: roll about x and pitch about y (z-y-x Euler angles of its orientation), and each arm's
 #: shoulder pitch.
@@ -208,15 +202,8 @@ class TickLogger:
 _TICK_VALUES = (
     "time_s",
     *(f"applied_{i}" for i in range(4)),
-    "range_left_m",
-    "range_right_m",
-    "contact_left",
-    "contact_right",
-    "torque_limited",
-    "com_x_m",
-    "com_vx_m_s",
-    "sensed_vx_m_s",
-    "attitude_limited",
+    *_TOUCHDOWN_COLUMNS,
+    *_COM_COLUMNS,
     "fn_left_n",
     "fn_right_n",
     "ft_left_n",
@@ -230,7 +217,6 @@ _TICK_VALUES = (
     "expected_velocity_m_s",
     "lambda",
 )
-_POWER_COLUMNS = tuple(f"power_{j}_{a}_w" for a in ARMS for j in ACTUATED_JOINTS)
 
 
 @dataclass(frozen=True, eq=False)
