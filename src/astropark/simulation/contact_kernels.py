@@ -8,7 +8,12 @@ Same mathematics as :mod:`astropark.simulation.contact` (the tests hold them equ
 - :func:`friction_2d`: the same, isotropic in a wall's plane (a spatial robot's hands);
 - :func:`implicit_contact_apply`: both hands' contact actuators of ``physics.mode = "implicit"``
   set for the step under way, in one call (see
-  :class:`astropark.simulation.hand_contact.ImplicitHandContact`).
+  :class:`astropark.simulation.hand_contact.ImplicitHandContact`);
+- :func:`implicit_contact_record`: the forces a step applied, read from MuJoCo's own moment
+  rows right after ``mj_step2`` (the record's reference);
+- :func:`contact_step` and :func:`contact_record`: what the simulator calls, once per physics
+  step, on :class:`StepBuffers`: the last step's record (from the moment rows saved at its
+  start) and this step's apply together. The tests hold them to the two functions above.
 
 Every function is plain Python under ``numba.njit``: ``fn.py_func`` runs it uncompiled. Compiled
 code is cached beside the module, so only the first process after an install compiles it.
@@ -307,7 +312,10 @@ def implicit_contact_record(qvel, moment, rowadr, rownnz, colind, acts, applied,
     the actuator's moment row (still the step's start, ``actuator_moment`` with its sparse
     ``rowadr``, ``rownnz``, ``colind``) times the end-of-step ``qvel``, not at the next step's
     (their difference, the arm's curvature times h, is worth several newtons through the
-    contact damping). ``acts`` and ``applied`` as in :func:`implicit_contact_apply`."""
+    contact damping). ``acts`` and ``applied`` as in :func:`implicit_contact_apply`.
+
+    The simulator's loop records through :func:`contact_step` instead, after the next
+    ``mj_step1``, from the rows saved at the step's start; this is its reference."""
     total = 0.0
     for i in range(2):
         f_exp0, c_imp0, off0, d_imp0 = applied[i, 0], applied[i, 1], applied[i, 2], applied[i, 3]
