@@ -91,12 +91,13 @@ def test_the_hold_s_landing_damper_and_its_hold_at_rest_give_way_to_a_slow_loop(
 
     params = ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)
     kin = ArmKinematics(0.34, 0.33, 0.08, 0.2)
-    cfg = ControllerConfig(hold_d_tangential_landing_n_s_per_m=440.0)
+    cfg = ControllerConfig(hold_d_tangential_landing_n_s_per_m=440.0, hold_d_normal_landing_n_s_per_m=30.0)
     assert cfg.hold_latency_s == 0.002 and cfg.control_period_s == 0.001
     for latency_s, share in ((0.0, 1.0), (0.0015, 1.0), (0.002, 0.75), (0.003, 0.25), (0.005, 0.0), (0.01, 0.0)):
         ctl = build_controller(cfg, params, kin, latency_s=latency_s)
         assert ctl.rest_hold_share == pytest.approx(share), latency_s
         assert ctl.hold.d_tangential_landing_n_s_per_m == pytest.approx(share * cfg.hold_d_tangential_landing_n_s_per_m)
+        assert ctl.hold.d_normal_landing_n_s_per_m == pytest.approx(share * cfg.hold_d_normal_landing_n_s_per_m)
         assert ctl.hold.d_tangential_n_s_per_m == cfg.hold_d_tangential_n_s_per_m  # the held damper is not scaled
 
 
@@ -124,3 +125,30 @@ def test_a_pad_is_not_released_faster_than_it_springs_back():
     assert ctl._pad_hold_n("left", 0.0) == pytest.approx(-k * e - d * (floor + 1e-3))
     ctl._palm_now = {"left": (e, floor - 0.1)}  # 0.1 m/s too fast: braked
     assert ctl._pad_hold_n("left", 0.0) == pytest.approx(k * PAD_RELEASE_BRAKE_S * 0.1)
+
+
+def test_a_landing_pad_s_compression_rate_is_damped_harder_for_the_landing_s_time():
+    """Just after a landing from free flight the pad hold's damper on the compression rate is
+    the hold's plus the landing's, fading out; without a landing (a catch) it is the hold's."""
+    from astropark.control.force_map import NormalForceMap
+    from astropark.control.hand_hold import HandHold
+    from astropark.control.kinematics import ArmKinematics
+    from astropark.control.palm import Palm
+    from astropark.expected.model import ExpectedModelParams
+
+    ctl = ParkingController(
+        NormalForceMap(ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)),
+        ArmKinematics(0.3, 0.3, 0.1, 0.2),
+        palm=Palm(1500.0, 1e4, 0.03),
+        hold=HandHold(d_normal_landing_n_s_per_m=40.0, normal_landing_fade_s=0.05),
+    )
+    e, rate = 0.004, 0.8  # compressing
+    ctl._palm_now = {"left": (e, rate)}
+    wanted = ctl.palm.compression_m(20.0)
+    k, d = ctl.hold.k_n_per_m, ctl.hold.d_n_s_per_m
+    plain = -k * (e - wanted) - d * rate
+    assert ctl._pad_hold_n("left", 20.0) == pytest.approx(plain)
+    assert ctl._pad_hold_n("left", 20.0, None) == pytest.approx(plain)
+    assert ctl._pad_hold_n("left", 20.0, 0.0) == pytest.approx(plain - 40.0 * rate)
+    assert ctl._pad_hold_n("left", 20.0, 0.025) == pytest.approx(plain - 20.0 * rate)
+    assert ctl._pad_hold_n("left", 20.0, 0.05) == pytest.approx(plain)

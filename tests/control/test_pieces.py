@@ -81,3 +81,20 @@ def test_the_hand_hold_s_landing_damper_fades_out_over_its_time():
     assert hold.force_n((0.002, -0.001), (0.1, 0.05)) == pytest.approx((-7.0, 0.2 - 3.0))
     with pytest.raises(ParameterError, match="landing_fade_s"):
         HandHold(landing_fade_s=0.0)
+
+
+def test_the_landing_damper_on_the_pad_s_compression_fades_out_over_its_own_time():
+    from astropark.control.hand_hold import HandHold
+    from astropark.errors import ParameterError
+
+    hold = HandHold(d_normal_landing_n_s_per_m=30.0, normal_landing_fade_s=0.05)
+    assert hold.d_normal_landing_at(None) == 0.0  # no landing from free flight: none
+    assert hold.d_normal_landing_at(0.0) == pytest.approx(30.0)
+    assert hold.d_normal_landing_at(0.02) == pytest.approx(18.0)
+    assert hold.d_normal_landing_at(0.05) == 0.0
+    assert hold.d_normal_landing_at(1.0) == 0.0
+    assert hold.d_tangential_at(0.0) == hold.d_tangential_n_s_per_m  # the damper along the wall is its own
+    with pytest.raises(ParameterError, match="normal_landing_fade_s"):
+        HandHold(normal_landing_fade_s=0.0)
+    with pytest.raises(ParameterError, match="d_normal_landing_n_s_per_m"):
+        HandHold(d_normal_landing_n_s_per_m=-1.0)

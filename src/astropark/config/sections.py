@@ -332,6 +332,13 @@ class ControllerConfig(_Section):
             and B.2's results at 0.8 m/s no longer converge with the physics step (B.4's peak
             -1.0 % at 1e-4 s against a converged reference, +2.8 % at 2e-4 s). It is scaled
             down beyond ``hold_latency_s``.
+        hold_d_normal_landing_n_s_per_m, hold_normal_landing_fade_s: an extra damper on a
+            padded hand's compression rate as it lands from free flight, N s/m, fading linearly
+            to nothing over ``hold_normal_landing_fade_s`` after its contact (0: none). The arm's
+            drives, not the pad, then take part of the arm's momentum at touchdown: the pad's
+            touchdown peak is lower, and so is the normal force the landing's damper along the
+            wall adds through an oblique arm. It is scaled down beyond ``hold_latency_s`` as
+            that damper is.
         hold_latency_s: the loop latency (delays plus half the control period) up to which the
             landing's damper and the hold along the wall at rest are held whole, s; from twice
             it on neither acts (the hold gives way at rest as the push along the wall does),
@@ -452,6 +459,8 @@ class ControllerConfig(_Section):
     hold_d_tangential_n_s_per_m: float = 60.0
     hold_d_tangential_landing_n_s_per_m: float = 0.0
     hold_landing_fade_s: float = 0.3
+    hold_d_normal_landing_n_s_per_m: float = 0.0
+    hold_normal_landing_fade_s: float = 0.05
     hold_latency_s: float = 0.002
     hold_anchor: str = "pad"
     allocation: str = "qp"
@@ -508,6 +517,7 @@ class ControllerConfig(_Section):
             "attitude_latency_s",
             "grip_attitude_latency_s",
             "hold_landing_fade_s",
+            "hold_normal_landing_fade_s",
             "hold_latency_s",
         )
         self._non_negative(
@@ -523,6 +533,7 @@ class ControllerConfig(_Section):
             "hold_k_tangential_n_per_m",
             "hold_d_tangential_n_s_per_m",
             "hold_d_tangential_landing_n_s_per_m",
+            "hold_d_normal_landing_n_s_per_m",
             "rest_damping_n_s_per_m",
             "rest_joint_damping_n_m_s_per_rad",
             "attitude_min_force_n",

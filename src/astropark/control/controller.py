@@ -458,7 +458,7 @@ class ParkingController:
             j11, j12, j21, j22 = states[arm][4:]
             (fx, fy), (handover, hx, hy) = wall[arm], extra[arm]
             if arm in self._palm_now:
-                fx += self._pad_hold_n(arm, fx)
+                fx += self._pad_hold_n(arm, fx, self._since_landing_s(arm, s.time_s))
             fx += handover
             gx, gy = fx + hx, fy + hy
             qd = s.qd_rad_s[arm]
@@ -533,22 +533,29 @@ class ParkingController:
         ax += e
         # the hand hold: a PD to the contact point, the tangential part a damper (with the
         # landing's extra damper for a hand that landed from free flight)
-        landed_s = s.time_s - td.contact_time_s[arm] if td is not None and arm in td.contact_time_s else None
-        hx, hy = self.hold.force_n((tip_x - ax, tip_y - ay), (vx - e_rate, vy), landed_s)
+        hx, hy = self.hold.force_n((tip_x - ax, tip_y - ay), (vx - e_rate, vy), self._since_landing_s(arm, s.time_s))
         return hand_x, hx, hy
 
-    def _pad_hold_n(self, arm: str, force_n: float) -> float:
+    def _since_landing_s(self, arm: str, time_s: float) -> float | None:
+        """How long ago this hand landed from free flight, s (None: it has not, or the run
+        started at contact)."""
+        td = self.touchdown
+        return time_s - td.contact_time_s[arm] if td is not None and arm in td.contact_time_s else None
+
+    def _pad_hold_n(self, arm: str, force_n: float, since_landing_s: float | None = None) -> float:
         """A padded hand's hold along the normal, N: the hand hold's spring and damper on the
         pad's compression against the compression its share ``force_n`` of the wall force
         asks for. The arm then squeezes the pad to its force rather than letting it spring
         back by itself, and a release slows as it nears zero: the folding arm's momentum
-        neither unloads the pad early nor throws the hand off the wall."""
+        neither unloads the pad early nor throws the hand off the wall. ``since_landing_s``
+        after a landing from free flight the landing's damper on the compression rate adds."""
         e, e_rate = self._palm_now[arm]
         # readings are the loop's latency old: hold the compression the pad has now
         latency = self.touchdown.latency_s if self.touchdown is not None else 0.0
         e = min(max(e + e_rate * latency, 0.0), self.palm.travel_m)
         e_wanted = self.palm.compression_m(max(force_n, 0.0))
-        f = -self.hold.k_n_per_m * (e - e_wanted) - self.hold.d_n_s_per_m * e_rate
+        d = self.hold.d_n_s_per_m + self.hold.d_normal_landing_at(since_landing_s)
+        f = -self.hold.k_n_per_m * (e - e_wanted) - d * e_rate
         lam_e = self.palm.damping_n_s_per_m2 * e
         if lam_e > 0.0:
             # a pad springs back at most as fast as its spring beats its damper (P >= 0 needs
@@ -746,6 +753,8 @@ def build_controller(
             s.hold_d_tangential_n_s_per_m,
             s.hold_d_tangential_landing_n_s_per_m * hold_share,
             s.hold_landing_fade_s,
+            s.hold_d_normal_landing_n_s_per_m * hold_share,
+            s.hold_normal_landing_fade_s,
         ),
         v_stop_m_s=s.v_stop_m_s,
         rest_ramp_s=s.rest_ramp_s,

@@ -29,6 +29,10 @@ class HandHold:
     #: ``landing_fade_s`` after its contact
     d_tangential_landing_n_s_per_m: float = _DEFAULTS.hold_d_tangential_landing_n_s_per_m
     landing_fade_s: float = _DEFAULTS.hold_landing_fade_s
+    #: an extra damper on a padded hand's compression rate as it lands, N s/m, fading to
+    #: nothing over ``normal_landing_fade_s`` after its contact
+    d_normal_landing_n_s_per_m: float = _DEFAULTS.hold_d_normal_landing_n_s_per_m
+    normal_landing_fade_s: float = _DEFAULTS.hold_normal_landing_fade_s
 
     def __post_init__(self) -> None:
         for name in (
@@ -37,9 +41,11 @@ class HandHold:
             "k_tangential_n_per_m",
             "d_tangential_n_s_per_m",
             "d_tangential_landing_n_s_per_m",
+            "d_normal_landing_n_s_per_m",
         ):
             require_non_negative(name, getattr(self, name))
         require_positive("landing_fade_s", self.landing_fade_s)
+        require_positive("normal_landing_fade_s", self.normal_landing_fade_s)
 
     def d_tangential_at(self, since_landing_s: float | None) -> float:
         """The damper along the wall ``since_landing_s`` after the hand's contact, N s/m (None:
@@ -48,6 +54,14 @@ class HandHold:
             return self.d_tangential_n_s_per_m
         fade = max(0.0, 1.0 - max(since_landing_s, 0.0) / self.landing_fade_s)
         return self.d_tangential_n_s_per_m + self.d_tangential_landing_n_s_per_m * fade
+
+    def d_normal_landing_at(self, since_landing_s: float | None) -> float:
+        """The landing's extra damper on the pad's compression rate ``since_landing_s`` after
+        the hand's contact, N s/m (None: a hand that did not land from free flight: 0)."""
+        if since_landing_s is None or self.d_normal_landing_n_s_per_m <= 0.0:
+            return 0.0
+        fade = max(0.0, 1.0 - max(since_landing_s, 0.0) / self.normal_landing_fade_s)
+        return self.d_normal_landing_n_s_per_m * fade
 
     def force_n(
         self,
