@@ -74,7 +74,7 @@ def test_the_hand_hold_s_landing_damper_fades_out_over_its_time():
     assert hold.d_tangential_at(0.15) == pytest.approx(280.0)
     assert hold.d_tangential_at(0.3) == pytest.approx(60.0)
     assert hold.d_tangential_at(2.0) == pytest.approx(60.0)
-    assert HandHold().d_tangential_at(0.0) == HandHold().d_tangential_n_s_per_m  # off by default
+    assert HandHold(d_tangential_landing_n_s_per_m=0.0).d_tangential_at(0.0) == 60.0  # 0: none
     # the hold's force: -K e - D v per axis, the damper along the wall the landing's
     hold = HandHold(1000.0, 50.0, 200.0, 60.0, 440.0, 0.3)
     assert hold.force_n((0.002, -0.001), (0.1, 0.05), 0.15) == pytest.approx((-2.0 - 5.0, 0.2 - 280.0 * 0.05))
@@ -87,13 +87,14 @@ def test_the_landing_damper_on_the_pad_s_compression_fades_out_over_its_own_time
     from astropark.control.hand_hold import HandHold
     from astropark.errors import ParameterError
 
-    hold = HandHold(d_normal_landing_n_s_per_m=30.0, normal_landing_fade_s=0.05)
+    hold = HandHold(d_tangential_landing_n_s_per_m=0.0, d_normal_landing_n_s_per_m=30.0, normal_landing_fade_s=0.05)
     assert hold.d_normal_landing_at(None) == 0.0  # no landing from free flight: none
     assert hold.d_normal_landing_at(0.0) == pytest.approx(30.0)
     assert hold.d_normal_landing_at(0.02) == pytest.approx(18.0)
     assert hold.d_normal_landing_at(0.05) == 0.0
     assert hold.d_normal_landing_at(1.0) == 0.0
     assert hold.d_tangential_at(0.0) == hold.d_tangential_n_s_per_m  # the damper along the wall is its own
+    assert HandHold(d_normal_landing_n_s_per_m=0.0).d_normal_landing_at(0.0) == 0.0  # 0: none
     with pytest.raises(ParameterError, match="normal_landing_fade_s"):
         HandHold(normal_landing_fade_s=0.0)
     with pytest.raises(ParameterError, match="d_normal_landing_n_s_per_m"):

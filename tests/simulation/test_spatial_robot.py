@@ -185,7 +185,9 @@ def test_the_spatial_robot_parks_b1_as_the_planar_robot(b1_both):
     """The plane as an oracle: B.1 from free flight, the same controller and contact law. The
     one difference is numerical: past the stiction speed the spatial friction is stepped with
     its secant (implicit; a grip's load would make it chatter explicit) where the planar law
-    leaves it explicit, worth 6e-6 of the peak force here."""
+    leaves it explicit. It shows while the landing hands slide, 24-40 ms after the first touch:
+    1e-5 of the peak force, 1.3e-5 m of the torso's travel and 1.0 N of the left pad's force
+    here (1.2e-6 m and 0.3 N without the landing's dampers)."""
     planar, spatial = b1_both
     assert planar.summary.outcome.parked and spatial.summary.outcome.parked
     p, s = planar.summary.robot, spatial.summary.robot
@@ -194,8 +196,8 @@ def test_the_spatial_robot_parks_b1_as_the_planar_robot(b1_both):
     assert spatial.summary.gamma == pytest.approx(planar.summary.gamma, rel=1e-4)
     a, b = planar.trajectory, spatial.trajectory
     assert len(a) == len(b)
-    np.testing.assert_allclose(b["torso_x_m"], a["torso_x_m"], rtol=0, atol=1e-5)
-    np.testing.assert_allclose(b["fn_left_n"], a["fn_left_n"], rtol=0, atol=0.5)  # of a 246 N peak
+    np.testing.assert_allclose(b["torso_x_m"], a["torso_x_m"], rtol=0, atol=2.5e-5)  # of 0.34 m
+    np.testing.assert_allclose(b["fn_left_n"], a["fn_left_n"], rtol=0, atol=2.0)  # of a 233 N peak
 
 
 def test_the_robot_kind_must_match_its_mjcf():

@@ -28,24 +28,54 @@ def test_a_fast_yawed_arrival_keeps_its_leading_shoulder_off_its_stop_and_its_ha
     assert q.max() < hi - 0.1  # and stays clear of its own
 
 
+NO_LANDING_DAMPERS = {
+    "controller.hold_d_tangential_landing_n_s_per_m": 0.0,
+    "controller.hold_d_normal_landing_n_s_per_m": 0.0,
+}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("v_x, v_y", [(0.5, -0.175), (1.0716, 0.3)])
-def test_the_landing_damper_keeps_sideways_hands_within_5_mm_of_where_they_landed(v_x, v_y):
+def test_the_landing_dampers_keep_sideways_hands_within_5_mm_of_where_they_landed(v_x, v_y):
     """|v_y| = 0.35 v_x at 0.5 m/s, and 0.3 m/s (the lateral bound) at B.1's speed: the first
-    hand slides within 15 ms of its landing. With the hold's extra damper along the wall as
-    each hand lands (440 N s/m, fading out over 0.3 s after its contact) each landed hand
-    stays within 5 mm of where it touched, parks with no bounce and ends within 2 deg of yaw;
-    without it (the default: the README says what it costs) they slide 7.9 and 6.7 mm."""
+    hand slides within 15 ms of its landing. With the hold's landing dampers (the default: along
+    the wall, and on the pad's compression) each landed hand stays within 5 mm of where it
+    touched, parks with no bounce and ends within 2 deg of yaw; without them they slide 7.9 and
+    6.7 mm."""
     arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
-    damped = {**arrival, "controller.hold_d_tangential_landing_n_s_per_m": 440.0}
-    s = run_parking(ParkingConfig().replace(damped)).summary
+    s = run_parking(ParkingConfig().replace(arrival)).summary
     assert s.failure is None, s.failure
     assert s.hand_slip_m < 5e-3
     assert abs(s.final_yaw_deg) < 2.0
     assert not s.touchdown.bounced
-    default = run_parking(ParkingConfig().replace(arrival)).summary
-    assert default.failure is None
-    assert default.hand_slip_m > 5e-3
+    undamped = run_parking(ParkingConfig().replace({**arrival, **NO_LANDING_DAMPERS})).summary
+    assert undamped.failure is None
+    assert undamped.hand_slip_m > 5e-3
+
+
+@pytest.mark.slow
+def test_the_damper_on_the_pads_lets_b4_keep_its_peak_force_with_the_damper_along_the_wall():
+    """B.4 from free flight (67 kg, paper scaling): the damper along the wall alone holds the
+    hands but puts the peak force past the bar (the touchdown peak rises through the oblique
+    arm); with the damper on the pads' compression as well the peak is within it again, and the
+    hands slip less than without either."""
+    b4 = {"scenario.mass_kg": 67.0, "scenario.v_x_m_s": 1.0716, "scenario.v_y_m_s": 0.3, "scenario.duration_s": 1.5}
+    results = {
+        name: run_parking(ParkingConfig().replace({**b4, **changes}))
+        for name, changes in (
+            ("default", {}),
+            ("along the wall only", {"controller.hold_d_normal_landing_n_s_per_m": 0.0}),
+            ("neither", NO_LANDING_DAMPERS),
+        )
+    }
+    peak = {
+        name: next(c for c in r.quality_checks() if c.name.startswith("peak force")) for name, r in results.items()
+    }
+    assert peak["default"].passed, peak["default"]
+    assert not peak["along the wall only"].passed, peak["along the wall only"]
+    assert all(c.passed for c in results["default"].quality_checks())
+    slip = {name: r.summary.hand_slip_m for name, r in results.items()}
+    assert slip["default"] < 0.7 * slip["neither"], slip
 
 
 @pytest.mark.slow

@@ -324,21 +324,25 @@ class ControllerConfig(_Section):
             spatial arrivals fail, even with the damper scaled down beyond 2 ms of loop lag.
         hold_d_tangential_landing_n_s_per_m, hold_landing_fade_s: an extra damper along the
             wall on each hand as it lands from free flight, N s/m, fading linearly to nothing
-            over ``hold_landing_fade_s`` after its contact (0: none, the default). The first
-            hand of a sideways arrival slides within 15 ms of its landing: at 440 over 0.3 s
-            the arrivals at 0.35 v_x slip 1.9 mm at 0.5 m/s and 3.8 mm at B.1's speed (7.9
-            and 6.7 without). It is not the default: it costs the peak force a few per cent
-            (B.4 from free flight +9.7 % of the model's, which misses its bar), and B.4's
-            and B.2's results at 0.8 m/s no longer converge with the physics step (B.4's peak
-            -1.0 % at 1e-4 s against a converged reference, +2.8 % at 2e-4 s). It is scaled
-            down beyond ``hold_latency_s``.
+            over ``hold_landing_fade_s`` after its contact (0: none). The first hand of a
+            sideways arrival slides within 15 ms of its landing (7.9 mm at 0.5 m/s with v_y =
+            0.35 v_x, 6.7 mm at B.1's speed with 0.3 m/s). Alone, the damper holds it but adds
+            normal force at touchdown through the oblique arm (at 440 N s/m B.4 from free flight
+            peaks +9.7 % of the model's, past its bar, and no longer converges with the physics
+            step); with ``hold_d_normal_landing_n_s_per_m`` it is the default at 300 N s/m
+            (B.4 +2.8 %, 2.3 mm; the sideways arrivals 2.5 and 3.9 mm). It is scaled down
+            beyond ``hold_latency_s``.
         hold_d_normal_landing_n_s_per_m, hold_normal_landing_fade_s: an extra damper on a
             padded hand's compression rate as it lands from free flight, N s/m, fading linearly
-            to nothing over ``hold_normal_landing_fade_s`` after its contact (0: none). The arm's
-            drives, not the pad, then take part of the arm's momentum at touchdown: the pad's
-            touchdown peak is lower, and so is the normal force the landing's damper along the
-            wall adds through an oblique arm. It is scaled down beyond ``hold_latency_s`` as
-            that damper is.
+            to nothing over ``hold_normal_landing_fade_s`` after its contact (0: none;
+            engineering choice, 25 N s/m over 50 ms). The arm's drives, not the pad, then take
+            part of the arm's momentum at touchdown, and the touchdown peak falls, with the
+            normal force the damper along the wall adds. Much more of it takes so much of the
+            early impulse that the controlled peak later overshoots the model's: B.4 from free
+            flight, without the damper along the wall, peaks at 216 N at touchdown without it
+            and at 157 N at 100 N s/m over 60 ms, where its controlled peak 8 ms after the
+            model's (at 131 ms) is +3.5 % of the model's. It is
+            scaled down beyond ``hold_latency_s`` as the damper along the wall is.
         hold_latency_s: the loop latency (delays plus half the control period) up to which the
             landing's damper and the hold along the wall at rest are held whole, s; from twice
             it on neither acts (the hold gives way at rest as the push along the wall does),
@@ -457,9 +461,9 @@ class ControllerConfig(_Section):
     hold_d_n_s_per_m: float = 60.0
     hold_k_tangential_n_per_m: float = 0.0
     hold_d_tangential_n_s_per_m: float = 60.0
-    hold_d_tangential_landing_n_s_per_m: float = 0.0
+    hold_d_tangential_landing_n_s_per_m: float = 300.0
     hold_landing_fade_s: float = 0.3
-    hold_d_normal_landing_n_s_per_m: float = 0.0
+    hold_d_normal_landing_n_s_per_m: float = 25.0
     hold_normal_landing_fade_s: float = 0.05
     hold_latency_s: float = 0.002
     hold_anchor: str = "pad"
