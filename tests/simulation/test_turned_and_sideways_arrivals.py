@@ -68,9 +68,7 @@ def test_the_damper_on_the_pads_lets_b4_keep_its_peak_force_with_the_damper_alon
             ("neither", NO_LANDING_DAMPERS),
         )
     }
-    peak = {
-        name: next(c for c in r.quality_checks() if c.name.startswith("peak force")) for name, r in results.items()
-    }
+    peak = {name: next(c for c in r.quality_checks() if c.name.startswith("peak force")) for name, r in results.items()}
     assert peak["default"].passed, peak["default"]
     assert not peak["along the wall only"].passed, peak["along the wall only"]
     assert all(c.passed for c in results["default"].quality_checks())
