@@ -725,10 +725,11 @@ def build_controller(
     # normal-force difference's reach, and the delayed damping rang)
     gripped = s.grasp == "grip"
     k_d = s.attitude_kd_n_s_per_rad * (min(1.0, s.grip_attitude_latency_s / lag) if gripped else slow)
-    # the hand hold's landing damper and its hold at rest act on tip rates the lag has aged:
-    # whole up to hold_latency_s, nothing from twice that on, linear in between. (Scaled as
-    # hold_latency_s over the lag, squared or not, they left 6 of the fault study's 40 draws
-    # unparked at 10 ms of delay and 1 at 5 ms; a 16 N s/m landing damper still bounced two.)
+    # the hand hold's landing dampers (along the wall and on the pad) and its hold at rest act
+    # on tip rates the lag has aged: whole up to hold_latency_s, nothing from twice that on,
+    # linear in between. (Scaled as hold_latency_s over the lag, squared or not, they left 6 of
+    # the fault study's 40 draws unparked at 10 ms of delay and 1 at 5 ms; a 16 N s/m landing
+    # damper still bounced two.)
     hold_share = min(1.0, max(0.0, 2.0 - lag / s.hold_latency_s))
     return ParkingController(
         NormalForceMap(expected, damping_law=s.damping_law),
