@@ -340,11 +340,11 @@ class ControllerConfig(_Section):
             normal force the damper along the wall adds. Much more of it takes so much of the
             early impulse that the controlled peak later overshoots the model's: B.4 from free
             flight, without the damper along the wall, peaks at 216 N at touchdown without it
-            and at 157 N at 100 N s/m over 60 ms, where its controlled peak 8 ms after the
-            model's (at 131 ms) is +3.5 % of the model's. It is
-            scaled down beyond ``hold_latency_s`` as the damper along the wall is.
+            and at 157 N at 100 N s/m over 60 ms, where its controlled peak, 8 ms after the
+            model's, is +3.5 % of the model's. It is scaled down beyond ``hold_latency_s`` as
+            the damper along the wall is.
         hold_latency_s: the loop latency (delays plus half the control period) up to which the
-            landing's damper and the hold along the wall at rest are held whole, s; from twice
+            landing's dampers and the hold along the wall at rest are held whole, s; from twice
             it on neither acts (the hold gives way at rest as the push along the wall does),
             and in between both scale down linearly. With the damper held whole, 5 and 10 ms
             of sensing delay parked 35 and 18 of the fault study's 40 draws (40 without it);
