@@ -50,18 +50,13 @@ class HandHold:
     def d_tangential_at(self, since_landing_s: float | None) -> float:
         """The damper along the wall ``since_landing_s`` after the hand's contact, N s/m (None:
         a hand that did not land from free flight, without the landing's extra damper)."""
-        if since_landing_s is None or self.d_tangential_landing_n_s_per_m <= 0.0:
-            return self.d_tangential_n_s_per_m
-        fade = max(0.0, 1.0 - max(since_landing_s, 0.0) / self.landing_fade_s)
-        return self.d_tangential_n_s_per_m + self.d_tangential_landing_n_s_per_m * fade
+        extra = _fading(self.d_tangential_landing_n_s_per_m, since_landing_s, self.landing_fade_s)
+        return self.d_tangential_n_s_per_m + extra
 
     def d_normal_landing_at(self, since_landing_s: float | None) -> float:
         """The landing's extra damper on the pad's compression rate ``since_landing_s`` after
         the hand's contact, N s/m (None: a hand that did not land from free flight: 0)."""
-        if since_landing_s is None or self.d_normal_landing_n_s_per_m <= 0.0:
-            return 0.0
-        fade = max(0.0, 1.0 - max(since_landing_s, 0.0) / self.normal_landing_fade_s)
-        return self.d_normal_landing_n_s_per_m * fade
+        return _fading(self.d_normal_landing_n_s_per_m, since_landing_s, self.normal_landing_fade_s)
 
     def force_n(
         self,
@@ -81,3 +76,11 @@ class HandHold:
             -self.k_n_per_m * error_m[0] - self.d_n_s_per_m * velocity_m_s[0],
             -self.k_tangential_n_per_m * error_m[1] - self.d_tangential_at(since_landing_s) * velocity_m_s[1],
         )
+
+
+def _fading(value: float, since_landing_s: float | None, fade_s: float) -> float:
+    """``value`` at a landing, fading linearly to 0 over ``fade_s`` after it (0 without a landing
+    from free flight, ``since_landing_s`` None)."""
+    if since_landing_s is None or value <= 0.0:
+        return 0.0
+    return value * max(0.0, 1.0 - max(since_landing_s, 0.0) / fade_s)
