@@ -218,6 +218,8 @@ class ParkingController:
     #: servo each hand not yet landed to meet the rail it sees (:meth:`_pitch_torques`)
     aim_at_rail: bool = False
     _anchors: dict[str, tuple[float, float]] = field(default_factory=dict, init=False)
+    #: per landed open hand, its tip's position along the wall when the rest began, m
+    _rest_anchors: dict[str, float] = field(default_factory=dict, init=False)
     #: per arm, the shoulder pitch its drive holds until its hand closes on the rail: the
     #: pitch read at the run's first tick (the reach-out pose's, aimed at the rail), rad
     _pitch_ref: dict[str, float] = field(default_factory=dict, init=False)
@@ -254,6 +256,7 @@ class ParkingController:
             self.touchdown.reset(in_contact=in_contact)
         self.law.reset()  # type: ignore[union-attr]
         self._anchors = {}
+        self._rest_anchors = {}
         self._pitch_ref = {}
         self._palm_est = {}
         self._palm_now = {}
@@ -276,15 +279,17 @@ class ParkingController:
             return replace(self._free_flight(s, states, v_x), pitch_torque_n_m=self._pitch_torques(s, None, states))
         time_s = s.time_s - t_contact  # the expected model's time, from the first contact
         total, f_x, v_d, lam = self._parking_force(s, time_s, v_x)
+        rest = getattr(self.law, "rest", None)
+        resting = rest.share(time_s) if isinstance(rest, RestRamp) else 0.0  # how far the rest has gone
         td = self.touchdown
         contact = {a: td is None or a in td.contact_time_s for a in ARMS}
         # each landed hand's extra push at its tip besides its share of the wall force: the
         # touchdown's handover and the hand hold (world x, y), N
-        extra = {a: self._hand_hold_n(a, states[a], s, td) for a in ARMS if contact[a]}
+        extra = {a: self._hand_hold_n(a, states[a], s, td, resting) for a in ARMS if contact[a]}
         pitch_drives = self._pitch_torques(s, contact, states)
         vertical = self._vertical_force_n(pitch_drives, states, xy, yaw)
         wall, attitude_limited = self._wall_forces(s, states, contact, extra, total, v_x, v_y, time_s, vertical)
-        torques, limited = self._joint_torques(s, states, contact, wall, extra, time_s)
+        torques, limited = self._joint_torques(s, states, contact, wall, extra, resting)
         return ControlOutput(torques, f_x, v_d, lam, limited, contact, attitude_limited, pitch_drives)
 
     def _pitch_torques(
@@ -440,13 +445,11 @@ class ParkingController:
         contact: dict[str, bool],
         wall: dict[str, tuple[float, float]],
         extra: dict[str, tuple[float, float, float]],
-        time_s: float,
+        resting: float,
     ) -> tuple[dict[str, tuple[float, float]], bool]:
         """tau = J^T F per arm within the drives' limits (a hand not yet landed stays on the
-        approach servo), with each pad's hold and, at rest, the joint brake; and whether any
-        was cut."""
-        rest = getattr(self.law, "rest", None)
-        resting = rest.share(time_s) if isinstance(rest, RestRamp) else 0.0
+        approach servo), with each pad's hold and, at rest (``resting``: the rest's share),
+        the joint brake; and whether any was cut."""
         brake = self.rest_joint_damping_n_m_s_per_rad * resting
         torques: dict[str, tuple[float, float]] = {}
         limited = False
@@ -503,10 +506,11 @@ class ParkingController:
         return normal_gap_m(s.hand_range_m[arm], s.torso_yaw_rad, s.q_rad[arm], s.arm_pitch_rad[arm])
 
     def _hand_hold_n(
-        self, arm: str, state: tuple[float, ...], s: SensorReadings, td: TouchdownControl | None
+        self, arm: str, state: tuple[float, ...], s: SensorReadings, td: TouchdownControl | None, resting: float
     ) -> tuple[float, float, float]:
         """A landed hand's extra push besides its wall force, N: the touchdown's handover along
-        the wall normal, and the hand hold at its contact point (x, y)."""
+        the wall normal, and the hand hold at its contact point (x, y), with, for an open hand
+        at rest (``resting``: the rest's share), the rest's spring along the wall."""
         tip_x, tip_y, vx, vy = state[:4]
         hand_x = td.handover_force_n(arm, s.time_s, self._wrist_vx(arm, s)) if td is not None else 0.0
         # the pad's compression: the tip sits that far past the wall (the range sensor's
@@ -534,6 +538,11 @@ class ParkingController:
         # the hand hold: a PD to the contact point, the tangential part a damper (with the
         # landing's extra damper for a hand that landed from free flight)
         hx, hy = self.hold.force_n((tip_x - ax, tip_y - ay), (vx - e_rate, vy), self._since_landing_s(arm, s.time_s))
+        if resting > 0.0 and self.grip_n <= 0.0:
+            # at rest the unloaded hand is held where the rest found it: as the pads spring back
+            # and the arms' fold stops, the torso then turns under the hands rather than
+            # carrying them along the wall with it
+            hy += self.hold.rest_force_n(resting, tip_y - self._rest_anchors.setdefault(arm, tip_y))
         return hand_x, hx, hy
 
     def _since_landing_s(self, arm: str, time_s: float) -> float | None:
@@ -756,6 +765,7 @@ def build_controller(
             s.hold_landing_fade_s,
             s.hold_d_normal_landing_n_s_per_m * hold_share,
             s.hold_normal_landing_fade_s,
+            s.hold_k_tangential_rest_n_per_m,
         ),
         v_stop_m_s=s.v_stop_m_s,
         rest_ramp_s=s.rest_ramp_s,

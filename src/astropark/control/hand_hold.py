@@ -33,6 +33,9 @@ class HandHold:
     #: nothing over ``normal_landing_fade_s`` after its contact
     d_normal_landing_n_s_per_m: float = _DEFAULTS.hold_d_normal_landing_n_s_per_m
     normal_landing_fade_s: float = _DEFAULTS.hold_normal_landing_fade_s
+    #: at rest, a spring along the wall holding each hand where it was when the rest began,
+    #: N/m, in proportion to the rest's share (:meth:`rest_force_n`)
+    k_tangential_rest_n_per_m: float = _DEFAULTS.hold_k_tangential_rest_n_per_m
 
     def __post_init__(self) -> None:
         for name in (
@@ -42,6 +45,7 @@ class HandHold:
             "d_tangential_n_s_per_m",
             "d_tangential_landing_n_s_per_m",
             "d_normal_landing_n_s_per_m",
+            "k_tangential_rest_n_per_m",
         ):
             require_non_negative(name, getattr(self, name))
         require_positive("landing_fade_s", self.landing_fade_s)
@@ -57,6 +61,12 @@ class HandHold:
         """The landing's extra damper on the pad's compression rate ``since_landing_s`` after
         the hand's contact, N s/m (None: a hand that did not land from free flight: 0)."""
         return _fading(self.d_normal_landing_n_s_per_m, since_landing_s, self.normal_landing_fade_s)
+
+    def rest_force_n(self, resting: float, error_m: float) -> float:
+        """The rest's spring along the wall, N: -K ``resting`` e for the tip's ``error_m`` along
+        the wall from where it was when the rest began, ``resting`` the rest's share in [0, 1]
+        (0 before the rest, 1 once its ramp is over)."""
+        return -self.k_tangential_rest_n_per_m * resting * error_m
 
     def force_n(
         self,
