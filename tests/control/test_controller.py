@@ -152,3 +152,36 @@ def test_a_landing_pad_s_compression_rate_is_damped_harder_for_the_landing_s_tim
     assert ctl._pad_hold_n("left", 20.0, 0.0) == pytest.approx(plain - 40.0 * rate)
     assert ctl._pad_hold_n("left", 20.0, 0.025) == pytest.approx(plain - 20.0 * rate)
     assert ctl._pad_hold_n("left", 20.0, 0.05) == pytest.approx(plain)
+
+
+def test_an_open_hand_at_rest_is_held_along_the_wall_where_the_rest_found_it():
+    """The rest's spring along the wall: nothing before the rest, none where the hand was when
+    the rest began, -K share e for a hand moved e from there, forgotten on reset; a closed hand
+    (a grip) has none."""
+    from astropark.control.force_map import NormalForceMap
+    from astropark.control.hand_hold import HandHold
+    from astropark.control.kinematics import ArmKinematics
+    from astropark.expected.model import ExpectedModelParams
+
+    def controller(grip_n: float) -> ParkingController:
+        return ParkingController(
+            NormalForceMap(ExpectedModelParams(80.0, 1.0716, 1138.0, 0.178, 290.5, 928.0)),
+            ArmKinematics(0.3, 0.3, 0.1, 0.2),
+            hold=HandHold(k_tangential_rest_n_per_m=800.0),
+            grip_n=grip_n,
+        )
+
+    s = _readings(0.0, (0.3, 1.0, -0.5), None)
+    tip = (0.5, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # x, y, their rates, J
+    moved = (0.5, 0.203, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    ctl = controller(0.0)
+    assert ctl._hand_hold_n("left", tip, s, None, 0.0)[2] == 0.0  # landed here, at rest: no force
+    assert ctl._hand_hold_n("left", moved, s, None, 0.0)[2] == 0.0  # before the rest: no spring
+    assert ctl._hand_hold_n("left", tip, s, None, 0.5)[2] == 0.0  # the rest begins here
+    assert ctl._hand_hold_n("left", moved, s, None, 0.5)[2] == pytest.approx(-800.0 * 0.5 * 0.003)
+    assert ctl._hand_hold_n("left", moved, s, None, 1.0)[2] == pytest.approx(-800.0 * 0.003)
+    ctl.reset()
+    assert ctl._hand_hold_n("left", moved, s, None, 1.0)[2] == 0.0  # a new run: anchored anew
+    gripped = controller(100.0)
+    gripped._hand_hold_n("left", tip, s, None, 0.5)
+    assert gripped._hand_hold_n("left", moved, s, None, 1.0)[2] == 0.0

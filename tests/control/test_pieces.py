@@ -99,3 +99,16 @@ def test_the_landing_damper_on_the_pad_s_compression_fades_out_over_its_own_time
         HandHold(normal_landing_fade_s=0.0)
     with pytest.raises(ParameterError, match="d_normal_landing_n_s_per_m"):
         HandHold(d_normal_landing_n_s_per_m=-1.0)
+
+
+def test_the_rest_s_spring_along_the_wall_grows_with_the_rest():
+    from astropark.control.hand_hold import HandHold
+    from astropark.errors import ParameterError
+
+    hold = HandHold(k_tangential_rest_n_per_m=1000.0)
+    assert hold.rest_force_n(0.0, 0.004) == 0.0  # before the rest
+    assert hold.rest_force_n(0.25, 0.004) == pytest.approx(-1.0)
+    assert hold.rest_force_n(1.0, -0.004) == pytest.approx(4.0)
+    assert HandHold(k_tangential_rest_n_per_m=0.0).rest_force_n(1.0, 0.004) == 0.0  # 0: none
+    with pytest.raises(ParameterError, match="k_tangential_rest_n_per_m"):
+        HandHold(k_tangential_rest_n_per_m=-1.0)

@@ -54,6 +54,25 @@ def test_the_landing_dampers_keep_sideways_hands_within_5_mm_of_where_they_lande
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("v_x, v_y", [(0.86, 0.3), (1.3, 0.3)])
+def test_the_rest_s_spring_keeps_sideways_hands_where_they_rested(v_x, v_y):
+    """80 kg at 0.3 m/s along the wall (0.35 v_x at 0.86 m/s): the landing slides little, but
+    once the push has ramped out the unloaded hands went along the wall with the torso's turn
+    as the pads sprang back and the arms' fold stopped (5.9 and 5.4 mm). Held along the wall
+    where the rest found them (the default) they stay within 5 mm, and the torso, turning
+    under them, still ends within 2 deg of yaw."""
+    arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
+    s = run_parking(ParkingConfig().replace(arrival)).summary
+    assert s.failure is None, s.failure
+    assert s.hand_slip_m < 5e-3
+    assert abs(s.final_yaw_deg) < 2.0
+    assert not s.touchdown.bounced
+    unheld = run_parking(ParkingConfig().replace({**arrival, "controller.hold_k_tangential_rest_n_per_m": 0.0}))
+    assert unheld.summary.failure is None
+    assert unheld.summary.hand_slip_m > 5e-3
+
+
+@pytest.mark.slow
 def test_the_damper_on_the_pads_lets_b4_keep_its_peak_force_with_the_damper_along_the_wall():
     """B.4 from free flight (67 kg, paper scaling): the damper along the wall alone holds the
     hands but puts the peak force past the bar (the touchdown peak rises through the oblique

@@ -345,14 +345,16 @@ class ControllerConfig(_Section):
             the damper along the wall is.
         hold_k_tangential_rest_n_per_m: at rest, a spring along the wall on each landed open
             hand, N/m, anchored where the hand was when the rest began and growing with the
-            rest's ramp (0: none; engineering choice, 1000 N/m). With the push ramped out the
+            rest's ramp (0: none; engineering choice, 500 N/m). With the push ramped out the
             hands are unloaded, and as the pads spring back and the arms' fold stops, the torso
             takes a turn that the joint brake carries the hands along with: a sideways arrival
             at 80 kg, 0.86 m/s with 0.3 m/s along the wall, slid its hands 5.9 mm, nearly all
             of it after its landing. The spring keeps the hands where they rest and lets the
-            torso turn under them instead (3.2 mm, the final yaw 0.99 against 0.69 deg). It is
-            held by the hold along the wall at rest, so it scales down with the loop's lag as
-            that does (``hold_latency_s``).
+            torso turn under them instead (3.5 mm, the final yaw 0.86 against 0.69 deg). At
+            1000 N/m the hands slip less (3.2 mm) but the torso turns more, and more fast
+            yawed arrivals of the envelope drift off the wall at the end (191 of 200 parked
+            against 196 without the spring, 194 at 500). It is held by the hold along the wall
+            at rest, so it scales down with the loop's lag as that does (``hold_latency_s``).
         hold_latency_s: the loop latency (delays plus half the control period) up to which the
             landing's dampers and the hold along the wall at rest are held whole, s; from twice
             it on neither acts (the hold gives way at rest as the push along the wall does),
@@ -475,7 +477,7 @@ class ControllerConfig(_Section):
     hold_landing_fade_s: float = 0.3
     hold_d_normal_landing_n_s_per_m: float = 25.0
     hold_normal_landing_fade_s: float = 0.05
-    hold_k_tangential_rest_n_per_m: float = 1000.0
+    hold_k_tangential_rest_n_per_m: float = 500.0
     hold_latency_s: float = 0.002
     hold_anchor: str = "pad"
     allocation: str = "qp"
