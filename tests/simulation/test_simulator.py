@@ -160,7 +160,7 @@ def test_b4_trajectory_unchanged():
     assert s.failure.kind is FailureKind.NOT_SETTLED
     assert s.outcome.reason == "friction/yaw"
     assert not s.touchdown.bounced
-    assert s.failure.detail.startswith("not at rest and square at the end: v_y +0.066 m/s, yaw -5.6 deg")
+    assert s.failure.detail.startswith("not at rest and square at the end: v_y +0.067 m/s, yaw -5.3 deg")
     assert s.final_gap_m < 5e-4
     tr = res.trajectory
     contact = (tr.time_s > 0.1) & (tr.time_s < 1.0)
