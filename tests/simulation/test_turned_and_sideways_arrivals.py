@@ -34,6 +34,21 @@ NO_LANDING_DAMPERS = {
 }
 
 
+def _holds_sideways_hands_within_5_mm_but_not_without(v_x: float, v_y: float, without: dict[str, float]) -> None:
+    """The default parks the travel-limited arrival (v_x, v_y) with no bounce, its hands within
+    5 mm of where they landed and its yaw within 2 deg; with the changes ``without`` it still
+    parks, but its hands slip more than 5 mm."""
+    arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
+    s = run_parking(ParkingConfig().replace(arrival)).summary
+    assert s.failure is None, s.failure
+    assert s.hand_slip_m < 5e-3
+    assert abs(s.final_yaw_deg) < 2.0
+    assert not s.touchdown.bounced
+    other = run_parking(ParkingConfig().replace({**arrival, **without})).summary
+    assert other.failure is None
+    assert other.hand_slip_m > 5e-3
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("v_x, v_y", [(0.5, -0.175), (1.0716, 0.3)])
 def test_the_landing_dampers_keep_sideways_hands_within_5_mm_of_where_they_landed(v_x, v_y):
@@ -42,15 +57,7 @@ def test_the_landing_dampers_keep_sideways_hands_within_5_mm_of_where_they_lande
     the wall, and on the pad's compression) each landed hand stays within 5 mm of where it
     touched, parks with no bounce and ends within 2 deg of yaw; without them they slide 7.9 and
     6.7 mm."""
-    arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
-    s = run_parking(ParkingConfig().replace(arrival)).summary
-    assert s.failure is None, s.failure
-    assert s.hand_slip_m < 5e-3
-    assert abs(s.final_yaw_deg) < 2.0
-    assert not s.touchdown.bounced
-    undamped = run_parking(ParkingConfig().replace({**arrival, **NO_LANDING_DAMPERS})).summary
-    assert undamped.failure is None
-    assert undamped.hand_slip_m > 5e-3
+    _holds_sideways_hands_within_5_mm_but_not_without(v_x, v_y, NO_LANDING_DAMPERS)
 
 
 @pytest.mark.slow
@@ -61,15 +68,7 @@ def test_the_rest_s_spring_keeps_sideways_hands_where_they_rested(v_x, v_y):
     as the pads sprang back and the arms' fold stopped (5.9 and 5.4 mm). Held along the wall
     where the rest found them (the default) they stay within 5 mm, and the torso, turning
     under them, still ends within 2 deg of yaw."""
-    arrival = {**TRAVEL_LIMITED, "scenario.v_x_m_s": v_x, "scenario.v_y_m_s": v_y}
-    s = run_parking(ParkingConfig().replace(arrival)).summary
-    assert s.failure is None, s.failure
-    assert s.hand_slip_m < 5e-3
-    assert abs(s.final_yaw_deg) < 2.0
-    assert not s.touchdown.bounced
-    unheld = run_parking(ParkingConfig().replace({**arrival, "controller.hold_k_tangential_rest_n_per_m": 0.0}))
-    assert unheld.summary.failure is None
-    assert unheld.summary.hand_slip_m > 5e-3
+    _holds_sideways_hands_within_5_mm_but_not_without(v_x, v_y, {"controller.hold_k_tangential_rest_n_per_m": 0.0})
 
 
 @pytest.mark.slow
